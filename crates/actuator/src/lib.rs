@@ -1,0 +1,1 @@
+//! walkspec-actuator (under construction: see docs/architecture.md).

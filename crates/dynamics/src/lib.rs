@@ -1,0 +1,1 @@
+//! walkspec-dynamics (under construction: see docs/architecture.md).

@@ -1,0 +1,1 @@
+//! walkspec-gait (under construction: see docs/architecture.md).

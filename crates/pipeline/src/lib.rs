@@ -1,0 +1,1 @@
+//! walkspec-pipeline (under construction: see docs/architecture.md).

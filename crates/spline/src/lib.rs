@@ -1,0 +1,1 @@
+//! walkspec-spline (under construction: see docs/architecture.md).

@@ -1,0 +1,1 @@
+//! walkspec-zmp (under construction: see docs/architecture.md).

@@ -1,0 +1,3 @@
+//! Project automation (under construction).
+
+fn main() {}
