@@ -1,1 +1,16 @@
-//! walkspec-dynamics (under construction: see docs/architecture.md).
+//! walkspec-dynamics: planar floating-base multibody dynamics of the seven-link biped, ground
+//! contact laws, integrators and simulation (Huang et al. 1999, eqs. 6-9).
+//!
+//! (Crate documentation and example: written by the multibody-core owner.)
+
+// ---- multibody core: Model, Data, rnea / crba / aba / nonlinear_effects, energies,
+// ---- contact-point kinematics and Jacobians (owner: dyncore helper; edit only this block)
+mod algorithms;
+mod data;
+mod model;
+
+// ---- contact laws, ground, integrators, simulation, errors (owner: dynsim helper; edit only this block)
+mod contact;
+mod error;
+mod integrate;
+mod simulate;

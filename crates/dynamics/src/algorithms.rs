@@ -1,0 +1,1 @@
+//! Rigid-body algorithms: rnea, crba, aba, nonlinear effects, centre of mass, energies.

@@ -1,0 +1,1 @@
+//! The per-call workspace `Data`: every buffer the algorithms write.

@@ -1,0 +1,1 @@
+//! Time integrators: RK4, semi-implicit Euler, adaptive embedded Runge-Kutta.

@@ -1,0 +1,1 @@
+//! The immutable multibody `Model` built from a `walkspec_model::Biped`.

@@ -1,0 +1,1 @@
+//! Motion-driven and torque-driven simulation of the biped on the ground.
