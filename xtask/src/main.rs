@@ -1,3 +1,39 @@
-//! Project automation (under construction).
+//! Project automation for walkspec, run as `cargo xtask <command>` (alias in `.cargo/config.toml`).
+//!
+//! Commands:
+//! - `reproduce-figures`: rerun the paper's sweeps (Figs. 7-9) and write data, plots and a report.
+//! - `tidy`: house-rule checks over the source tree (also run as a test by `cargo test`).
 
-fn main() {}
+mod flags;
+mod tidy;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Parser;
+
+fn main() -> ExitCode {
+    let flags = flags::Xtask::parse();
+    let root = project_root();
+    let result = match flags.command {
+        flags::Command::ReproduceFigures(_cmd) => Err(anyhow::anyhow!(
+            "reproduce-figures is not built yet: it needs the pipeline crate (see the open issues)"
+        )),
+        flags::Command::Tidy => tidy::run(&root),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The workspace root: the parent of this crate's manifest directory.
+fn project_root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("xtask lives one level below the workspace root")
+        .to_path_buf()
+}

@@ -1,0 +1,41 @@
+//! Command-line flags of `cargo xtask`.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+/// walkspec's project automation.
+#[derive(Debug, Parser)]
+#[command(name = "cargo xtask", version, about, long_about = None)]
+pub(crate) struct Xtask {
+    #[command(subcommand)]
+    pub(crate) command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub(crate) enum Command {
+    /// Rerun the paper's sweeps (Figs. 7-9: foot clearance, hip height, foot slopes) through the
+    /// full pipeline in parallel and write CSV data, plots, an animation and report.md.
+    ReproduceFigures(ReproduceFigures),
+    /// Check house rules over the source tree: every .rs file opens with `//!`, no
+    /// `#[ignore]` or `#[should_panic]`, no trailing whitespace, no tabs in Rust sources.
+    Tidy,
+}
+
+/// Options of `reproduce-figures`.
+#[derive(Debug, Args)]
+pub(crate) struct ReproduceFigures {
+    /// Run only one figure's sweep.
+    #[arg(long, value_parser = ["fig7", "fig8", "fig9"])]
+    pub(crate) only: Option<String>,
+    /// Output folder (created if missing).
+    #[arg(long, default_value = "target/figures")]
+    pub(crate) out: PathBuf,
+    /// Worker threads (default: all cores). Results are identical for any value.
+    #[arg(long)]
+    pub(crate) jobs: Option<usize>,
+    /// Also run the dense sweeps (about 25 points per parameter) drawn as curves.
+    #[arg(long)]
+    pub(crate) dense: bool,
+}
