@@ -9,6 +9,14 @@ mod algorithms;
 mod data;
 mod model;
 
+pub use algorithms::{
+    aba, aba_with_contacts, base_inertia, center_of_mass, check_data, contact_jacobian,
+    contact_points, crba, kinetic_energy, momentum, nonlinear_effects, potential_energy, rnea,
+    rnea_with_contacts,
+};
+pub use data::{ContactPointState, Data};
+pub use model::Model;
+
 // ---- contact laws, ground, integrators, simulation, errors (owner: dynsim helper; edit only this block)
 mod contact;
 mod error;
