@@ -40,6 +40,17 @@ pub enum ModelError {
         /// [m] thigh plus shin length.
         leg_length: f64,
     },
+    /// The leg is at (or within round-off of) a kinematic singularity: stretched
+    /// (hip-ankle distance within 1e-12 m of thigh + shin), folded, or with a position
+    /// Jacobian whose reciprocal condition number is below 1e-5. The joint angles exist but
+    /// the joint speeds and accelerations are ill-defined, so none are returned.
+    #[error(
+        "leg singular (knee stretched or folded): hip-ankle distance {distance:.12} m, joint speeds undefined; keep the knee bent by more than about 2e-5 rad"
+    )]
+    Singular {
+        /// [m] distance from the hip point to the ankle joint that was asked for.
+        distance: f64,
+    },
     /// An input to a kinematics function was not finite.
     #[error("non-finite input: {what}")]
     NonFinite {

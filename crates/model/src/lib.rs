@@ -18,9 +18,16 @@
 
 mod biped;
 mod error;
+mod ik;
+mod kinematics;
 
 pub use biped::{Biped, Foot, Link};
 pub use error::ModelError;
+pub use ik::{LegJoints, Motion2, Pose2, leg_ik, whole_body_ik};
+pub use kinematics::{
+    FootPoint, LinkState, NLINKS, PointState, Side, ankle_motion, center_of_mass,
+    center_of_mass_state, foot_point, hip_motion, link_poses, link_states,
+};
 
 /// Number of generalized coordinates (and velocities):
 /// `[x_b, z_b, phi_b, hip_R, knee_R, ankle_R, hip_L, knee_L, ankle_L]`.

@@ -1,0 +1,277 @@
+//! Leg inverse kinematics: from hip and ankle motions to hip, knee and ankle joint angles,
+//! speeds and accelerations, in closed form (law of cosines, then a 2x2 Jacobian solve for
+//! the derivatives; no finite differences).
+
+use crate::{Biped, ModelError, NQ};
+
+/// A planar pose: position `(x, z)` and pitch, world frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Pose2 {
+    /// [m] Forward position (or its derivative: [m/s], [m/s^2]).
+    pub x: f64,
+    /// [m] Height (or its derivative: [m/s], [m/s^2]).
+    pub z: f64,
+    /// [rad] Absolute pitch about +y (or its derivative: [rad/s], [rad/s^2]).
+    pub pitch: f64,
+}
+
+/// A planar pose and its first and second time derivatives.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Motion2 {
+    /// [m, m, rad] Pose.
+    pub pos: Pose2,
+    /// [m/s, m/s, rad/s] First time derivative of `pos`.
+    pub vel: Pose2,
+    /// [m/s^2, m/s^2, rad/s^2] Second time derivative of `pos`.
+    pub acc: Pose2,
+}
+
+/// Joint angles [rad], speeds [rad/s] and accelerations [rad/s^2] of one leg,
+/// in the order `[hip, knee, ankle]` (relative angles, see the crate docs).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LegJoints {
+    /// [rad] `[hip, knee, ankle]`; knee >= 0 (flexed forward, as a person's).
+    pub angle: [f64; 3],
+    /// [rad/s] Time derivatives of `angle`.
+    pub speed: [f64; 3],
+    /// [rad/s^2] Second time derivatives of `angle`.
+    pub accel: [f64; 3],
+}
+
+/// [m] Band around the longest (and shortest) reach treated as the stretched (folded)
+/// singularity rather than as out of reach: a distance within this of `l_th + l_sh` has a
+/// well-defined angle (knee 0) but no joint speeds.
+pub(crate) const REACH_TOL: f64 = 1e-12;
+
+/// Smallest reciprocal condition number (sigma_min / sigma_max) of the leg's 2x2 position
+/// Jacobian for which speeds and accelerations are returned. For equal thigh and shin it is
+/// about knee/2, so 1e-5 means a knee bend under about 2e-5 rad is singular; the speeds'
+/// round-off is then amplified at most 1e5 times (relative error below 1e-10).
+pub(crate) const RCOND_MIN: f64 = 1e-5;
+
+const LEG_NAMES: [[&str; 9]; 2] = [
+    [
+        "hip.pos.x",
+        "hip.pos.z",
+        "hip.pos.pitch",
+        "hip.vel.x",
+        "hip.vel.z",
+        "hip.vel.pitch",
+        "hip.acc.x",
+        "hip.acc.z",
+        "hip.acc.pitch",
+    ],
+    [
+        "ankle.pos.x",
+        "ankle.pos.z",
+        "ankle.pos.pitch",
+        "ankle.vel.x",
+        "ankle.vel.z",
+        "ankle.vel.pitch",
+        "ankle.acc.x",
+        "ankle.acc.z",
+        "ankle.acc.pitch",
+    ],
+];
+
+const WHOLE_NAMES: [[&str; 9]; 2] = [
+    [
+        "right_ankle.pos.x",
+        "right_ankle.pos.z",
+        "right_ankle.pos.pitch",
+        "right_ankle.vel.x",
+        "right_ankle.vel.z",
+        "right_ankle.vel.pitch",
+        "right_ankle.acc.x",
+        "right_ankle.acc.z",
+        "right_ankle.acc.pitch",
+    ],
+    [
+        "left_ankle.pos.x",
+        "left_ankle.pos.z",
+        "left_ankle.pos.pitch",
+        "left_ankle.vel.x",
+        "left_ankle.vel.z",
+        "left_ankle.vel.pitch",
+        "left_ankle.acc.x",
+        "left_ankle.acc.z",
+        "left_ankle.acc.pitch",
+    ],
+];
+
+fn check_finite(m: &Motion2, names: &[&'static str; 9]) -> Result<(), ModelError> {
+    let vals = [
+        m.pos.x,
+        m.pos.z,
+        m.pos.pitch,
+        m.vel.x,
+        m.vel.z,
+        m.vel.pitch,
+        m.acc.x,
+        m.acc.z,
+        m.acc.pitch,
+    ];
+    for (v, name) in vals.iter().zip(names.iter()) {
+        if !v.is_finite() {
+            return Err(ModelError::NonFinite { what: name });
+        }
+    }
+    Ok(())
+}
+
+/// Inverse kinematics of one leg.
+///
+/// `hip`: hip point `(x_b, z_b)` [m] and trunk pitch `phi_b` [rad], with derivatives.
+/// `ankle`: ankle joint `(x, z)` [m] and the foot's absolute pitch [rad], with derivatives.
+/// Returns `[hip, knee, ankle]` joint angles with the knee flexed forward (knee >= 0, the knee
+/// point ahead of the hip-ankle line), and their analytic speeds and accelerations.
+///
+/// Errors: [`ModelError::NonFinite`] for a non-finite input;
+/// [`ModelError::Unreachable`] (side `"leg"`) when the hip-ankle distance is more than
+/// `1e-12` m outside `[|l_th - l_sh|, l_th + l_sh]`; [`ModelError::Singular`] when the leg is
+/// stretched (distance within `1e-12` m of `l_th + l_sh`) or folded, or its Jacobian's
+/// reciprocal condition number is below `1e-5` (knee bend under ~2e-5 rad for the
+/// default robot): there the angles exist but the joint speeds are ill-defined.
+pub fn leg_ik(biped: &Biped, hip: &Motion2, ankle: &Motion2) -> Result<LegJoints, ModelError> {
+    check_finite(hip, &LEG_NAMES[0])?;
+    check_finite(ankle, &LEG_NAMES[1])?;
+    solve(biped, hip, ankle, "leg")
+}
+
+/// The closed form, inputs already known finite.
+#[inline]
+fn solve(
+    biped: &Biped,
+    hip: &Motion2,
+    ankle: &Motion2,
+    side: &'static str,
+) -> Result<LegJoints, ModelError> {
+    let l1 = biped.thigh.length;
+    let l2 = biped.shin.length;
+    let max_reach = l1 + l2;
+    let min_reach = (l1 - l2).abs();
+
+    // Hip-to-ankle vector, world frame, and its derivatives.
+    let dx = ankle.pos.x - hip.pos.x;
+    let dz = ankle.pos.z - hip.pos.z;
+    let d = dx.hypot(dz);
+    if d > max_reach + REACH_TOL || d < min_reach - REACH_TOL {
+        return Err(ModelError::Unreachable {
+            side,
+            distance: d,
+            min_reach,
+            max_reach,
+            leg_length: max_reach,
+        });
+    }
+
+    // Knee angle by the law of cosines, in factored form for accuracy near both ends:
+    // 1 - cos k = (L - d)(L + d) / (2 l1 l2), 1 + cos k = (d - m)(d + m) / (2 l1 l2).
+    let two_l1l2 = 2.0 * l1 * l2;
+    let one_minus_c = (max_reach - d).max(0.0) * (max_reach + d) / two_l1l2;
+    let one_plus_c = (d - min_reach).max(0.0) * (d + min_reach) / two_l1l2;
+    let sin_k = (one_minus_c * one_plus_c).sqrt();
+    let cos_k = 0.5 * (one_plus_c - one_minus_c);
+    let knee = sin_k.atan2(cos_k);
+
+    // Direction of hip -> ankle in the trunk frame: d_local = R(-phi) d, written as
+    // -|d| (sin psi, cos psi); the thigh is rotated back from it by beta.
+    let phi = hip.pos.pitch;
+    let (s0, c0) = phi.sin_cos();
+    let dxl = c0 * dx - s0 * dz;
+    let dzl = s0 * dx + c0 * dz;
+    let psi = (-dxl).atan2(-dzl);
+    let beta = (l2 * sin_k).atan2(l1 + l2 * cos_k);
+    let hip_angle = psi - beta;
+    let th1 = phi + hip_angle; // thigh absolute pitch
+    let th2 = th1 + knee; // shin absolute pitch
+    let angle = [hip_angle, knee, ankle.pos.pitch - th2];
+
+    // The ankle relative to the hip is p = -(l1 u(th1) + l2 u(th2)), u(th) = (sin, cos).
+    // pd = J [th1d, th2d] with J = [[-l1 c1, -l2 c2], [l1 s1, l2 s2]];
+    // pdd = J [th1dd, th2dd] + l1 u(th1) th1d^2 + l2 u(th2) th2d^2.
+    let (s1, c1) = th1.sin_cos();
+    let (s2, c2) = th2.sin_cos();
+    let det = l1 * l2 * (s1 * c2 - c1 * s2);
+    // sigma_max^2 of J: the larger eigenvalue of J^T J (trace l1^2 + l2^2, determinant det^2).
+    let tr = l1 * l1 + l2 * l2;
+    let lmax = 0.5 * (tr + (tr * tr - 4.0 * det * det).max(0.0).sqrt());
+    let rcond = det.abs() / lmax;
+    if d >= max_reach - REACH_TOL || d <= min_reach + REACH_TOL || rcond < RCOND_MIN {
+        return Err(ModelError::Singular { distance: d });
+    }
+    let inv = 1.0 / det;
+    let pdx = ankle.vel.x - hip.vel.x;
+    let pdz = ankle.vel.z - hip.vel.z;
+    let th1d = inv * l2 * (s2 * pdx + c2 * pdz);
+    let th2d = -inv * l1 * (s1 * pdx + c1 * pdz);
+    let w1 = th1d * th1d;
+    let w2 = th2d * th2d;
+    let rx = ankle.acc.x - hip.acc.x - (l1 * s1 * w1 + l2 * s2 * w2);
+    let rz = ankle.acc.z - hip.acc.z - (l1 * c1 * w1 + l2 * c2 * w2);
+    let th1dd = inv * l2 * (s2 * rx + c2 * rz);
+    let th2dd = -inv * l1 * (s1 * rx + c1 * rz);
+
+    Ok(LegJoints {
+        angle,
+        speed: [th1d - hip.vel.pitch, th2d - th1d, ankle.vel.pitch - th2d],
+        accel: [
+            th1dd - hip.acc.pitch,
+            th2dd - th1dd,
+            ankle.acc.pitch - th2dd,
+        ],
+    })
+}
+
+/// Inverse kinematics of the whole robot: `(q, v, a)` in the order of [`NQ`] from the hip
+/// motion (`q[0..3]`) and both ankle motions (see [`leg_ik`]).
+///
+/// Errors as [`leg_ik`], with `side` `"right"` or `"left"` in [`ModelError::Unreachable`]
+/// and input names such as `right_ankle.pos.x` in [`ModelError::NonFinite`].
+#[allow(clippy::type_complexity)]
+pub fn whole_body_ik(
+    biped: &Biped,
+    hip: &Motion2,
+    right_ankle: &Motion2,
+    left_ankle: &Motion2,
+) -> Result<([f64; NQ], [f64; NQ], [f64; NQ]), ModelError> {
+    check_finite(hip, &LEG_NAMES[0])?;
+    check_finite(right_ankle, &WHOLE_NAMES[0])?;
+    check_finite(left_ankle, &WHOLE_NAMES[1])?;
+    let r = solve(biped, hip, right_ankle, "right")?;
+    let l = solve(biped, hip, left_ankle, "left")?;
+    let q = [
+        hip.pos.x,
+        hip.pos.z,
+        hip.pos.pitch,
+        r.angle[0],
+        r.angle[1],
+        r.angle[2],
+        l.angle[0],
+        l.angle[1],
+        l.angle[2],
+    ];
+    let v = [
+        hip.vel.x,
+        hip.vel.z,
+        hip.vel.pitch,
+        r.speed[0],
+        r.speed[1],
+        r.speed[2],
+        l.speed[0],
+        l.speed[1],
+        l.speed[2],
+    ];
+    let a = [
+        hip.acc.x,
+        hip.acc.z,
+        hip.acc.pitch,
+        r.accel[0],
+        r.accel[1],
+        r.accel[2],
+        l.accel[0],
+        l.accel[1],
+        l.accel[2],
+    ];
+    Ok((q, v, a))
+}
