@@ -44,7 +44,10 @@ fn condition(rest: &str) -> EndCondition {
 fn parse(text: &str) -> Vec<Case> {
     let mut cases = Vec::new();
     let mut cur: Option<Case> = None;
-    for line in text.lines().filter(|l| !l.starts_with('#') && !l.is_empty()) {
+    for line in text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.is_empty())
+    {
         let (key, rest) = line.split_once(' ').unwrap_or((line, ""));
         match key {
             "case" => {
@@ -80,7 +83,7 @@ fn parse(text: &str) -> Vec<Case> {
 fn as_boundary(c: EndCondition) -> Option<Boundary> {
     match c {
         EndCondition::Slope(d) => Some(Boundary::Clamped(d)),
-        EndCondition::Curvature(v) if v == 0.0 => Some(Boundary::Natural),
+        EndCondition::Curvature(0.0) => Some(Boundary::Natural),
         EndCondition::Curvature(_) => None,
     }
 }
@@ -98,7 +101,11 @@ fn check(case: &Case, s: &CubicSpline) -> f64 {
     for p in &case.points {
         let got = s.eval(p[0]);
         let via_cursor = cursor.eval(p[0]);
-        assert_eq!(got, via_cursor, "{}: cursor differs at t = {}", case.name, p[0]);
+        assert_eq!(
+            got, via_cursor,
+            "{}: cursor differs at t = {}",
+            case.name, p[0]
+        );
         let got = [got.0, got.1, got.2];
         for k in 0..3 {
             let want = p[k + 1];
