@@ -19,7 +19,7 @@ pub struct Link {
     pub mass: f64,
     /// [kg m^2] Pitch moment of inertia (about the y axis) through the centre of mass.
     pub inertia: f64,
-    /// [m] Centre of mass `(x, z)` in the link frame.
+    /// [m] Centre of mass `(x, z)` in the link frame (RON: a tuple `(x, z)`, not `[x, z]`).
     pub com: [f64; 2],
 }
 
@@ -34,7 +34,7 @@ pub struct Foot {
     pub mass: f64,
     /// [kg m^2] Pitch moment of inertia through the centre of mass.
     pub inertia: f64,
-    /// [m] Centre of mass `(x, z)` relative to the ankle, in the foot frame.
+    /// [m] Centre of mass `(x, z)` relative to the ankle, in the foot frame (RON: `(x, z)`).
     pub com: [f64; 2],
     /// [m] l_an: height of the ankle joint above the sole.
     pub ankle_height: f64,
