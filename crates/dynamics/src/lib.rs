@@ -22,3 +22,12 @@ mod contact;
 mod error;
 mod integrate;
 mod simulate;
+
+pub use contact::{
+    Friction, Ground, HERTZ_FACTOR, Hertz, NormalLaw, NormalLawConfig, PointContact, SpringDamper,
+};
+pub use error::{DynamicsError, StateSnapshot};
+pub use integrate::{AdaptiveControl, Integrator, IntegratorKind, IntegratorStats, OdeSystem};
+pub use simulate::{
+    Controller, JointTarget, PdFeedForward, SimOutput, SimParams, Simulator, static_base_height,
+};
