@@ -1,0 +1,139 @@
+//! The command line's options (clap derive). Every `--help` line states the unit.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+/// From a biped robot's walking pattern to the specifications of its joint actuators
+/// (after Huang, Kajita et al., IROS 1999).
+///
+/// SI units everywhere: m, s, rad, kg, N, N m, W, J. Files not given default to the bundled
+/// Huang 1999 robot, ground and walk; `walkspec init DIR` writes editable copies of them.
+/// Exit status: 0 success, 1 a run that failed (e.g. the simulation diverged, sweep points
+/// failed), 2 bad input (usage, unreadable or invalid file, impossible values).
+#[derive(Debug, Parser)]
+#[command(name = "walkspec", version, propagate_version = true)]
+pub(crate) struct Cli {
+    /// The command to run.
+    #[command(subcommand)]
+    pub(crate) command: Command,
+}
+
+/// The commands.
+#[derive(Debug, Subcommand)]
+pub(crate) enum Command {
+    /// Plan the walking pattern: the hip x search for the largest ZMP stability margin.
+    ///
+    /// Prints the optimum (x_sd, x_ed) [m] and the stability margins [m] (steady steps and
+    /// whole walk, per phase, the pivot-aware diagnostic, candidates tried) and writes
+    /// OUT/trajectory.csv (one row per sample: time, phase, coordinates, speeds,
+    /// accelerations, ZMP and support interval).
+    Plan(PlanArgs),
+    /// Run the motion-driven simulation: joints follow the plan, the base is free, contact
+    /// forces come from the ground law.
+    ///
+    /// Writes OUT/trajectory.csv and OUT/simulation.csv (coordinates, speeds, accelerations,
+    /// joint torques, contact forces, centre of pressure).
+    Simulate(SimulateArgs),
+    /// Compute the per-joint actuator specifications and print them as a table.
+    ///
+    /// Peak torque [N m], peak speed [rad/s], peak power [W], RMS torque [N m], positive and
+    /// negative work [J] over the steady steps. Writes OUT/trajectory.csv,
+    /// OUT/simulation.csv, OUT/specs.csv and OUT/specs.ron (steady steps and whole walk).
+    Specs(SimulateArgs),
+    /// The reduction-ratio range of each motor for each joint.
+    ///
+    /// An empty range names the limit that fails (torque, speed, RMS torque...), where and by
+    /// how much. Writes OUT/gears.csv.
+    Gears(GearsArgs),
+    /// Run a parameter sweep (same file format as fixtures/sweeps/) in parallel.
+    ///
+    /// Writes OUT/sweep.csv, one row per point with a `status` and an `error` column. Points
+    /// that fail (unreachable, diverged) are marked and the others finish; the exit status is
+    /// then 1 with a summary.
+    Sweep(SweepArgs),
+    /// Write editable copies of the default robot, ground, walk, motors and sweep files.
+    Init(InitArgs),
+}
+
+/// The robot and walk files.
+#[derive(Debug, Args)]
+pub(crate) struct RobotWalk {
+    /// Robot description (RON): link lengths [m], masses [kg], inertias [kg m^2], centres of
+    /// mass [m], gravity [m/s^2]. Default: the bundled Huang 1999 robot (Table 1).
+    #[arg(long, value_name = "ROBOT.ron")]
+    pub(crate) robot: Option<PathBuf>,
+    /// Walking parameters (RON): step length [m], times [s], heights [m], foot slopes [rad],
+    /// number of steps. Default: the bundled Huang 1999 walk.
+    #[arg(long, value_name = "WALK.ron")]
+    pub(crate) walk: Option<PathBuf>,
+}
+
+/// The output directory.
+#[derive(Debug, Args)]
+pub(crate) struct OutDir {
+    /// Directory for the result files (created if missing; existing result files are replaced
+    /// only when the run succeeds).
+    #[arg(long, value_name = "DIR", default_value = crate::output::DEFAULT_OUT)]
+    pub(crate) out: PathBuf,
+}
+
+/// Options of `plan`.
+#[derive(Debug, Args)]
+pub(crate) struct PlanArgs {
+    #[command(flatten)]
+    pub(crate) files: RobotWalk,
+    #[command(flatten)]
+    pub(crate) out: OutDir,
+}
+
+/// Options of `simulate` and `specs`.
+#[derive(Debug, Args)]
+pub(crate) struct SimulateArgs {
+    #[command(flatten)]
+    pub(crate) files: RobotWalk,
+    /// Ground contact law (RON): height [m], slope [rad], normal law (Hertz: Young's modulus
+    /// [Pa], radius [m], restitution [-], transition speed [m/s]; or spring-damper: stiffness
+    /// [N/m], damping [N s/m]), friction (mu [-], transition speed [m/s]).
+    /// Default: the bundled Huang 1999 ground.
+    #[arg(long, value_name = "GROUND.ron")]
+    pub(crate) ground: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) out: OutDir,
+}
+
+/// Options of `gears`.
+#[derive(Debug, Args)]
+pub(crate) struct GearsArgs {
+    #[command(flatten)]
+    pub(crate) sim: SimulateArgs,
+    /// Motor catalogue (RON): per motor its torques [N m], speeds [rad/s], rotor inertia
+    /// [kg m^2] and gear efficiency [-]. Default: the bundled catalogue.
+    #[arg(long, value_name = "MOTORS.ron")]
+    pub(crate) motors: Option<PathBuf>,
+}
+
+/// Options of `sweep`.
+#[derive(Debug, Args)]
+pub(crate) struct SweepArgs {
+    /// Sweep description (RON): base robot, ground and walk, the parameter varied and its
+    /// values (same format as fixtures/sweeps/).
+    #[arg(long, value_name = "SWEEP.ron")]
+    pub(crate) sweep: PathBuf,
+    #[command(flatten)]
+    pub(crate) out: OutDir,
+    /// Worker threads [count, >= 1]. Default: one per CPU core. Results do not depend on it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub(crate) jobs: Option<u16>,
+}
+
+/// Options of `init`.
+#[derive(Debug, Args)]
+pub(crate) struct InitArgs {
+    /// Directory to write the files into (created if missing).
+    #[arg(value_name = "DIR")]
+    pub(crate) dir: PathBuf,
+    /// Overwrite files that already exist.
+    #[arg(long)]
+    pub(crate) force: bool,
+}
