@@ -16,6 +16,7 @@ pub(crate) const FILES: &[(&str, &str)] = &[
         "ground.ron",
         include_str!("../../../../fixtures/ground/huang1999.ron"),
     ),
+    ("motors.ron", super::BUNDLED_MOTORS),
 ];
 
 /// Writes [`FILES`] into the directory; refuses to overwrite any existing file (before writing

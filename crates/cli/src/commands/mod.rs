@@ -6,6 +6,8 @@ mod init;
 use std::io::Write;
 use std::path::Path;
 
+use walkspec_actuator::{Motor, load_motors_ron};
+use walkspec_dynamics::Ground;
 use walkspec_model::Biped;
 
 use crate::args::Command;
@@ -26,11 +28,14 @@ pub(crate) fn dispatch(
         }
         Command::Simulate(a) | Command::Specs(a) => {
             let _robot = robot(a.files.robot.as_deref())?;
+            let _ground = ground(a.ground.as_deref())?;
             Err(not_available("simulate/specs", "walkspec-pipeline"))
         }
         Command::Gears(a) => {
             let _robot = robot(a.sim.files.robot.as_deref())?;
-            Err(not_available("gears", "walkspec-actuator"))
+            let _ground = ground(a.sim.ground.as_deref())?;
+            let _motors = motors(a.motors.as_deref())?;
+            Err(not_available("gears", "walkspec-pipeline"))
         }
         Command::Sweep(_) => Err(not_available("sweep", "walkspec-pipeline")),
     }
@@ -49,4 +54,32 @@ pub(crate) fn robot(path: Option<&Path>) -> CliResult<Biped> {
         Some(p) => load("robot", p, Biped::from_ron_str),
         None => Ok(Biped::huang1999()),
     }
+}
+
+/// The ground: the file if given, else the bundled Huang 1999 ground (Hertz law).
+pub(crate) fn ground(path: Option<&Path>) -> CliResult<Ground> {
+    match path {
+        Some(p) => load("ground", p, Ground::from_ron_str),
+        None => Ok(Ground::huang1999()),
+    }
+}
+
+/// The bundled motor catalogue (`fixtures/motors/catalogue.ron`).
+pub(crate) const BUNDLED_MOTORS: &str = include_str!("../../../../fixtures/motors/catalogue.ron");
+
+/// The motor catalogue: the file if given, else the bundled one. An empty list is invalid.
+pub(crate) fn motors(path: Option<&Path>) -> CliResult<Vec<Motor>> {
+    let list = match path {
+        Some(p) => load("motors", p, load_motors_ron)?,
+        None => load_motors_ron(BUNDLED_MOTORS).map_err(|e| {
+            CliError::failed(format!("the bundled motor catalogue is invalid: {e}"))
+        })?,
+    };
+    if list.is_empty() {
+        let shown = path.map_or_else(|| "(bundled)".to_string(), |p| p.display().to_string());
+        return Err(CliError::input(format!(
+            "motors file `{shown}` lists no motor: give at least one"
+        )));
+    }
+    Ok(list)
 }

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 /// The `walkspec` binary built for these tests.
-pub fn bin() -> assert_cmd::Command {
+pub(crate) fn bin() -> assert_cmd::Command {
     let mut cmd = assert_cmd::Command::new(env!("CARGO_BIN_EXE_walkspec"));
     cmd.env_remove("RUST_BACKTRACE")
         .env_remove("RUST_LIB_BACKTRACE");
@@ -13,24 +13,24 @@ pub fn bin() -> assert_cmd::Command {
 }
 
 /// The workspace's `fixtures/` directory.
-pub fn fixtures() -> PathBuf {
+pub(crate) fn fixtures() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures")
 }
 
 /// A fixture's text, e.g. `fixture("robots/huang1999.ron")`.
-pub fn fixture(rel: &str) -> String {
+pub(crate) fn fixture(rel: &str) -> String {
     std::fs::read_to_string(fixtures().join(rel)).expect("fixture readable")
 }
 
 /// Output of an in-process run: (exit status, stdout, stderr).
-pub struct Outcome {
-    pub code: i32,
-    pub stdout: String,
-    pub stderr: String,
+pub(crate) struct Outcome {
+    pub(crate) code: i32,
+    pub(crate) stdout: String,
+    pub(crate) stderr: String,
 }
 
 /// Runs `walkspec ARGS` in-process through `walkspec::run`.
-pub fn run(args: &[&str]) -> Outcome {
+pub(crate) fn run(args: &[&str]) -> Outcome {
     let mut out = Vec::new();
     let mut err = Vec::new();
     let all: Vec<String> = std::iter::once("walkspec")
@@ -47,7 +47,7 @@ pub fn run(args: &[&str]) -> Outcome {
 
 /// Checks the shape of an error message: one line starting `walkspec: error: `, no panic or
 /// backtrace text.
-pub fn assert_clean_error(stderr: &str) {
+pub(crate) fn assert_clean_error(stderr: &str) {
     assert!(
         stderr.starts_with("walkspec: error: ") || stderr.starts_with("error: "),
         "message does not start cleanly: {stderr:?}"
@@ -64,7 +64,7 @@ pub fn assert_clean_error(stderr: &str) {
 
 /// One edit of a file's bytes. Positions are taken modulo the current length.
 #[derive(Debug, Clone)]
-pub enum Mutation {
+pub(crate) enum Mutation {
     /// Delete `len` bytes at `at`.
     Delete { at: usize, len: usize },
     /// Duplicate `len` bytes at `at`.
@@ -84,16 +84,16 @@ pub enum Mutation {
 }
 
 /// Bytes that matter to RON's grammar, for replacements.
-pub const SIGNIFICANT: &[u8] = b"(),:[]{}\"'./-+eE0123456789 \n\t#\\xnNaIif_";
+pub(crate) const SIGNIFICANT: &[u8] = b"(),:[]{}\"'./-+eE0123456789 \n\t#\\xnNaIif_";
 
 /// Tokens to insert.
-pub const TOKENS: &[&str] = &[
+pub(crate) const TOKENS: &[&str] = &[
     ",", ":", "(", ")", "[", "]", "\"", "//", "/*", "*/", "x: 1.0,", "Some(", "None", "true", "()",
     "r#\"", "\u{0}", "\u{feff}", "1e999", "-", "..",
 ];
 
 /// Replacements for number literals: non-finite, huge, tiny, negative, zero, odd syntax.
-pub const NUMBERS: &[&str] = &[
+pub(crate) const NUMBERS: &[&str] = &[
     "NaN",
     "inf",
     "-inf",
@@ -120,7 +120,7 @@ pub const NUMBERS: &[&str] = &[
 ];
 
 /// Replacements for identifiers.
-pub const WORDS: &[&str] = &["unknown_field", "Some", "None", "true", "NaN", "x", ""];
+pub(crate) const WORDS: &[&str] = &["unknown_field", "Some", "None", "true", "NaN", "x", ""];
 
 fn spans(
     bytes: &[u8],
@@ -169,7 +169,7 @@ fn splice(bytes: &mut Vec<u8>, (s, e): (usize, usize), with: &[u8]) {
 }
 
 /// Applies the mutations in order.
-pub fn mutate(text: &str, mutations: &[Mutation]) -> Vec<u8> {
+pub(crate) fn mutate(text: &str, mutations: &[Mutation]) -> Vec<u8> {
     let mut b = text.as_bytes().to_vec();
     for m in mutations {
         let n = b.len().max(1);
@@ -223,7 +223,7 @@ pub fn mutate(text: &str, mutations: &[Mutation]) -> Vec<u8> {
 }
 
 /// A proptest strategy for one mutation.
-pub fn mutation() -> impl proptest::strategy::Strategy<Value = Mutation> {
+pub(crate) fn mutation() -> impl proptest::strategy::Strategy<Value = Mutation> {
     use proptest::prelude::*;
     prop_oneof![
         (any::<usize>(), 1usize..40).prop_map(|(at, len)| Mutation::Delete { at, len }),
@@ -245,12 +245,12 @@ pub fn mutation() -> impl proptest::strategy::Strategy<Value = Mutation> {
 }
 
 /// A proptest strategy for 1 to 3 mutations.
-pub fn mutations() -> impl proptest::strategy::Strategy<Value = Vec<Mutation>> {
+pub(crate) fn mutations() -> impl proptest::strategy::Strategy<Value = Vec<Mutation>> {
     proptest::collection::vec(mutation(), 1..4)
 }
 
 /// Runs the binary with `args` in `cwd`: (exit status, stdout, stderr).
-pub fn exec(cwd: &Path, args: &[&str]) -> Outcome {
+pub(crate) fn exec(cwd: &Path, args: &[&str]) -> Outcome {
     let out = bin()
         .current_dir(cwd)
         .args(args)
@@ -264,7 +264,7 @@ pub fn exec(cwd: &Path, args: &[&str]) -> Outcome {
 }
 
 /// Writes `bytes` to `dir/name` and returns the path as a string.
-pub fn put(dir: &Path, name: &str, bytes: impl AsRef<[u8]>) -> String {
+pub(crate) fn put(dir: &Path, name: &str, bytes: impl AsRef<[u8]>) -> String {
     let p = dir.join(name);
     std::fs::write(&p, bytes).expect("write test file");
     p.to_str().expect("UTF-8 path").to_string()

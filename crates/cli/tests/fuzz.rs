@@ -1,0 +1,157 @@
+//! Property tests: mutated valid files and arbitrary bytes fed to every loader and to the
+//! command line (in-process and through the real binary). The outcome is always a value or a
+//! clean error, never a panic.
+//!
+//! Case counts: each in-process loader property runs `LOADER_CASES`; the in-process command
+//! line runs `CLI_CASES`; the real binary (one process per case) `BINARY_CASES`.
+
+mod common;
+
+use common::{Mutation, assert_clean_error, fixture, mutate, mutations, put, run};
+use proptest::prelude::*;
+
+/// Cases per in-process loader property: parsing takes microseconds.
+const LOADER_CASES: u32 = 1000;
+/// Cases of the in-process command line (each may run a short plan).
+const CLI_CASES: u32 = 128;
+/// Cases through the real binary (each spawns a process).
+const BINARY_CASES: u32 = 64;
+
+fn cfg(cases: u32) -> ProptestConfig {
+    ProptestConfig {
+        cases,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    }
+}
+
+/// Every loader of the command line, by kind, with its bundled file.
+fn loaders() -> Vec<(&'static str, String, fn(&str) -> Result<(), String>)> {
+    vec![
+        ("robot", fixture("robots/huang1999.ron"), |t| {
+            walkspec_model::Biped::from_ron_str(t)
+                .map(drop)
+                .map_err(|e| e.to_string())
+        }),
+        ("ground", fixture("ground/huang1999.ron"), |t| {
+            walkspec_dynamics::Ground::from_ron_str(t)
+                .map(drop)
+                .map_err(|e| e.to_string())
+        }),
+        ("ground", fixture("ground/spring_damper.ron"), |t| {
+            walkspec_dynamics::Ground::from_ron_str(t)
+                .map(drop)
+                .map_err(|e| e.to_string())
+        }),
+        ("motors", fixture("motors/catalogue.ron"), |t| {
+            walkspec_actuator::load_motors_ron(t)
+                .map(drop)
+                .map_err(|e| e.to_string())
+        }),
+    ]
+}
+
+#[test]
+fn bundled_files_load() {
+    for (kind, text, load) in loaders() {
+        assert_eq!(load(&text), Ok(()), "{kind}");
+    }
+}
+
+#[test]
+fn mutation_helper_edits_numbers_words_and_length() {
+    let t = "(a: 1.5, b: -2e3)";
+    assert_eq!(
+        mutate(
+            t,
+            &[Mutation::Number {
+                index: 1,
+                with: "NaN"
+            }]
+        ),
+        b"(a: 1.5, b: NaN)"
+    );
+    assert_eq!(
+        mutate(t, &[Mutation::DropWord { index: 0 }]),
+        b"(: 1.5, b: -2e3)"
+    );
+    assert_eq!(mutate(t, &[Mutation::Truncate { at: 4 }]), b"(a: ");
+}
+
+/// Error messages of the library loaders: one line, no final period, non-empty.
+fn check_message(kind: &str, m: &str) {
+    assert!(!m.is_empty(), "{kind}: empty message");
+    assert!(!m.ends_with('.'), "{kind}: final period: {m}");
+}
+
+proptest! {
+    #![proptest_config(cfg(LOADER_CASES))]
+
+    #[test]
+    fn mutated_files_load_or_fail_cleanly(which in 0usize..4, m in mutations()) {
+        let all = loaders();
+        let (kind, text, load) = &all[which % all.len()];
+        let bytes = mutate(text, &m);
+        if let Err(e) = load(&String::from_utf8_lossy(&bytes)) {
+            check_message(kind, &e);
+        }
+    }
+
+    #[test]
+    fn arbitrary_text_fails_cleanly(which in 0usize..4, text in "\\PC{0,200}") {
+        let all = loaders();
+        let (kind, _, load) = &all[which % all.len()];
+        if let Err(e) = load(&text) {
+            check_message(kind, &e);
+        }
+    }
+}
+
+/// Runs one command in-process on a mutated `kind` file; the outcome is 0 or a clean 1/2.
+fn cli_case(kind: &str, bytes: &[u8]) -> Result<(), TestCaseError> {
+    let d = tempfile::tempdir().expect("temp dir");
+    let file = put(d.path(), "input.ron", bytes);
+    let out = d.path().join("out");
+    let out = out.to_str().expect("UTF-8");
+    let args: Vec<&str> = match kind {
+        "robot" => vec!["plan", "--robot", &file, "--out", out],
+        "ground" => vec!["simulate", "--ground", &file, "--out", out],
+        _ => vec!["gears", "--motors", &file, "--out", out],
+    };
+    let o = run(&args);
+    prop_assert!([0, 1, 2].contains(&o.code), "exit {}", o.code);
+    if o.code != 0 {
+        assert_clean_error(&o.stderr);
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(cfg(CLI_CASES))]
+
+    #[test]
+    fn cli_in_process_survives_mutated_files(which in 0usize..4, m in mutations()) {
+        let all = loaders();
+        let (kind, text, _) = &all[which % all.len()];
+        cli_case(kind, &mutate(text, &m))?;
+    }
+}
+
+proptest! {
+    #![proptest_config(cfg(BINARY_CASES))]
+
+    #[test]
+    fn binary_survives_arbitrary_bytes(which in 0usize..4, bytes in proptest::collection::vec(any::<u8>(), 0..300)) {
+        let all = loaders();
+        let (kind, _, _) = &all[which % all.len()];
+        let d = tempfile::tempdir().expect("temp dir");
+        let file = put(d.path(), "input.ron", &bytes);
+        let flag = format!("--{kind}");
+        let o = common::exec(d.path(), &["plan", &flag, &file]);
+        // `plan` takes no --ground or --motors: a usage error (2) is a clean outcome too.
+        prop_assert!([0, 1, 2].contains(&o.code), "exit {}", o.code);
+        if o.code != 0 {
+            assert_clean_error(&o.stderr);
+        }
+    }
+}
