@@ -154,7 +154,9 @@ fn solve(
     // Hip-to-ankle vector, world frame, and its derivatives.
     let dx = ankle.pos.x - hip.pos.x;
     let dz = ankle.pos.z - hip.pos.z;
-    let d = dx.hypot(dz);
+    // (sqrt of the sum of squares rather than hypot: faster, and exact enough for lengths
+    // of order 1 m; only |dx|, |dz| beyond 1e150 m would overflow, to an unreachable inf.)
+    let d = (dx * dx + dz * dz).sqrt();
     if d > max_reach + REACH_TOL || d < min_reach - REACH_TOL {
         return Err(ModelError::Unreachable {
             side,
@@ -165,39 +167,47 @@ fn solve(
         });
     }
 
+    // Stretched or folded within round-off: the angles exist but the speeds do not (and the
+    // direction below needs d > 0).
+    if d >= max_reach - REACH_TOL || d <= min_reach + REACH_TOL {
+        return Err(ModelError::Singular { distance: d });
+    }
+
     // Knee angle by the law of cosines, in factored form for accuracy near both ends:
-    // 1 - cos k = (L - d)(L + d) / (2 l1 l2), 1 + cos k = (d - m)(d + m) / (2 l1 l2).
+    // 1 - cos k = (L - d)(L + d) / (2 l1 l2), 1 + cos k = (d - m)(d + m) / (2 l1 l2),
+    // L = l1 + l2, m = |l1 - l2|; the knee is taken in [0, pi] (flexed forward).
     let two_l1l2 = 2.0 * l1 * l2;
-    let one_minus_c = (max_reach - d).max(0.0) * (max_reach + d) / two_l1l2;
-    let one_plus_c = (d - min_reach).max(0.0) * (d + min_reach) / two_l1l2;
+    let one_minus_c = (max_reach - d) * (max_reach + d) / two_l1l2;
+    let one_plus_c = (d - min_reach) * (d + min_reach) / two_l1l2;
     let sin_k = (one_minus_c * one_plus_c).sqrt();
     let cos_k = 0.5 * (one_plus_c - one_minus_c);
     let knee = sin_k.atan2(cos_k);
 
-    // Direction of hip -> ankle in the trunk frame: d_local = R(-phi) d, written as
-    // -|d| (sin psi, cos psi); the thigh is rotated back from it by beta.
+    // Without further trigonometry: write the hip->ankle vector as -d (sin psi, cos psi)
+    // (world). The thigh's absolute pitch is th1 = psi - beta with
+    // (sin beta, cos beta) = (l2 sin k, l1 + l2 cos k) / d, and th2 = th1 + k is the shin's.
+    let inv_d = 1.0 / d;
+    let (sp, cp) = (-dx * inv_d, -dz * inv_d);
+    let (sb, cb) = (l2 * sin_k * inv_d, (l1 + l2 * cos_k) * inv_d);
+    let s1 = sp * cb - cp * sb;
+    let c1 = cp * cb + sp * sb;
+    let s2 = s1 * cos_k + c1 * sin_k;
+    let c2 = c1 * cos_k - s1 * sin_k;
+    // Hip angle = th1 - phi_b, taken in (-pi, pi].
     let phi = hip.pos.pitch;
     let (s0, c0) = phi.sin_cos();
-    let dxl = c0 * dx - s0 * dz;
-    let dzl = s0 * dx + c0 * dz;
-    let psi = (-dxl).atan2(-dzl);
-    let beta = (l2 * sin_k).atan2(l1 + l2 * cos_k);
-    let hip_angle = psi - beta;
-    let th1 = phi + hip_angle; // thigh absolute pitch
-    let th2 = th1 + knee; // shin absolute pitch
-    let angle = [hip_angle, knee, ankle.pos.pitch - th2];
+    let hip_angle = (s1 * c0 - c1 * s0).atan2(c1 * c0 + s1 * s0);
+    let angle = [hip_angle, knee, ankle.pos.pitch - (phi + hip_angle + knee)];
 
     // The ankle relative to the hip is p = -(l1 u(th1) + l2 u(th2)), u(th) = (sin, cos).
-    // pd = J [th1d, th2d] with J = [[-l1 c1, -l2 c2], [l1 s1, l2 s2]];
+    // pd = J [th1d, th2d] with J = [[-l1 c1, -l2 c2], [l1 s1, l2 s2]], det J = -l1 l2 sin k;
     // pdd = J [th1dd, th2dd] + l1 u(th1) th1d^2 + l2 u(th2) th2d^2.
-    let (s1, c1) = th1.sin_cos();
-    let (s2, c2) = th2.sin_cos();
-    let det = l1 * l2 * (s1 * c2 - c1 * s2);
+    let det = -l1 * l2 * sin_k;
     // sigma_max^2 of J: the larger eigenvalue of J^T J (trace l1^2 + l2^2, determinant det^2).
     let tr = l1 * l1 + l2 * l2;
     let lmax = 0.5 * (tr + (tr * tr - 4.0 * det * det).max(0.0).sqrt());
     let rcond = det.abs() / lmax;
-    if d >= max_reach - REACH_TOL || d <= min_reach + REACH_TOL || rcond < RCOND_MIN {
+    if rcond < RCOND_MIN {
         return Err(ModelError::Singular { distance: d });
     }
     let inv = 1.0 / det;
