@@ -9,11 +9,11 @@ use walkspec_spline::{Boundary, CubicSpline, EndCondition};
 
 /// Relative tolerance: both sides solve the same well-conditioned (diagonally dominant)
 /// system in f64, scipy for the knot slopes and we for the second derivatives, so they agree
-/// to a few hundred ulps (worst seen ~1e-14); 1e-12 is the contract.
+/// to a few hundred ulps (worst seen 2.5e-14); 1e-12 is the contract.
 const REL: f64 = 1e-12;
-/// Absolute floor, as a fraction of the largest |reference| of the same quantity in the case:
-/// near a zero crossing the rounding of either side is relative to the size of the terms,
-/// not to the (tiny) result.
+/// Absolute floor, as a fraction of the largest |reference| of the same quantity inside the
+/// domain: near a zero crossing the rounding of either side is relative to the size of the
+/// terms, not to the (tiny) result.
 const FLOOR: f64 = 1e-12;
 
 struct Case {
@@ -90,8 +90,11 @@ fn as_boundary(c: EndCondition) -> Option<Boundary> {
 
 /// Largest error of `s` on the case, in units of the tolerance (must be <= 1).
 fn check(case: &Case, s: &CubicSpline) -> f64 {
+    // Scale from the points inside the domain only, so that the far extrapolation points
+    // (large values) do not loosen the floor for the others.
+    let (a, b) = s.domain();
     let mut scale = [0.0f64; 3];
-    for p in &case.points {
+    for p in case.points.iter().filter(|p| p[0] >= a && p[0] <= b) {
         for k in 0..3 {
             scale[k] = scale[k].max(p[k + 1].abs());
         }
@@ -135,7 +138,7 @@ fn matches_scipy_cubic_spline() {
     for case in &cases {
         let s = CubicSpline::with_end_conditions(&case.knots, &case.values, case.start, case.end)
             .unwrap();
-        assert!(case.points.len() >= 3 * (case.knots.len() - 1) + 6);
+        assert!(case.points.len() >= 3 * (case.knots.len() - 1) + 8);
         worst = worst.max(check(case, &s));
         if let (Some(a), Some(b)) = (as_boundary(case.start), as_boundary(case.end)) {
             let t = CubicSpline::new(&case.knots, &case.values, a, b).unwrap();

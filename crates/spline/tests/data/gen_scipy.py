@@ -33,7 +33,8 @@ def case(name, t, f, start, end, extra=()):
     for j in range(len(t) - 1):
         h = t[j + 1] - t[j]
         pts += [t[j] + 0.25 * h, t[j] + 0.5 * h, t[j] + 0.8 * h]
-    pts += [a - 0.5 * w, a - 0.1 * w, a - 1e-3 * w, b + 1e-3 * w, b + 0.1 * w, b + 0.5 * w]
+    pts += [a - 2.0 * w, a - 0.5 * w, a - 0.1 * w, a - 1e-3 * w]
+    pts += [b + 1e-3 * w, b + 0.1 * w, b + 0.5 * w, b + 2.0 * w]
     pts += list(extra)
     print(f"case {name}")
     print("knots " + " ".join(repr(float(x)) for x in t))
