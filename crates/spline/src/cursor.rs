@@ -30,22 +30,22 @@ impl<'a> Cursor<'a> {
         self.interval
     }
 
-    /// `(S, S', S'')` [f, f/t, f/t^2] at `t` [t]; non-finite `t` gives NaNs.
+    /// `(S, S', S'')` [f, f/t, f/t^2] at `t` \[t\]; non-finite `t` gives NaNs.
     pub fn eval(&mut self, t: f64) -> (f64, f64, f64) {
         self.spline.eval_with_hint(t, &mut self.interval)
     }
 
-    /// `S(t)` [f] at `t` [t]; NaN for non-finite `t`.
+    /// `S(t)` \[f\] at `t` \[t\]; NaN for non-finite `t`.
     pub fn value(&mut self, t: f64) -> f64 {
         self.eval(t).0
     }
 
-    /// `S'(t)` [f/t] at `t` [t]; NaN for non-finite `t`.
+    /// `S'(t)` [f/t] at `t` \[t\]; NaN for non-finite `t`.
     pub fn derivative(&mut self, t: f64) -> f64 {
         self.eval(t).1
     }
 
-    /// `S''(t)` [f/t^2] at `t` [t]; NaN for non-finite `t`.
+    /// `S''(t)` [f/t^2] at `t` \[t\]; NaN for non-finite `t`.
     pub fn second_derivative(&mut self, t: f64) -> f64 {
         self.eval(t).2
     }

@@ -32,9 +32,9 @@ pub enum SplineError {
     NotIncreasing {
         /// Index of the first knot that is not greater than its predecessor (at least 1).
         index: usize,
-        /// [t] the knot before it, `knots[index - 1]`.
+        /// \[t\] the knot before it, `knots[index - 1]`.
         previous: f64,
-        /// [t] the offending knot, `knots[index]`.
+        /// \[t\] the offending knot, `knots[index]`.
         value: f64,
     },
     /// An input array holds NaN or an infinity.

@@ -42,7 +42,7 @@ impl EndCondition {
     }
 }
 
-/// A C2 cubic spline through `n >= 2` knots, stored as knots `t_j` [t], values `f_j` [f]
+/// A C2 cubic spline through `n >= 2` knots, stored as knots `t_j` \[t\], values `f_j` \[f\]
 /// and second derivatives `M_j` [f/t^2] (eq. 10).
 ///
 /// Inside `[t_1, t_n]` it is the interpolating cubic spline; outside it continues the end
@@ -106,7 +106,7 @@ fn validate(
 impl CubicSpline {
     /// Clamped or natural spline through `(knots[j], values[j])`.
     ///
-    /// `knots` [t] strictly increasing, finite, at least 2; `values` [f] finite, one per knot.
+    /// `knots` \[t\] strictly increasing, finite, at least 2; `values` \[f\] finite, one per knot.
     /// `start`/`end`: [`Boundary::Clamped`] slope [f/t] or [`Boundary::Natural`].
     /// Equals scipy's `CubicSpline(knots, values, bc_type=(start, end))`.
     /// O(n) time; allocates only the spline's own storage.
@@ -199,12 +199,12 @@ impl CubicSpline {
         })
     }
 
-    /// The knots `t_j` [t], strictly increasing.
+    /// The knots `t_j` \[t\], strictly increasing.
     pub fn knots(&self) -> &[f64] {
         &self.knots
     }
 
-    /// The values at the knots `f_j = S(t_j)` [f].
+    /// The values at the knots `f_j = S(t_j)` \[f\].
     pub fn values(&self) -> &[f64] {
         &self.values
     }
@@ -220,7 +220,7 @@ impl CubicSpline {
         self.knots.len()
     }
 
-    /// The interpolation domain `(t_1, t_n)` [t]; outside it the spline extrapolates.
+    /// The interpolation domain `(t_1, t_n)` \[t\]; outside it the spline extrapolates.
     pub fn domain(&self) -> (f64, f64) {
         (self.knots[0], self.knots[self.knots.len() - 1])
     }
@@ -230,7 +230,7 @@ impl CubicSpline {
         self.knots.len() - 1
     }
 
-    /// Index `j` of the piece used at time `t` [t]: `t_j <= t < t_{j+1}`, clamped to
+    /// Index `j` of the piece used at time `t` \[t\]: `t_j <= t < t_{j+1}`, clamped to
     /// `0..=n-2` (so `t_n` and later use the last piece). O(log n). NaN gives 0.
     pub fn interval(&self, t: f64) -> usize {
         let n = self.knots.len();
@@ -259,7 +259,7 @@ impl CubicSpline {
         }
     }
 
-    /// Value, first and second derivative `(S, S', S'')` [f, f/t, f/t^2] at `t` [t].
+    /// Value, first and second derivative `(S, S', S'')` [f, f/t, f/t^2] at `t` \[t\].
     /// O(log n), no allocation. Non-finite `t` gives `(NaN, NaN, NaN)`.
     pub fn eval(&self, t: f64) -> (f64, f64, f64) {
         if !t.is_finite() {
@@ -280,23 +280,23 @@ impl CubicSpline {
         self.eval_at(j, t)
     }
 
-    /// Value `S(t)` [f] at `t` [t]; NaN for non-finite `t`.
+    /// Value `S(t)` \[f\] at `t` \[t\]; NaN for non-finite `t`.
     pub fn value(&self, t: f64) -> f64 {
         self.eval(t).0
     }
 
-    /// First derivative `S'(t)` [f/t] at `t` [t]; NaN for non-finite `t`.
+    /// First derivative `S'(t)` [f/t] at `t` \[t\]; NaN for non-finite `t`.
     pub fn derivative(&self, t: f64) -> f64 {
         self.eval(t).1
     }
 
-    /// Second derivative `S''(t)` [f/t^2] at `t` [t]; NaN for non-finite `t`.
+    /// Second derivative `S''(t)` [f/t^2] at `t` \[t\]; NaN for non-finite `t`.
     pub fn second_derivative(&self, t: f64) -> f64 {
         self.eval(t).2
     }
 
     /// `(S, S', S'')` [f, f/t, f/t^2] of piece `interval` (the cubic of `[t_j, t_{j+1}]`,
-    /// eq. 10) at any `t` [t], inside the piece or not; `None` if `interval >= n - 1`.
+    /// eq. 10) at any `t` \[t\], inside the piece or not; `None` if `interval >= n - 1`.
     /// Useful to take left and right limits at a knot. Non-finite `t` gives NaNs.
     pub fn eval_on_interval(&self, interval: usize, t: f64) -> Option<(f64, f64, f64)> {
         if interval + 1 >= self.knots.len() {
@@ -308,7 +308,7 @@ impl CubicSpline {
         Some(self.piece(interval, t))
     }
 
-    /// Evaluates at every `ts[i]` [t] into `values[i]` [f], `d1[i]` [f/t], `d2[i]` [f/t^2]
+    /// Evaluates at every `ts[i]` \[t\] into `values[i]` \[f\], `d1[i]` [f/t], `d2[i]` [f/t^2]
     /// with an interval cursor: O(1) amortised per point when `ts` is increasing (any
     /// order gives correct results, at O(log n) per out-of-order point). No allocation.
     /// Errors if a buffer's length differs from `ts.len()`.
