@@ -9,6 +9,7 @@ mod commands;
 mod error;
 mod input;
 mod output;
+mod tables;
 
 use std::ffi::OsString;
 use std::io::Write;
