@@ -8,6 +8,10 @@
 //! about +y at the hip point, inertias `(m, m c_x, m c_z, I_o)`. Gravity enters as a fictitious
 //! upward acceleration `(0, g, 0)` of the world. See `docs/method/dynamics-core.md`.
 
+// The recursions walk several index-parallel per-body arrays (origins, inertias, velocities,
+// parents): an index loop is the clear form here.
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::SMatrix;
 
 use crate::data::{ContactPointState, Data};
@@ -152,7 +156,11 @@ fn velocities(d: &mut Data, v: &[f64; 9]) {
 #[inline(always)]
 fn contact_offset(model: &Model, d: &Data, k: usize) -> [f64; 2] {
     let b = CONTACT_BODY[k];
-    let p = if k % 2 == 0 { model.heel } else { model.toe };
+    let p = if k.is_multiple_of(2) {
+        model.heel
+    } else {
+        model.toe
+    };
     let [s, c] = d.sc[b];
     let o = d.origin[b];
     [o[0] + c * p[0] + s * p[1], o[1] - s * p[0] + c * p[1]]

@@ -1,0 +1,144 @@
+//! Criterion benches of the multibody core: rnea, crba, aba, nonlinear_effects,
+//! center_of_mass, rnea_with_contacts, contact_jacobian, on 1024 pre-generated random states
+//! cycled (so branch predictors and caches see varied inputs, as in a simulation).
+//! Pinocchio 3.x anchors on this model (same machine class): rnea 1300 ns, aba 2230 ns,
+//! crba 470 ns, nonLinearEffects 1180 ns.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use walkspec_dynamics::{
+    Data, Model, aba, center_of_mass, contact_jacobian, contact_points, crba, nonlinear_effects,
+    rnea, rnea_with_contacts,
+};
+use walkspec_model::Biped;
+
+const N: usize = 1024;
+
+struct Sample {
+    q: [f64; 9],
+    v: [f64; 9],
+    a: [f64; 9],
+    tau: [f64; 9],
+    f: [[f64; 2]; 4],
+}
+
+/// SplitMix64: a small deterministic generator (no dependency needed).
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+fn samples() -> Vec<Sample> {
+    let mut rng = Rng(1999);
+    (0..N)
+        .map(|_| {
+            let mut s = Sample {
+                q: [0.0; 9],
+                v: [0.0; 9],
+                a: [0.0; 9],
+                tau: [0.0; 9],
+                f: [[0.0; 2]; 4],
+            };
+            for i in 0..9 {
+                s.q[i] = rng.uniform(-1.0, 1.0);
+                s.v[i] = rng.uniform(-2.0, 2.0);
+                s.a[i] = rng.uniform(-5.0, 5.0);
+                s.tau[i] = if i < 3 { 0.0 } else { rng.uniform(-50.0, 50.0) };
+            }
+            for f in &mut s.f {
+                *f = [rng.uniform(-100.0, 100.0), rng.uniform(0.0, 400.0)];
+            }
+            s
+        })
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let model = Model::new(&Biped::huang1999());
+    let mut data = Data::new(&model);
+    let s = samples();
+    let mut g = c.benchmark_group("multibody");
+    let mut k = 0usize;
+    g.bench_function("rnea", |b| {
+        b.iter(|| {
+            k = (k + 1) & (N - 1);
+            let x = &s[k];
+            black_box(rnea(&model, &mut data, black_box(&x.q), &x.v, &x.a)[3])
+        })
+    });
+    g.bench_function("nonlinear_effects", |b| {
+        b.iter(|| {
+            k = (k + 1) & (N - 1);
+            let x = &s[k];
+            black_box(nonlinear_effects(&model, &mut data, black_box(&x.q), &x.v)[3])
+        })
+    });
+    g.bench_function("crba", |b| {
+        b.iter(|| {
+            k = (k + 1) & (N - 1);
+            let x = &s[k];
+            black_box(crba(&model, &mut data, black_box(&x.q))[(3, 4)])
+        })
+    });
+    g.bench_function("aba", |b| {
+        b.iter(|| {
+            k = (k + 1) & (N - 1);
+            let x = &s[k];
+            black_box(aba(&model, &mut data, black_box(&x.q), &x.v, &x.tau)[3])
+        })
+    });
+    g.bench_function("center_of_mass", |b| {
+        b.iter(|| {
+            k = (k + 1) & (N - 1);
+            black_box(center_of_mass(&model, &mut data, black_box(&s[k].q)))
+        })
+    });
+    g.bench_function("rnea_with_contacts", |b| {
+        b.iter(|| {
+            k = (k + 1) & (N - 1);
+            let x = &s[k];
+            black_box(rnea_with_contacts(&model, &mut data, black_box(&x.q), &x.v, &x.a, &x.f)[3])
+        })
+    });
+    g.bench_function("contact_jacobian", |b| {
+        b.iter(|| {
+            k = (k + 1) & (N - 1);
+            black_box(contact_jacobian(&model, &mut data, black_box(&s[k].q))[(0, 2)])
+        })
+    });
+    g.bench_function("contact_points", |b| {
+        b.iter(|| {
+            k = (k + 1) & (N - 1);
+            let x = &s[k];
+            black_box(contact_points(&model, &mut data, black_box(&x.q), &x.v)[0].pos[1])
+        })
+    });
+    g.bench_function("sin_cos_x7", |b| {
+        b.iter(|| {
+            k = (k + 1) & (N - 1);
+            let q = black_box(&s[k].q);
+            let mut acc = 0.0;
+            for &x in &q[2..] {
+                let (sn, cs) = x.sin_cos();
+                acc += sn + cs;
+            }
+            black_box(acc)
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
