@@ -15,6 +15,22 @@
 //! assert_eq!(robot.total_mass(), 60.0);
 //! assert!((robot.standing_hip_height() - 0.90).abs() < 1e-12);
 //! ```
+//!
+//! Leg inverse kinematics and its forward check (knees must stay bent: a stretched leg is
+//! [`ModelError::Singular`], its joint speeds being undefined):
+//!
+//! ```
+//! use walkspec_model::{Biped, Motion2, Pose2, Side, ankle_motion, whole_body_ik};
+//! let robot = Biped::huang1999();
+//! let at = |x, z, pitch| Motion2 { pos: Pose2 { x, z, pitch }, ..Motion2::default() };
+//! let hip = at(0.0, 0.85, 0.0);
+//! let (right, left) = (at(0.1, 0.1, 0.0), at(-0.1, 0.1, 0.0));
+//! let (q, v, a) = whole_body_ik(&robot, &hip, &right, &left)?;
+//! assert!(q[4] > 0.0 && q[7] > 0.0); // knees flexed forward
+//! let ankle = ankle_motion(&robot, &q, &v, &a, Side::Right);
+//! assert!((ankle.pos.x - 0.1).abs() < 1e-12 && (ankle.pos.z - 0.1).abs() < 1e-12);
+//! # Ok::<(), walkspec_model::ModelError>(())
+//! ```
 
 mod biped;
 mod error;
