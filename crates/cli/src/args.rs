@@ -98,6 +98,11 @@ pub(crate) struct SimulateArgs {
     /// Default: the bundled Huang 1999 ground.
     #[arg(long, value_name = "GROUND.ron")]
     pub(crate) ground: Option<PathBuf>,
+    /// Simulation settings (RON, every field optional): integrator (Rk4, SemiImplicitEuler,
+    /// DormandPrince), step dt [s] (default 5e-4), output_interval [s] (default 1e-3),
+    /// tolerances, divergence guards. Default: all defaults.
+    #[arg(long, value_name = "SIM.ron")]
+    pub(crate) sim: Option<PathBuf>,
     #[command(flatten)]
     pub(crate) out: OutDir,
 }
@@ -120,6 +125,15 @@ pub(crate) struct SweepArgs {
     /// values (same format as fixtures/sweeps/).
     #[arg(long, value_name = "SWEEP.ron")]
     pub(crate) sweep: PathBuf,
+    /// Robot of every point (RON, as for `plan`). Default: the bundled Huang 1999 robot.
+    #[arg(long, value_name = "ROBOT.ron")]
+    pub(crate) robot: Option<PathBuf>,
+    /// Ground of every point (RON, as for `simulate`). Default: the bundled Huang 1999 ground.
+    #[arg(long, value_name = "GROUND.ron")]
+    pub(crate) ground: Option<PathBuf>,
+    /// Simulation settings of every point (RON, as for `simulate`). Default: all defaults.
+    #[arg(long, value_name = "SIM.ron")]
+    pub(crate) sim: Option<PathBuf>,
     #[command(flatten)]
     pub(crate) out: OutDir,
     /// Worker threads [count, >= 1]. Default: one per CPU core. Results do not depend on it.

@@ -56,21 +56,26 @@ fn version_exits_0() {
     assert!(o.stdout.starts_with("walkspec "), "{}", o.stdout);
 }
 
-/// A bad robot file: exit 2, the first line names the file, and contains `expect`.
-fn check_bad_robot(bytes: &[u8], expect: &str) {
+/// A bad input file given to `walkspec CMD --FLAG file`: exit 2, one line naming the file (as
+/// `KIND file`), containing `expect`, and nothing written.
+fn check_bad(cmd: &str, flag: &str, kind: &str, bytes: &[u8], expect: &str) {
     let d = tmp();
-    let path = put(d.path(), "bad robot.ron", bytes);
-    let o = exec(d.path(), &["plan", "--robot", &path]);
-    assert_eq!(o.code, 2, "{}", o.stderr);
+    let path = put(d.path(), "bad input.ron", bytes);
+    let o = exec(d.path(), &[cmd, &format!("--{flag}"), &path]);
+    assert_eq!(o.code, 2, "{cmd} --{flag}: {}", o.stderr);
     assert_clean_error(&o.stderr);
     let first = o.stderr.lines().next().unwrap_or("");
-    assert!(first.contains(&format!("robot file `{path}`")), "{first}");
+    assert!(first.contains(&format!("{kind} file `{path}`")), "{first}");
     assert!(first.contains(expect), "expected {expect:?} in {first:?}");
     assert_eq!(o.stderr.lines().count(), 1, "one line: {}", o.stderr);
     assert!(
         !d.path().join("walkspec-out").exists(),
         "nothing written on bad input"
     );
+}
+
+fn check_bad_robot(bytes: &[u8], expect: &str) {
+    check_bad("plan", "robot", "robot", bytes, expect);
 }
 
 #[test]
@@ -175,4 +180,73 @@ fn init_into_a_file_exits_2() {
     let o = exec(d.path(), &["init", &f]);
     assert_eq!(o.code, 2);
     assert!(o.stderr.contains("is not a directory"), "{}", o.stderr);
+}
+
+#[test]
+fn bad_ground_files_exit_2_naming_the_field() {
+    let good = fixture("ground/huang1999.ron");
+    let bad = |from: &str, to: &str, expect: &str| {
+        assert!(good.contains(from), "{from}");
+        check_bad(
+            "simulate",
+            "ground",
+            "ground",
+            good.replace(from, to).as_bytes(),
+            expect,
+        );
+    };
+    bad("Hertz((", "Rubber((", "line 16, column");
+    bad("radius: 0.05", "radius: -0.05", "normal.radius");
+    bad("restitution: 0.4", "restitution: 1.5", "normal.restitution");
+    bad("slope: 0.0", "slope: 1.0", "slope");
+    bad("mu: 0.9", "mu: NaN", "friction.mu");
+    bad("mu: 0.9,", "", "mu");
+    check_bad("simulate", "ground", "ground", b"", "is empty");
+}
+
+#[test]
+fn bad_motor_files_exit_2_naming_the_motor_and_field() {
+    let good = fixture("motors/catalogue.ron");
+    let bad = |from: &str, to: &str, expect: &str| {
+        assert!(good.contains(from), "{from}");
+        check_bad(
+            "gears",
+            "motors",
+            "motors",
+            good.replacen(from, to, 1).as_bytes(),
+            expect,
+        );
+    };
+    bad("peak_torque: 2.5", "peak_torque: 0.1", "peak_torque");
+    bad(
+        "gear_efficiency: 0.7",
+        "gear_efficiency: 1.7",
+        "gear_efficiency",
+    );
+    bad(
+        "\"brushless-200w-ec4pole30-class\"",
+        "\"brushed-150w-re40-class\"",
+        "brushed-150w-re40-class",
+    );
+    bad("rated_torque: 0.17,", "", "rated_torque");
+    check_bad("gears", "motors", "motors", b"[]", "lists no motor");
+}
+
+#[test]
+fn bad_simulation_settings_exit_2() {
+    check_bad("simulate", "sim", "simulation settings", b"(dt: 0.0)", "dt");
+    check_bad(
+        "simulate",
+        "sim",
+        "simulation settings",
+        b"(dt: 1e-3, stepz: 3)",
+        "stepz",
+    );
+    check_bad(
+        "specs",
+        "sim",
+        "simulation settings",
+        b"(integrator: Euler)",
+        "Euler",
+    );
 }

@@ -7,7 +7,7 @@ use std::io::Write;
 use std::path::Path;
 
 use walkspec_actuator::{Motor, load_motors_ron};
-use walkspec_dynamics::Ground;
+use walkspec_dynamics::{Ground, SimParams};
 use walkspec_model::Biped;
 
 use crate::args::Command;
@@ -29,6 +29,7 @@ pub(crate) fn dispatch(
         Command::Simulate(a) | Command::Specs(a) => {
             let _robot = robot(a.files.robot.as_deref())?;
             let _ground = ground(a.ground.as_deref())?;
+            let _sim = sim_params(a.sim.as_deref())?;
             Err(not_available("simulate/specs", "walkspec-pipeline"))
         }
         Command::Gears(a) => {
@@ -37,7 +38,10 @@ pub(crate) fn dispatch(
             let _motors = motors(a.motors.as_deref())?;
             Err(not_available("gears", "walkspec-pipeline"))
         }
-        Command::Sweep(_) => Err(not_available("sweep", "walkspec-pipeline")),
+        Command::Sweep(a) => {
+            let _robot = robot(a.robot.as_deref())?;
+            Err(not_available("sweep", "walkspec-pipeline"))
+        }
     }
 }
 
@@ -82,4 +86,13 @@ pub(crate) fn motors(path: Option<&Path>) -> CliResult<Vec<Motor>> {
         )));
     }
     Ok(list)
+}
+
+/// The simulation settings: the file if given (missing fields take their defaults), else all
+/// defaults.
+pub(crate) fn sim_params(path: Option<&Path>) -> CliResult<SimParams> {
+    match path {
+        Some(p) => load("simulation settings", p, SimParams::from_ron_str),
+        None => Ok(SimParams::default()),
+    }
 }

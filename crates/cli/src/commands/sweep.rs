@@ -1,0 +1,205 @@
+//! `walkspec sweep`: a user's parameter sweep, in parallel, with a progress bar.
+
+use std::io::Write;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use walkspec_pipeline::{Inputs, PointOutcome, SweepSpec, expand, run_sweep};
+
+use crate::args::SweepArgs;
+use crate::error::{CliError, CliResult};
+use crate::input::load;
+use crate::output::{Csv, OutFile, num, write_all};
+
+/// The result columns of `sweep.csv` after the parameters, `status` and `error`.
+fn result_columns() -> Vec<String> {
+    let mut h: Vec<String> = [
+        "H_hmax",
+        "H_hmin",
+        "x_sd",
+        "x_ed",
+        "margin_steady",
+        "margin_whole",
+    ]
+    .map(String::from)
+    .to_vec();
+    for kind in ["hip", "knee", "ankle"] {
+        for what in [
+            "peak_torque",
+            "peak_speed",
+            "peak_power",
+            "rms_torque",
+            "energy_per_step",
+        ] {
+            h.push(format!("{kind}_{what}"));
+        }
+    }
+    h.extend(
+        [
+            "base_dev_x",
+            "base_dev_z",
+            "base_dev_pitch",
+            "base_final_x",
+        ]
+        .map(String::from),
+    );
+    h
+}
+
+/// `sweep.csv`: one row per point, in input order.
+pub(crate) fn sweep_csv(outcomes: &[PointOutcome]) -> Vec<u8> {
+    let mut params: Vec<String> = Vec::new();
+    for o in outcomes {
+        for (name, _) in &o.point.overrides {
+            if !params.contains(name) {
+                params.push(name.clone());
+            }
+        }
+    }
+    params.sort();
+    let results = result_columns();
+    let mut header: Vec<String> = ["index", "series", "point", "hip"].map(String::from).to_vec();
+    header.extend(params.iter().cloned());
+    header.extend(["status", "error"].map(String::from));
+    header.extend(results.iter().cloned());
+    let mut csv = Csv::new(&header);
+    for o in outcomes {
+        let p = &o.point;
+        let mut row = vec![
+            p.index.to_string(),
+            p.series.clone(),
+            p.point.to_string(),
+            p.hip.to_string(),
+        ];
+        for name in &params {
+            row.push(
+                p.overrides
+                    .iter()
+                    .find(|(n, _)| n == name)
+                    .map(|(_, v)| num(*v))
+                    .unwrap_or_default(),
+            );
+        }
+        match &o.result {
+            Ok(s) => {
+                row.extend(["ok".to_string(), String::new()]);
+                row.extend(
+                    [
+                        s.hip_height.0,
+                        s.hip_height.1,
+                        s.x_sd,
+                        s.x_ed,
+                        s.margin_steady,
+                        s.margin_whole,
+                    ]
+                    .map(num),
+                );
+                for k in &s.steady {
+                    row.extend(
+                        [
+                            k.peak_torque,
+                            k.peak_speed,
+                            k.peak_power,
+                            k.rms_torque,
+                            k.energy_per_step,
+                        ]
+                        .map(num),
+                    );
+                }
+                let d = s.base_deviation;
+                row.extend([d.x, d.z, d.pitch, d.final_x].map(num));
+            }
+            Err(reason) => {
+                row.extend(["failed".to_string(), reason.clone()]);
+                row.extend(std::iter::repeat_n(String::new(), results.len()));
+            }
+        }
+        csv.row(&row);
+    }
+    csv.finish()
+}
+
+/// Runs the command.
+pub(crate) fn run(args: &SweepArgs, stdout: &mut dyn Write) -> CliResult<()> {
+    let spec = load("sweep", &args.sweep, SweepSpec::from_ron_str)?;
+    let robot = super::robot(args.robot.as_deref())?;
+    let ground = super::ground(args.ground.as_deref())?;
+    let sim = super::sim_params(args.sim.as_deref())?;
+    let shown = args.sweep.display();
+    let points = expand(&spec, false)
+        .map_err(|e| CliError::input(format!("sweep file `{shown}`: {e}")))?;
+    if points.is_empty() {
+        return Err(CliError::input(format!(
+            "sweep file `{shown}` has no points: give at least one series with one point"
+        )));
+    }
+    for p in &points {
+        p.walk.validate(&robot).map_err(|e| {
+            CliError::input(format!(
+                "sweep file `{shown}`, series `{}`, point {}: the walk is invalid for this robot: {e}",
+                p.series, p.point
+            ))
+        })?;
+    }
+    let base = Inputs {
+        robot,
+        ground,
+        walk: points[0].walk.clone(),
+        sim,
+    };
+    let bar = ProgressBar::with_draw_target(
+        Some(points.len() as u64),
+        ProgressDrawTarget::stderr(),
+    );
+    if let Ok(style) = ProgressStyle::with_template(
+        "{spinner} sweep {msg} [{bar:30}] {pos}/{len} points, {elapsed} (eta {eta})",
+    ) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar.set_message(spec.name.clone());
+    let outcomes = run_sweep(
+        &points,
+        &base,
+        args.jobs.map(usize::from),
+        &|done| bar.set_position(done as u64),
+    );
+    bar.finish_and_clear();
+
+    let failed: Vec<&PointOutcome> = outcomes.iter().filter(|o| o.result.is_err()).collect();
+    let written = write_all(
+        &args.out.out,
+        vec![OutFile {
+            name: "sweep.csv",
+            bytes: sweep_csv(&outcomes),
+        }],
+    )?;
+    let _ = writeln!(
+        stdout,
+        "sweep `{}`: {} points, {} ok, {} failed",
+        spec.name,
+        outcomes.len(),
+        outcomes.len() - failed.len(),
+        failed.len()
+    );
+    for path in &written {
+        let _ = writeln!(stdout, "wrote {}", path.display());
+    }
+    if failed.is_empty() {
+        return Ok(());
+    }
+    let mut msg = format!(
+        "{} of {} sweep points failed (rows marked `failed` in sweep.csv, with the reason in `error`)",
+        failed.len(),
+        outcomes.len()
+    );
+    for o in failed.iter().take(10) {
+        let reason = o.result.as_ref().err().map_or("", String::as_str);
+        msg.push_str(&format!(
+            "\n  point {} (series `{}`, point {}, hip {}): {reason}",
+            o.point.index, o.point.series, o.point.point, o.point.hip
+        ));
+    }
+    if failed.len() > 10 {
+        msg.push_str(&format!("\n  ... and {} more", failed.len() - 10));
+    }
+    Err(CliError::failed(msg))
+}
