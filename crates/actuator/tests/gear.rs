@@ -74,8 +74,15 @@ fn constant_torque_hold() {
     // needs n >= 125; nothing bounds n from above.
     let case = Case::constant(11, 0.0, 0.0, 20.0);
     let m = motor(0.2, 2.0, 800.0, 1e-5, 0.8);
-    let GearRange::Feasible { min, max, min_set_by, max_set_by, best, best_thermal_use, .. } =
-        case.range(&m)
+    let GearRange::Feasible {
+        min,
+        max,
+        min_set_by,
+        max_set_by,
+        best,
+        best_thermal_use,
+        ..
+    } = case.range(&m)
     else {
         panic!("hold must be feasible")
     };
@@ -84,18 +91,42 @@ fn constant_torque_hold() {
     assert_eq!((min_set_by, max_set_by), (Bound::Thermal, Bound::Unbounded));
     assert_eq!((best, best_thermal_use), (f64::INFINITY, 0.0));
     // With the gearboxes at 50-160 the top is the gearbox's; the coolest ratio is 160.
-    let m = Motor { gear_ratios: Some(RatioLimits { min: 50.0, max: 160.0 }), ..m };
-    let GearRange::Feasible { min, max, max_set_by, best, best_thermal_use, .. } = case.range(&m)
+    let m = Motor {
+        gear_ratios: Some(RatioLimits {
+            min: 50.0,
+            max: 160.0,
+        }),
+        ..m
+    };
+    let GearRange::Feasible {
+        min,
+        max,
+        max_set_by,
+        best,
+        best_thermal_use,
+        ..
+    } = case.range(&m)
     else {
         panic!("hold must be feasible")
     };
     close(min, 125.0, TOL_EXACT, "min");
     assert_eq!((max, max_set_by, best), (160.0, Bound::Gearbox, 160.0));
-    close(best_thermal_use, 125.0 / 160.0, TOL_EXACT, "thermal use at 160");
+    close(
+        best_thermal_use,
+        125.0 / 160.0,
+        TOL_EXACT,
+        "thermal use at 160",
+    );
     // The peak torque binds when it is the tighter limit: rated = peak.
     let m = motor(2.0, 2.0, 800.0, 0.0, 0.8);
     let r = case.range(&m);
-    assert!(matches!(r, GearRange::Feasible { min_set_by: Bound::Envelope { time: 0.0 }, .. }));
+    assert!(matches!(
+        r,
+        GearRange::Feasible {
+            min_set_by: Bound::Envelope { time: 0.0 },
+            ..
+        }
+    ));
     close(r.range().unwrap().0, 12.5, TOL_EXACT, "min");
 }
 
@@ -105,7 +136,14 @@ fn speed_only() {
     let mut case = Case::constant(11, 2.0, 0.0, 0.0);
     case.speed[7] = -5.0;
     let m = motor(0.2, 2.0, 800.0, 1e-5, 0.8);
-    let GearRange::Feasible { min, max, min_set_by, max_set_by, .. } = case.range(&m) else {
+    let GearRange::Feasible {
+        min,
+        max,
+        min_set_by,
+        max_set_by,
+        ..
+    } = case.range(&m)
+    else {
         panic!("speed only must be feasible")
     };
     assert_eq!((min, min_set_by), (0.0, Bound::Unbounded));
@@ -118,13 +156,19 @@ fn inertia_makes_the_envelope_quadratic() {
     // tau = 8 N m, eta 0.8 -> c = 10 N m; J_m a = 1e-5 * (+-100) = +-1e-3 N m s^2.
     let m = motor(1.0, 1.0, 800.0, 1e-5, 0.8);
     // a > 0: 10/n + 1e-3 n <= 1  <=>  1e-3 n^2 - n + 10 <= 0.
-    let up = Case::constant(5, 0.0, 100.0, 8.0).range(&m).range().unwrap();
+    let up = Case::constant(5, 0.0, 100.0, 8.0)
+        .range(&m)
+        .range()
+        .unwrap();
     let (lo, hi) = roots(1e-3, -1.0, 10.0);
     close(up.0, lo, TOL_EXACT, "a > 0 min");
     close(up.1, hi, TOL_EXACT, "a > 0 max");
     // a < 0: |10/n - 1e-3 n| <= 1: n >= root of 1e-3 n^2 + n - 10, n <= root of
     // 1e-3 n^2 - n - 10.
-    let down = Case::constant(5, 0.0, -100.0, 8.0).range(&m).range().unwrap();
+    let down = Case::constant(5, 0.0, -100.0, 8.0)
+        .range(&m)
+        .range()
+        .unwrap();
     close(down.0, roots(1e-3, 1.0, -10.0).1, TOL_EXACT, "a < 0 min");
     close(down.1, roots(1e-3, -1.0, -10.0).1, TOL_EXACT, "a < 0 max");
     // Both points in one series: the intersection.
@@ -135,8 +179,14 @@ fn inertia_makes_the_envelope_quadratic() {
     close(r.1, up.1.min(down.1), TOL_EXACT, "both max");
     // With a cooler rating, RMS = |tau_m| (constant) binds: 1e-3 n^2 - 0.5 n + 10 <= 0.
     let m = motor(0.5, 1.0, 800.0, 1e-5, 0.8);
-    let GearRange::Feasible { min, max, min_set_by, max_set_by, best, .. } =
-        Case::constant(5, 0.0, 100.0, 8.0).range(&m)
+    let GearRange::Feasible {
+        min,
+        max,
+        min_set_by,
+        max_set_by,
+        best,
+        ..
+    } = Case::constant(5, 0.0, 100.0, 8.0).range(&m)
     else {
         panic!("feasible")
     };
@@ -163,16 +213,36 @@ fn rms_is_the_trapezoidal_rms_of_the_motor_torque() {
     let check = check_ratio(&m, &s, (t[0], t[n - 1]), ratio).unwrap();
     let tm: Vec<f64> = (0..n)
         .map(|i| {
-            let c = if torque[i] * speed[i] >= 0.0 { torque[i] / 0.75 } else { torque[i] * 0.75 };
+            let c = if torque[i] * speed[i] >= 0.0 {
+                torque[i] / 0.75
+            } else {
+                torque[i] * 0.75
+            };
             c / ratio + 2e-5 * ratio * accel[i]
         })
         .collect();
-    let integral: f64 =
-        (1..n).map(|i| 0.5 * (tm[i] * tm[i] + tm[i - 1] * tm[i - 1]) * (t[i] - t[i - 1])).sum();
-    close(check.rms_torque, (integral / (t[n - 1] - t[0])).sqrt(), TOL_EXACT, "rms");
+    let integral: f64 = (1..n)
+        .map(|i| 0.5 * (tm[i] * tm[i] + tm[i - 1] * tm[i - 1]) * (t[i] - t[i - 1]))
+        .sum();
+    close(
+        check.rms_torque,
+        (integral / (t[n - 1] - t[0])).sqrt(),
+        TOL_EXACT,
+        "rms",
+    );
     let peak = tm.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-    close(check.peak_motor_torque, peak, TOL_EXACT, "peak motor torque");
-    close(check.peak_motor_speed, ratio * 3.0, TOL_EXACT, "peak motor speed");
+    close(
+        check.peak_motor_torque,
+        peak,
+        TOL_EXACT,
+        "peak motor torque",
+    );
+    close(
+        check.peak_motor_speed,
+        ratio * 3.0,
+        TOL_EXACT,
+        "peak motor speed",
+    );
 }
 
 #[test]
@@ -184,7 +254,13 @@ fn efficiency_when_driving_and_when_back_driven() {
     let k = 2.0 / 800.0 * 0.01;
     for (speed, c) in [(0.01, 25.0), (-0.01, 16.0)] {
         let case = Case::constant(3, speed, 0.0, 20.0);
-        let GearRange::Feasible { min, max, min_set_by, .. } = case.range(&m) else {
+        let GearRange::Feasible {
+            min,
+            max,
+            min_set_by,
+            ..
+        } = case.range(&m)
+        else {
             panic!("feasible")
         };
         let (lo, hi) = roots(k, -2.0, c);
@@ -193,9 +269,18 @@ fn efficiency_when_driving_and_when_back_driven() {
         assert!(matches!(min_set_by, Bound::Envelope { .. }));
     }
     // A perfect gear makes both the same: c = 20.
-    let m1 = Motor { gear_efficiency: 1.0, ..m.clone() };
-    let a = Case::constant(3, 0.01, 0.0, 20.0).range(&m1).range().unwrap();
-    let b = Case::constant(3, -0.01, 0.0, 20.0).range(&m1).range().unwrap();
+    let m1 = Motor {
+        gear_efficiency: 1.0,
+        ..m.clone()
+    };
+    let a = Case::constant(3, 0.01, 0.0, 20.0)
+        .range(&m1)
+        .range()
+        .unwrap();
+    let b = Case::constant(3, -0.01, 0.0, 20.0)
+        .range(&m1)
+        .range()
+        .unwrap();
     assert_eq!(a, b);
 }
 
@@ -208,7 +293,15 @@ fn empty_envelope_reports_the_power_shortfall() {
     let mut case = Case::constant(11, 8.0, 0.0, 10.0);
     case.torque[3] = 100.0;
     let m = motor(0.2, 2.0, 800.0, 0.0, 0.8);
-    let GearRange::Empty { limit, time, ratio, factor, excess, needed } = case.range(&m) else {
+    let GearRange::Empty {
+        limit,
+        time,
+        ratio,
+        factor,
+        excess,
+        needed,
+    } = case.range(&m)
+    else {
         panic!("must be empty")
     };
     let (c, w, tp, w0) = (125.0f64, 8.0f64, 2.0f64, 800.0f64);
@@ -227,7 +320,15 @@ fn empty_thermal_alone_and_within_the_envelope() {
     // n = 100; rated 0.15 N m. The envelope (peak 1 N m) alone is feasible.
     let case = Case::constant(5, 0.0, 100.0, 8.0);
     let m = motor(0.15, 1.0, 800.0, 1e-5, 0.8);
-    let GearRange::Empty { limit, time, ratio, factor, excess, .. } = case.range(&m) else {
+    let GearRange::Empty {
+        limit,
+        time,
+        ratio,
+        factor,
+        excess,
+        ..
+    } = case.range(&m)
+    else {
         panic!("must be empty")
     };
     assert_eq!((limit, time), (Limit::Thermal, 0.0));
@@ -240,7 +341,14 @@ fn empty_thermal_alone_and_within_the_envelope() {
     // top end.
     let case = Case::constant(5, 2.0, 0.0, 100.0);
     let m = motor(0.3, 2.0, 800.0, 0.0, 0.8);
-    let GearRange::Empty { limit, ratio, factor, excess, .. } = case.range(&m) else {
+    let GearRange::Empty {
+        limit,
+        ratio,
+        factor,
+        excess,
+        ..
+    } = case.range(&m)
+    else {
         panic!("must be empty")
     };
     let top = roots(0.005, -2.0, 125.0).1;
@@ -255,15 +363,31 @@ fn empty_gearbox_on_either_side() {
     // The hold needs n >= 125; the gearboxes stop at 100.
     let case = Case::constant(11, 0.0, 0.0, 20.0);
     let m = Motor {
-        gear_ratios: Some(RatioLimits { min: 30.0, max: 100.0 }),
+        gear_ratios: Some(RatioLimits {
+            min: 30.0,
+            max: 100.0,
+        }),
         ..motor(0.2, 2.0, 800.0, 1e-5, 0.8)
     };
-    let GearRange::Empty { limit, time, ratio, factor, excess, needed } = case.range(&m) else {
+    let GearRange::Empty {
+        limit,
+        time,
+        ratio,
+        factor,
+        excess,
+        needed,
+    } = case.range(&m)
+    else {
         panic!("must be empty")
     };
     assert_eq!((limit, time, ratio), (Limit::Gearbox, 0.0, 100.0));
     close(factor, 1.25, TOL_EXACT, "factor");
-    close(excess, 20.0 / 80.0 - 0.2, TOL_EXACT, "excess (thermal at n = 100)");
+    close(
+        excess,
+        20.0 / 80.0 - 0.2,
+        TOL_EXACT,
+        "excess (thermal at n = 100)",
+    );
     let (lo, hi) = needed.unwrap();
     close(lo, 125.0, TOL_EXACT, "needed min");
     assert_eq!(hi, f64::INFINITY);
@@ -272,10 +396,21 @@ fn empty_gearbox_on_either_side() {
     // at 1000 rad/s > omega_0: the envelope is 2 (1 - 1.25) = -0.5 N m, exceeded by 0.5.
     let case = Case::constant(11, 10.0, 0.0, 0.0);
     let m = Motor {
-        gear_ratios: Some(RatioLimits { min: 100.0, max: 160.0 }),
+        gear_ratios: Some(RatioLimits {
+            min: 100.0,
+            max: 160.0,
+        }),
         ..motor(0.2, 2.0, 800.0, 1e-5, 0.8)
     };
-    let GearRange::Empty { limit, ratio, factor, excess, needed, .. } = case.range(&m) else {
+    let GearRange::Empty {
+        limit,
+        ratio,
+        factor,
+        excess,
+        needed,
+        ..
+    } = case.range(&m)
+    else {
         panic!("must be empty")
     };
     assert_eq!((limit, ratio), (Limit::Gearbox, 100.0));

@@ -61,12 +61,27 @@ fn sine_against_cosine_over_whole_periods() {
     close(spec.peak_torque.value, a, TOL_ROUND, "peak torque");
     // |sin| peaks tie (up to rounding) at T/4 + k T/2: the time must be one of them.
     let phase = |time: f64, every: f64| (time / every).fract() * every;
-    close(phase(spec.peak_torque.time, period / 2.0), period / 4.0, 1e-9, "peak torque time");
+    close(
+        phase(spec.peak_torque.time, period / 2.0),
+        period / 4.0,
+        1e-9,
+        "peak torque time",
+    );
     close(spec.peak_speed.value, b, TOL_ROUND, "peak speed");
-    close(phase(spec.peak_speed.time + period / 4.0, period / 2.0), period / 4.0, 1e-9, "speed time");
+    close(
+        phase(spec.peak_speed.time + period / 4.0, period / 2.0),
+        period / 4.0,
+        1e-9,
+        "speed time",
+    );
     // P = (A B / 2) sin(2 w t): |P| peaks at T/8 + k T/4.
     close(spec.peak_power.value, a * b / 2.0, TOL_ROUND, "peak power");
-    close(phase(spec.peak_power.time, period / 4.0), period / 8.0, 1e-9, "peak power time");
+    close(
+        phase(spec.peak_power.time, period / 4.0),
+        period / 8.0,
+        1e-9,
+        "peak power time",
+    );
     assert_eq!(spec.peak_power.value, spec.peak_power.signed.abs());
     // The trapezoidal rule integrates sin^2 exactly over whole periods (>= 3 samples each).
     close(spec.rms_torque, a / 2f64.sqrt(), TOL_ROUND, "rms torque");
@@ -77,8 +92,18 @@ fn sine_against_cosine_over_whole_periods() {
     let n = (per / 4) as f64;
     let lobes = 2.0 * periods as f64;
     let trapz_lobe = a * b / (4.0 * w) * (PI / n) / (PI / (2.0 * n)).tan();
-    close(spec.positive_work, lobes * trapz_lobe, TOL_ROUND, "positive work");
-    close(spec.negative_work, -lobes * trapz_lobe, TOL_ROUND, "negative work");
+    close(
+        spec.positive_work,
+        lobes * trapz_lobe,
+        TOL_ROUND,
+        "positive work",
+    );
+    close(
+        spec.negative_work,
+        -lobes * trapz_lobe,
+        TOL_ROUND,
+        "negative work",
+    );
     // Against calculus: the trapezoid's relative error on a half sine is (pi/n)^2/12 + ...
     let analytic = lobes * a * b / (2.0 * w);
     let tol_trapz = (PI / n).powi(2) / 12.0 * 1.01;
@@ -87,7 +112,12 @@ fn sine_against_cosine_over_whole_periods() {
 
     // Steps of T/2: 6 steps; each draws |W+| + |W-| over 6.
     let steps = duration / (period / 2.0);
-    close(spec.energy_per_step, 2.0 * lobes * trapz_lobe / steps, TOL_ROUND, "energy per step");
+    close(
+        spec.energy_per_step,
+        2.0 * lobes * trapz_lobe / steps,
+        TOL_ROUND,
+        "energy per step",
+    );
 
     assert_eq!(spec.operating_points.len(), spec.samples);
     assert_eq!(spec.operating_points[0], (b, 0.0));
@@ -129,7 +159,12 @@ fn triangle_wave() {
     let duration = period * periods as f64;
     let spec = joint_spec(&s.series(), (0.0, duration), 0.6).unwrap();
     close(spec.peak_torque.value, a, TOL_ROUND, "peak torque");
-    close(spec.peak_torque.time, period / 4.0, TOL_ROUND, "peak torque time");
+    close(
+        spec.peak_torque.time,
+        period / 4.0,
+        TOL_ROUND,
+        "peak torque time",
+    );
     assert_eq!(spec.peak_torque.signed, a);
     close(spec.peak_power.value, a * speed, TOL_ROUND, "peak power");
     // Mean square of a sampled triangle under the trapezoidal rule: each linear piece of
@@ -140,10 +175,25 @@ fn triangle_wave() {
     // Piecewise-linear power with its zero crossings on samples: the trapezoid is exact.
     // Each period: a positive triangle of base T/2 and height A W, area A W T/4.
     let lobe = a * speed * period / 4.0;
-    close(spec.positive_work, periods as f64 * lobe, TOL_ROUND, "positive work");
-    close(spec.negative_work, -(periods as f64) * lobe, TOL_ROUND, "negative work");
+    close(
+        spec.positive_work,
+        periods as f64 * lobe,
+        TOL_ROUND,
+        "positive work",
+    );
+    close(
+        spec.negative_work,
+        -(periods as f64) * lobe,
+        TOL_ROUND,
+        "negative work",
+    );
     // 4 steps of 0.6 s.
-    close(spec.energy_per_step, 2.0 * periods as f64 * lobe / 4.0, TOL_ROUND, "energy");
+    close(
+        spec.energy_per_step,
+        2.0 * periods as f64 * lobe / 4.0,
+        TOL_ROUND,
+        "energy",
+    );
 }
 
 #[test]
@@ -154,22 +204,50 @@ fn window_cutting_part_of_the_series() {
     let full = joint_spec(&s.series(), (0.0, period), period / 2.0).unwrap();
     // The second period alone: same values as the first, peaks one period later. Edges
     // off the sample grid by a fraction of a step select the same samples.
-    for window in [(period, 2.0 * period), (period - 0.3 * h, 2.0 * period + 0.4 * h)] {
+    for window in [
+        (period, 2.0 * period),
+        (period - 0.3 * h, 2.0 * period + 0.4 * h),
+    ] {
         let cut = joint_spec(&s.series(), window, period / 2.0).unwrap();
         assert_eq!(cut.samples, per + 1);
         close(cut.start, period, TOL_ROUND, "start");
         close(cut.end, 2.0 * period, TOL_ROUND, "end");
         close(cut.rms_torque, full.rms_torque, TOL_ROUND, "rms");
-        close(cut.positive_work, full.positive_work, TOL_ROUND, "positive work");
-        close(cut.peak_torque.time, period + period / 4.0, TOL_ROUND, "peak time");
-        close(cut.energy_per_step, full.energy_per_step, TOL_ROUND, "energy per step");
+        close(
+            cut.positive_work,
+            full.positive_work,
+            TOL_ROUND,
+            "positive work",
+        );
+        close(
+            cut.peak_torque.time,
+            period + period / 4.0,
+            TOL_ROUND,
+            "peak time",
+        );
+        close(
+            cut.energy_per_step,
+            full.energy_per_step,
+            TOL_ROUND,
+            "energy per step",
+        );
     }
     // A window excluding the torque maxima: [0.3 T, 0.45 T] holds sin from 0.951 down to
     // 0.309, peak at its first sample.
     let cut = joint_spec(&s.series(), (0.3 * period, 0.45 * period), 1.0).unwrap();
     assert_eq!(cut.samples, 61);
-    close(cut.peak_torque.value, a * (2.0 * PI * 0.3).sin(), TOL_ROUND, "cut peak");
-    close(cut.peak_torque.time, 0.3 * period, TOL_ROUND, "cut peak time");
+    close(
+        cut.peak_torque.value,
+        a * (2.0 * PI * 0.3).sin(),
+        TOL_ROUND,
+        "cut peak",
+    );
+    close(
+        cut.peak_torque.time,
+        0.3 * period,
+        TOL_ROUND,
+        "cut peak time",
+    );
     // A window reaching beyond the series uses the samples it holds.
     let wide = joint_spec(&s.series(), (-1.0, 100.0), 1.0).unwrap();
     assert_eq!(wide.samples, s.t.len());
@@ -187,7 +265,12 @@ fn energy_per_step_counts_both_signs_of_work() {
     let spec = joint_spec(&s, (0.0, 2.0), 0.5).unwrap();
     // max(P,0) = [10,10,0,0]: 10 + 5e-6; min(P,0) = [0,0,-4,-4]: -2e-6 - 4 (1 - 1e-6).
     close(spec.positive_work, 10.0 + 5e-6, TOL_ROUND, "positive work");
-    close(spec.negative_work, -2e-6 - 4.0 * (1.0 - 1e-6), TOL_ROUND, "negative work");
+    close(
+        spec.negative_work,
+        -2e-6 - 4.0 * (1.0 - 1e-6),
+        TOL_ROUND,
+        "negative work",
+    );
     close(
         spec.energy_per_step,
         (spec.positive_work - spec.negative_work) / 4.0,
@@ -203,15 +286,25 @@ fn six_joint_rows_and_derived_tables() {
     // Joint j: torque scaled by (j + 1), speed by (6 - j); the left knee is the larger knee
     // in torque, the right knee in speed.
     let rows = |x: &[f64], f: &dyn Fn(usize) -> f64| -> Vec<[f64; 6]> {
-        (0..n).map(|i| std::array::from_fn(|j| x[i] * f(j))).collect()
+        (0..n)
+            .map(|i| std::array::from_fn(|j| x[i] * f(j)))
+            .collect()
     };
     let angle = rows(&s.angle, &|_| 1.0);
     let speed = rows(&s.speed, &|j| (6 - j) as f64);
     let accel = rows(&s.accel, &|j| (6 - j) as f64);
     let torque = rows(&s.torque, &|j| (j + 1) as f64);
-    let specs =
-        specs_from_series(&s.t, &angle, &speed, &accel, &torque, (0.0, 0.8), (0.0, 1.6), 0.4)
-            .unwrap();
+    let specs = specs_from_series(
+        &s.t,
+        &angle,
+        &speed,
+        &accel,
+        &torque,
+        (0.0, 0.8),
+        (0.0, 1.6),
+        0.4,
+    )
+    .unwrap();
     for joint in JointName::ALL {
         let j = joint.index();
         let col = |r: &[[f64; 6]]| r.iter().map(|row| row[j]).collect::<Vec<f64>>();
@@ -219,17 +312,29 @@ fn six_joint_rows_and_derived_tables() {
         let series = JointSeries::new(&s.t, &a, &v, &c, &tq).unwrap();
         let steady: JointSpec = joint_spec(&series, (0.0, 0.8), 0.4).unwrap();
         assert_eq!(specs.joint(SpecWindow::Steady, joint), &steady);
-        assert_eq!(&specs.whole[j], &joint_spec(&series, (0.0, 1.6), 0.4).unwrap());
+        assert_eq!(
+            &specs.whole[j],
+            &joint_spec(&series, (0.0, 1.6), 0.4).unwrap()
+        );
     }
     let max = specs.max_over_legs();
     let knee = max.steady[1];
     assert_eq!(knee.kind, JointKind::Knee);
     assert_eq!(knee.peak_torque, specs.steady[4].peak_torque.value); // knee_l: 5 x
     assert_eq!(knee.peak_speed, specs.steady[1].peak_speed.value); // knee_r: 5 x
-    assert_eq!(max.whole[2].peak_power, specs.whole[2].peak_power.value.max(specs.whole[5].peak_power.value));
+    assert_eq!(
+        max.whole[2].peak_power,
+        specs.whole[2]
+            .peak_power
+            .value
+            .max(specs.whole[5].peak_power.value)
+    );
 
     let rows = specs.csv_rows(SpecWindow::Steady);
-    assert_eq!(rows.each_ref().map(|r| r.joint.as_str()), ["hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"]);
+    assert_eq!(
+        rows.each_ref().map(|r| r.joint.as_str()),
+        ["hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"]
+    );
     assert_eq!(rows[1].values()[0], specs.steady[1].peak_torque.value);
     assert_eq!(rows[1].values()[5], specs.steady[1].negative_work);
     // The serde field names of a row are the header's columns, in order.
@@ -248,8 +353,14 @@ fn six_joint_rows_and_derived_tables() {
 #[test]
 fn joint_labels_and_kinds() {
     let names: Vec<&str> = JointName::ALL.iter().map(|j| j.name()).collect();
-    assert_eq!(names, ["hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"]);
+    assert_eq!(
+        names,
+        ["hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"]
+    );
     assert_eq!(JointName::AnkleL.kind(), JointKind::Ankle);
-    assert_eq!(JointKind::Knee.joints(), [JointName::KneeR, JointName::KneeL]);
+    assert_eq!(
+        JointKind::Knee.joints(),
+        [JointName::KneeR, JointName::KneeL]
+    );
     assert_eq!(JointKind::Hip.name(), "hip");
 }

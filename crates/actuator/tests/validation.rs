@@ -26,12 +26,40 @@ fn check_series(t: &[f64], speed: &[f64], torque: &[f64], expected: &[&str]) {
 #[test]
 fn bad_series() {
     check_series(&[0.0], &[0.0], &[0.0], &["`t`", "1 samples", ">= 2"]);
-    check_series(&[0.0, 1.0], &[0.0], &[0.0, 0.0], &["`speed`", "1 samples", "must have 2"]);
-    check_series(&[0.0, 1.0, 2.0], &[0.0; 3], &[0.0, 0.0, f64::NAN], &["`torque`[2]", "NaN", "finite"]);
-    check_series(&[0.0, f64::INFINITY], &[0.0; 2], &[0.0; 2], &["`t`[1]", "inf"]);
-    check_series(&[0.0, 1.0, 1.0], &[0.0; 3], &[0.0; 3], &["`t`[2] = 1 s", "t[1] = 1 s", "strictly increasing"]);
-    let err = JointSeries::new(&[0.0, 1.0], &[0.0; 2], &[0.0; 2], &[0.0, f64::NEG_INFINITY], &[0.0; 2]);
-    assert!(matches!(err, Err(ActuatorError::NonFinite { ref field, index: 1, .. }) if field == "accel"));
+    check_series(
+        &[0.0, 1.0],
+        &[0.0],
+        &[0.0, 0.0],
+        &["`speed`", "1 samples", "must have 2"],
+    );
+    check_series(
+        &[0.0, 1.0, 2.0],
+        &[0.0; 3],
+        &[0.0, 0.0, f64::NAN],
+        &["`torque`[2]", "NaN", "finite"],
+    );
+    check_series(
+        &[0.0, f64::INFINITY],
+        &[0.0; 2],
+        &[0.0; 2],
+        &["`t`[1]", "inf"],
+    );
+    check_series(
+        &[0.0, 1.0, 1.0],
+        &[0.0; 3],
+        &[0.0; 3],
+        &["`t`[2] = 1 s", "t[1] = 1 s", "strictly increasing"],
+    );
+    let err = JointSeries::new(
+        &[0.0, 1.0],
+        &[0.0; 2],
+        &[0.0; 2],
+        &[0.0, f64::NEG_INFINITY],
+        &[0.0; 2],
+    );
+    assert!(
+        matches!(err, Err(ActuatorError::NonFinite { ref field, index: 1, .. }) if field == "accel")
+    );
 }
 
 #[test]
@@ -43,7 +71,10 @@ fn bad_rows() {
     let err = JointColumns::from_rows(&t, &ok, &ok, &ok, &bad).unwrap_err();
     assert!(message(&err).contains("`torque[knee_l]`[1] = NaN"), "{err}");
     let err = JointColumns::from_rows(&t, &ok, &ok[..1], &ok, &ok).unwrap_err();
-    assert!(message(&err).contains("`speed rows` has 1 samples"), "{err}");
+    assert!(
+        message(&err).contains("`speed rows` has 1 samples"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -52,7 +83,10 @@ fn bad_windows_and_step_period() {
     let z = [0.0; 3];
     let s = JointSeries::new(&t, &z, &z, &z, &z).unwrap();
     let m = message(&joint_spec(&s, (1.0, 0.5), 1.0).unwrap_err());
-    assert!(m.contains("window [1, 0.5] s") && m.contains("start < end"), "{m}");
+    assert!(
+        m.contains("window [1, 0.5] s") && m.contains("start < end"),
+        "{m}"
+    );
     let m = message(&joint_spec(&s, (0.0, f64::NAN), 1.0).unwrap_err());
     assert!(m.contains("NaN"), "{m}");
     let m = message(&joint_spec(&s, (0.6, 0.9), 1.0).unwrap_err());
@@ -60,7 +94,10 @@ fn bad_windows_and_step_period() {
     let m = message(&joint_spec(&s, (0.4, 0.9), 1.0).unwrap_err());
     assert!(m.contains("holds 1 samples"), "{m}");
     let m = message(&joint_spec(&s, (0.0, 1.0), 0.0).unwrap_err());
-    assert!(m.contains("`step_period` = 0") && m.contains("> 0 s"), "{m}");
+    assert!(
+        m.contains("`step_period` = 0") && m.contains("> 0 s"),
+        "{m}"
+    );
     let motor = &load_motors_ron(CATALOGUE).unwrap()[0];
     assert!(gear_range(motor, &s, (2.0, 3.0)).is_err());
 }
@@ -81,9 +118,15 @@ fn catalogue_fixture_loads() {
 fn motor_round_trips_through_ron() {
     for m in load_motors_ron(CATALOGUE).unwrap() {
         assert_eq!(Motor::from_ron_str(&m.to_ron_string()).unwrap(), m);
-        assert_eq!(ron::from_str::<Motor>(&ron::to_string(&m).unwrap()).unwrap(), m);
+        assert_eq!(
+            ron::from_str::<Motor>(&ron::to_string(&m).unwrap()).unwrap(),
+            m
+        );
     }
-    let none = Motor { gear_ratios: None, ..load_motors_ron(CATALOGUE).unwrap()[0].clone() };
+    let none = Motor {
+        gear_ratios: None,
+        ..load_motors_ron(CATALOGUE).unwrap()[0].clone()
+    };
     assert_eq!(Motor::from_ron_str(&none.to_ron_string()).unwrap(), none);
 }
 
@@ -103,15 +146,47 @@ fn check_motor(from: &str, to: &str, expected: &[&str]) {
 #[test]
 fn bad_motor_fields() {
     Motor::from_ron_str(GOOD).unwrap();
-    check_motor("rated_torque: 0.2", "rated_torque: -0.2", &["`m`", "`rated_torque` = -0.2", "> 0 N m"]);
-    check_motor("peak_torque: 2.0", "peak_torque: 0.1", &["`peak_torque` = 0.1", ">= rated_torque = 0.2"]);
-    check_motor("no_load_speed: 800.0", "no_load_speed: 0.0", &["`no_load_speed` = 0", "> 0 rad/s"]);
-    check_motor("rated_speed: 700.0", "rated_speed: 900.0", &["`rated_speed` = 900", "(0, no_load_speed = 800]"]);
-    check_motor("rotor_inertia: 1e-5", "rotor_inertia: -1e-5", &["`rotor_inertia` = -0.00001", ">= 0 kg m^2"]);
-    check_motor("gear_efficiency: 0.8", "gear_efficiency: 1.2", &["`gear_efficiency` = 1.2", "(0, 1]"]);
-    check_motor("gear_efficiency: 0.8", "gear_efficiency: 0.0", &["`gear_efficiency` = 0"]);
+    check_motor(
+        "rated_torque: 0.2",
+        "rated_torque: -0.2",
+        &["`m`", "`rated_torque` = -0.2", "> 0 N m"],
+    );
+    check_motor(
+        "peak_torque: 2.0",
+        "peak_torque: 0.1",
+        &["`peak_torque` = 0.1", ">= rated_torque = 0.2"],
+    );
+    check_motor(
+        "no_load_speed: 800.0",
+        "no_load_speed: 0.0",
+        &["`no_load_speed` = 0", "> 0 rad/s"],
+    );
+    check_motor(
+        "rated_speed: 700.0",
+        "rated_speed: 900.0",
+        &["`rated_speed` = 900", "(0, no_load_speed = 800]"],
+    );
+    check_motor(
+        "rotor_inertia: 1e-5",
+        "rotor_inertia: -1e-5",
+        &["`rotor_inertia` = -0.00001", ">= 0 kg m^2"],
+    );
+    check_motor(
+        "gear_efficiency: 0.8",
+        "gear_efficiency: 1.2",
+        &["`gear_efficiency` = 1.2", "(0, 1]"],
+    );
+    check_motor(
+        "gear_efficiency: 0.8",
+        "gear_efficiency: 0.0",
+        &["`gear_efficiency` = 0"],
+    );
     check_motor("min: 50.0", "min: -5.0", &["`gear_ratios.min` = -5"]);
-    check_motor("max: 160.0", "max: 40.0", &["`gear_ratios.max` = 40", ">= gear_ratios.min = 50"]);
+    check_motor(
+        "max: 160.0",
+        "max: 40.0",
+        &["`gear_ratios.max` = 40", ">= gear_ratios.min = 50"],
+    );
     check_motor("name: \"m\"", "name: \" \"", &["`name`", "non-empty"]);
     // Parse errors: unknown field, missing field, wrong type, with their position.
     check_motor("rated_speed", "rated_sped", &["line 2", "rated_sped"]);
@@ -123,12 +198,18 @@ fn bad_motor_fields() {
 fn bad_catalogues() {
     let dup = format!("[{GOOD}, {GOOD}]");
     let m = message(&load_motors_ron(&dup).unwrap_err());
-    assert!(m.contains("`m`") && m.contains("motors[0]") && m.contains("motors[1]"), "{m}");
+    assert!(
+        m.contains("`m`") && m.contains("motors[0]") && m.contains("motors[1]"),
+        "{m}"
+    );
     let bad = format!("[{GOOD}, {}]", GOOD.replace("0.8,", "1.5,"));
     let m = message(&load_motors_ron(&bad).unwrap_err());
     assert!(m.contains("`gear_efficiency` = 1.5"), "{m}");
     assert_eq!(load_motors_ron("[]").unwrap(), vec![]);
-    assert!(matches!(load_motors_ron("[("), Err(ActuatorError::Parse { .. })));
+    assert!(matches!(
+        load_motors_ron("[("),
+        Err(ActuatorError::Parse { .. })
+    ));
 }
 
 #[test]
