@@ -19,18 +19,20 @@ use crate::model::Model;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SimParams {
-    /// The integrator (default [`IntegratorKind::Rk4`]).
+    /// The integrator (default [`IntegratorKind::DormandPrince`]: on stiff contact it reaches
+    /// a given torque accuracy with the fewest RHS evaluations, see
+    /// `docs/method/dynamics-sim.md`).
     pub integrator: IntegratorKind,
-    /// [s] Fixed step of RK4 and semi-implicit Euler; first trial step of Dormand-Prince
-    /// (default 5e-4).
+    /// [s] Fixed step of RK4 and semi-implicit Euler (an output interval is split into
+    /// equal steps of at most `dt`); first trial step of Dormand-Prince (default 1e-3).
     pub dt: f64,
     /// [s] Interval of the output samples, independent of the steps (default 1e-3).
     pub output_interval: f64,
-    /// [-] Relative tolerance of Dormand-Prince (default 1e-6).
+    /// [-] Relative tolerance of Dormand-Prince (default 1e-5).
     pub rtol: f64,
-    /// [m, m/s, rad, rad/s] Absolute tolerance of Dormand-Prince (default 1e-8).
+    /// [m, m/s, rad, rad/s] Absolute tolerance of Dormand-Prince (default 1e-7).
     pub atol: f64,
-    /// [s] Smallest step of Dormand-Prince; needing less is an error (default 1e-8).
+    /// [s] Smallest step of Dormand-Prince; needing less is an error (default 1e-9).
     pub dt_min: f64,
     /// [s] Largest step of Dormand-Prince (default 1e-2).
     pub dt_max: f64,
@@ -45,12 +47,12 @@ pub struct SimParams {
 impl Default for SimParams {
     fn default() -> Self {
         SimParams {
-            integrator: IntegratorKind::Rk4,
-            dt: 5e-4,
+            integrator: IntegratorKind::DormandPrince,
+            dt: 1e-3,
             output_interval: 1e-3,
-            rtol: 1e-6,
-            atol: 1e-8,
-            dt_min: 1e-8,
+            rtol: 1e-5,
+            atol: 1e-7,
+            dt_min: 1e-9,
             dt_max: 1e-2,
             max_penetration: 0.05,
             max_base_speed: 20.0,
