@@ -3,7 +3,8 @@
 //! error type's thread-safety.
 
 use walkspec_actuator::{
-    ActuatorError, JointColumns, JointSeries, Motor, gear_range, joint_spec, load_motors_ron,
+    ActuatorError, JointColumns, JointSeries, Motor, check_ratio, gear_range, joint_spec,
+    load_motors_ron,
 };
 
 const CATALOGUE: &str = include_str!("../../../fixtures/motors/catalogue.ron");
@@ -99,7 +100,17 @@ fn bad_windows_and_step_period() {
         "{m}"
     );
     let motor = &load_motors_ron(CATALOGUE).unwrap()[0];
-    assert!(gear_range(motor, &s, (2.0, 3.0)).is_err());
+    let m = message(&gear_range(motor, &s, (2.0, 3.0)).unwrap_err());
+    assert!(m.contains("holds 0 samples"), "{m}");
+    let m = message(&check_ratio(motor, &s, (0.0, 1.0), 0.0).unwrap_err());
+    assert!(m.contains("`ratio` = 0") && m.contains("> 0"), "{m}");
+    // A motor built in code is validated too.
+    let bad = Motor {
+        gear_efficiency: f64::NAN,
+        ..motor.clone()
+    };
+    let m = message(&gear_range(&bad, &s, (0.0, 1.0)).unwrap_err());
+    assert!(m.contains("`gear_efficiency` = NaN"), "{m}");
 }
 
 #[test]
