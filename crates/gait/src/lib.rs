@@ -1,1 +1,34 @@
-//! walkspec-gait (under construction: see docs/architecture.md).
+//! walkspec-gait: from walking parameters to the walking pattern of Huang et al. 1999,
+//! section 2: foot trajectories (eqs. 1-3, toe and heel pivots kept on the ground), hip
+//! height (eq. 4), hip x (eq. 5) chosen by a search over `(x_sd, x_ed)` for the largest ZMP
+//! stability margin (Appendix B), and joint trajectories by leg inverse kinematics.
+//!
+//! No dynamics and no contact model: stability is judged by the ZMP alone.
+//!
+//! ```
+//! use walkspec_gait::{WalkParams, plan};
+//! use walkspec_model::Biped;
+//! let robot = Biped::huang1999();
+//! let pattern = plan(&robot, &WalkParams::huang1999()).unwrap();
+//! assert!(pattern.search().candidates > 0);
+//! let s = pattern.eval(0.5 * pattern.duration());
+//! assert!(s.q[4] > 0.0); // the right knee is bent
+//! ```
+
+mod curve;
+mod error;
+mod foot;
+mod highest;
+mod params;
+mod pattern;
+mod plan;
+mod search;
+mod timeline;
+
+pub use error::GaitError;
+pub use highest::highest_hip;
+pub use params::{SearchSettings, WalkParams};
+pub use pattern::{Pattern, PatternState, Trajectory, TrajectorySample, plan, plan_with};
+pub use search::SearchReport;
+pub use timeline::Phase;
+pub use walkspec_zmp::FootContact;

@@ -1,0 +1,83 @@
+//! Cubic splines with value, slope and curvature prescribed at both ends.
+//!
+//! A clamped cubic spline fixes the end slopes; to also fix the end curvatures, one extra
+//! knot with a free value is inserted in the first and in the last interval (at their
+//! midpoints; at 1/3 and 2/3 when there is a single interval). The spline is linear in its
+//! data (values and end slopes), so the two free values solve a 2x2 linear system built
+//! from three auxiliary splines. The result is one C2 cubic spline.
+
+use walkspec_spline::{Boundary, CubicSpline};
+
+use crate::GaitError;
+
+/// Value, slope [f/t] and curvature [f/t^2] at one end.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct EndState {
+    /// [f/t] first derivative.
+    pub(crate) slope: f64,
+    /// [f/t^2] second derivative.
+    pub(crate) curvature: f64,
+}
+
+impl EndState {
+    /// At rest: zero slope and zero curvature.
+    pub(crate) const REST: EndState = EndState {
+        slope: 0.0,
+        curvature: 0.0,
+    };
+}
+
+/// The C2 cubic spline through `(knots[j], values[j])` (at least 2 knots) with the given
+/// slope and curvature at both ends, using two extra free knots (see the module docs).
+pub(crate) fn spline_with_ends(
+    knots: &[f64],
+    values: &[f64],
+    start: EndState,
+    end: EndState,
+) -> Result<CubicSpline, GaitError> {
+    let n = knots.len();
+    debug_assert!(n >= 2 && values.len() == n);
+    let (ta, tb) = if n == 2 {
+        let h = knots[1] - knots[0];
+        (knots[0] + h / 3.0, knots[0] + 2.0 * h / 3.0)
+    } else {
+        (
+            0.5 * (knots[0] + knots[1]),
+            0.5 * (knots[n - 2] + knots[n - 1]),
+        )
+    };
+    // Full knot vector: ta inserted after knots[0], tb before knots[n-1].
+    let mut t = Vec::with_capacity(n + 2);
+    t.push(knots[0]);
+    t.push(ta);
+    t.extend_from_slice(&knots[1..n - 1]);
+    t.push(tb);
+    t.push(knots[n - 1]);
+    // Values with the free ones set to (ua, ub); `scale` = 0 zeroes the given values.
+    let fill = |ua: f64, ub: f64, scale: f64| -> Vec<f64> {
+        let mut f = Vec::with_capacity(n + 2);
+        f.push(scale * values[0]);
+        f.push(ua);
+        f.extend(values[1..n - 1].iter().map(|v| scale * v));
+        f.push(ub);
+        f.push(scale * values[n - 1]);
+        f
+    };
+    let (t_first, t_last) = (knots[0], knots[n - 1]);
+    let clamped = |f: &[f64], s0: f64, s1: f64| {
+        CubicSpline::new(&t, f, Boundary::Clamped(s0), Boundary::Clamped(s1))
+    };
+    let base = clamped(&fill(0.0, 0.0, 1.0), start.slope, end.slope)?;
+    let sa = clamped(&fill(1.0, 0.0, 0.0), 0.0, 0.0)?;
+    let sb = clamped(&fill(0.0, 1.0, 0.0), 0.0, 0.0)?;
+    // Curvatures at both ends: base + ua sa + ub sb = targets (Cramer's rule; the matrix is
+    // well conditioned: each free knot dominates the curvature at its own end).
+    let r0 = start.curvature - base.second_derivative(t_first);
+    let r1 = end.curvature - base.second_derivative(t_last);
+    let (a00, a01) = (sa.second_derivative(t_first), sb.second_derivative(t_first));
+    let (a10, a11) = (sa.second_derivative(t_last), sb.second_derivative(t_last));
+    let det = a00 * a11 - a01 * a10;
+    let ua = (r0 * a11 - a01 * r1) / det;
+    let ub = (a00 * r1 - a10 * r0) / det;
+    Ok(clamped(&fill(ua, ub, 1.0), start.slope, end.slope)?)
+}

@@ -1,0 +1,347 @@
+//! Walking parameters (the paper's symbols), their RON form and their validation.
+
+use serde::{Deserialize, Serialize};
+use walkspec_model::Biped;
+
+use crate::GaitError;
+
+/// Settings of the `(x_sd, x_ed)` search for the largest stability margin.
+///
+/// Written in RON as `search: (x_sd: (min, max), x_ed: (min, max), grid: n, refine: k, tolerance: t)`;
+/// every field may be omitted (defaults below).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SearchSettings {
+    /// [m] Range `(min, max)` searched for x_sd, the distance from the hip back to the stance
+    /// ankle at the start of single support. Must satisfy `0 < min < max < D_s`.
+    /// Default `(0.02, 0.30)`: the paper's range is `(0, D_s)`, but for D_s = 0.5 m hip
+    /// positions beyond ~0.3 m from the stance ankle are out of the legs' reach.
+    pub x_sd: (f64, f64),
+    /// [m] Range `(min, max)` searched for x_ed, the distance from the stance ankle forward
+    /// to the hip at the end of single support. Same rules and default as `x_sd`.
+    pub x_ed: (f64, f64),
+    /// [-] Points per axis of the coarse grid, in `[2, 101]`. Default 7.
+    pub grid: usize,
+    /// [-] Maximum number of refinement iterations (compass search around the best grid
+    /// point, 8 neighbours, step halved when no neighbour improves), in `[0, 1000]`. Default 40.
+    pub refine: usize,
+    /// [m] The refinement stops when its step is below this, in `(0, 0.1]`. Default 1e-4 m.
+    pub tolerance: f64,
+}
+
+impl Default for SearchSettings {
+    fn default() -> Self {
+        SearchSettings {
+            x_sd: (0.02, 0.30),
+            x_ed: (0.02, 0.30),
+            grid: 7,
+            refine: 40,
+            tolerance: 1e-4,
+        }
+    }
+}
+
+fn default_sample_rate() -> f64 {
+    200.0
+}
+
+fn default_stand() -> f64 {
+    0.5
+}
+
+/// Walking parameters of Huang et al. 1999, section 2, in SI units.
+///
+/// Field names in files (RON) and CSV headers are the paper's symbols (`D_s`, `T_c`, ...);
+/// the Rust names say what they mean. Every value is checked by [`WalkParams::validate`].
+///
+/// The walk: the robot stands still with its feet `D_s` apart (right foot behind, ankle at
+/// x = 0; left foot ahead at x = D_s), shifts its hip, takes `steps` steps of length `D_s`
+/// (each foot in turn, the right first, each swing covering `2 D_s` except the first of
+/// each foot which also covers `2 D_s` from its starting place: the right foot goes
+/// 0 -> 2 D_s, the left D_s -> 3 D_s, ...), and stops with its feet again `D_s` apart.
+/// See `docs/method/gait.md`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WalkParams {
+    /// [-] Number of steps (foot swings), in `[4, 1000]`. At least 4 so that the steady
+    /// window (steps 1 to N-2, a whole number of two-step cycles) holds one full cycle.
+    pub steps: usize,
+    /// [m] D_s: step length (distance between the feet in double support), in `(0, 2]`.
+    #[serde(rename = "D_s")]
+    pub step_length: f64,
+    /// [s] T_c: step period (one step, from one heel strike to the next), in `(0, 10]`.
+    #[serde(rename = "T_c")]
+    pub step_period: f64,
+    /// [s] T_d: double-support time, in `(0, T_c)`.
+    #[serde(rename = "T_d")]
+    pub double_support: f64,
+    /// [s] T_o: time of the swing foot's highest point, from the step's start, in `(T_d, T_c)`.
+    #[serde(rename = "T_o")]
+    pub apex_time: f64,
+    /// [m] L_ao: forward distance of the swing ankle's highest point from where the swing
+    /// started (`k D_s`), in `(0, 2 D_s)`.
+    #[serde(rename = "L_ao")]
+    pub apex_forward: f64,
+    /// [m] H_ao: ankle height at the swing foot's highest point, in `(l_an, 2]`; the sole
+    /// clears the ground by about `H_ao - l_an`.
+    #[serde(rename = "H_ao")]
+    pub apex_height: f64,
+    /// [rad] q_b: foot slope at lift-off (a positive magnitude; the foot pitch is `+q_b`,
+    /// toe down), in `[0, pi/2)`.
+    #[serde(rename = "q_b")]
+    pub lift_off_slope: f64,
+    /// [rad] q_f: foot slope at landing (a positive magnitude; the foot pitch is `-q_f`,
+    /// toe up), in `[0, pi/2)`.
+    #[serde(rename = "q_f")]
+    pub landing_slope: f64,
+    /// [m] H_hmin: hip height at the middle of double support, in `(0, H_hmax]`.
+    #[serde(rename = "H_hmin")]
+    pub hip_height_min: f64,
+    /// [m] H_hmax: hip height at the middle of single support, in `[H_hmin, l_an + l_th + l_sh]`.
+    #[serde(rename = "H_hmax")]
+    pub hip_height_max: f64,
+    /// [rad] Ground slopes `(q_s(k), q_e(k))` under the foot at the start and the end of
+    /// swing k (eq. 1). Empty (the default) means level ground. Only level ground is
+    /// implemented: a non-empty list must have one entry per step, each `(0.0, 0.0)`.
+    #[serde(default)]
+    pub ground_slopes: Vec<(f64, f64)>,
+    /// The `(x_sd, x_ed)` search settings.
+    #[serde(default)]
+    pub search: SearchSettings,
+    /// [Hz] Rate at which the ZMP is evaluated in the search and trajectories are sampled,
+    /// in `[10, 100000]`. Default 200 Hz.
+    #[serde(default = "default_sample_rate")]
+    pub sample_rate: f64,
+    /// [s] Standing time before and after the walk (the pattern holds the standing pose at
+    /// rest; a simulation settles on the ground during it), in `[0, 100]`. Default 0.5 s.
+    #[serde(default = "default_stand")]
+    pub stand: f64,
+}
+
+impl WalkParams {
+    /// The project's walk for the paper's figures (2.0 km/h: D_s = 0.5 m, T_c = 0.9 s), equal
+    /// to `fixtures/walks/huang1999.ron` (a test checks it). The paper does not print the
+    /// other values; the fixture explains each choice.
+    pub fn huang1999() -> WalkParams {
+        WalkParams {
+            steps: 4,
+            step_length: 0.5,
+            step_period: 0.9,
+            double_support: 0.18,
+            apex_time: 0.468,
+            apex_forward: 0.40,
+            apex_height: 0.20,
+            lift_off_slope: 0.25,
+            landing_slope: 0.25,
+            hip_height_min: 0.78,
+            hip_height_max: 0.80,
+            ground_slopes: Vec::new(),
+            search: SearchSettings::default(),
+            sample_rate: 200.0,
+            stand: 0.5,
+        }
+    }
+
+    /// Parses a RON document (unknown fields are errors, with line and column). Does not
+    /// validate: call [`WalkParams::validate`] with the robot.
+    pub fn from_ron_str(text: &str) -> Result<WalkParams, GaitError> {
+        ron::from_str(text).map_err(|e| GaitError::Parse {
+            line: e.span.start.line,
+            column: e.span.start.col,
+            message: e.code.to_string(),
+        })
+    }
+
+    /// Serializes to pretty RON (the inverse of [`WalkParams::from_ron_str`]).
+    pub fn to_ron_string(&self) -> String {
+        ron::ser::to_string_pretty(self, ron::ser::PrettyConfig::default())
+            .expect("walk parameters of plain numbers always serialize")
+    }
+
+    /// Checks every field and the relations between them, then that the legs of `biped`
+    /// can reach the hip height at every sampled time (whatever the hip x).
+    ///
+    /// The error names the field (as written in files), its value and the allowed range,
+    /// or the relation broken, or the time and the hip-ankle distance against the leg length.
+    pub fn validate(&self, biped: &Biped) -> Result<(), GaitError> {
+        self.validate_fields(biped)?;
+        crate::plan::check_reach(biped, self)
+    }
+
+    /// Field and relation checks only (no trajectories).
+    pub(crate) fn validate_fields(&self, biped: &Biped) -> Result<(), GaitError> {
+        let p = self;
+        if !(4..=1000).contains(&p.steps) {
+            return Err(GaitError::invalid(
+                "steps",
+                p.steps as f64,
+                "an integer in [4, 1000] (4 = start step, one steady two-step cycle, stop step)",
+            ));
+        }
+        in_range("D_s", p.step_length, 0.0, false, 2.0, true, "m")?;
+        in_range("T_c", p.step_period, 0.0, false, 10.0, true, "s")?;
+        in_range(
+            "T_d",
+            p.double_support,
+            0.0,
+            false,
+            p.step_period,
+            false,
+            "s (T_c)",
+        )?;
+        finite("T_o", p.apex_time)?;
+        if !(p.double_support < p.apex_time && p.apex_time < p.step_period) {
+            return Err(GaitError::Relation {
+                fields: "T_d, T_o, T_c".into(),
+                relation: "T_d < T_o < T_c".into(),
+                detail: format!(
+                    "T_d = {} s, T_o = {} s, T_c = {} s",
+                    p.double_support, p.apex_time, p.step_period
+                ),
+            });
+        }
+        in_range(
+            "L_ao",
+            p.apex_forward,
+            0.0,
+            false,
+            2.0 * p.step_length,
+            false,
+            "m (2 D_s)",
+        )?;
+        in_range(
+            "H_ao",
+            p.apex_height,
+            biped.foot.ankle_height,
+            false,
+            2.0,
+            true,
+            "m (the lower end is l_an: the sole must clear the ground)",
+        )?;
+        let half_pi = std::f64::consts::FRAC_PI_2;
+        in_range("q_b", p.lift_off_slope, 0.0, true, half_pi, false, "rad")?;
+        in_range("q_f", p.landing_slope, 0.0, true, half_pi, false, "rad")?;
+        in_range("H_hmin", p.hip_height_min, 0.0, false, 10.0, true, "m")?;
+        finite("H_hmax", p.hip_height_max)?;
+        if p.hip_height_min > p.hip_height_max {
+            return Err(GaitError::Relation {
+                fields: "H_hmin, H_hmax".into(),
+                relation: "H_hmin <= H_hmax".into(),
+                detail: format!(
+                    "H_hmin = {} m, H_hmax = {} m",
+                    p.hip_height_min, p.hip_height_max
+                ),
+            });
+        }
+        let top = biped.standing_hip_height();
+        in_range(
+            "H_hmax",
+            p.hip_height_max,
+            p.hip_height_min,
+            true,
+            top,
+            true,
+            "m (H_hmin, l_an + l_th + l_sh: legs straight)",
+        )?;
+        if !p.ground_slopes.is_empty() && p.ground_slopes.len() != p.steps {
+            return Err(GaitError::Relation {
+                fields: "ground_slopes, steps".into(),
+                relation: "ground_slopes is empty or has one entry per step".into(),
+                detail: format!("{} entries for steps = {}", p.ground_slopes.len(), p.steps),
+            });
+        }
+        for (k, &(qs, qe)) in p.ground_slopes.iter().enumerate() {
+            for (which, v) in [(0, qs), (1, qe)] {
+                if v != 0.0 {
+                    return Err(GaitError::invalid(
+                        format!("ground_slopes[{k}].{which}"),
+                        v,
+                        "0 rad (only level ground is implemented)",
+                    ));
+                }
+            }
+        }
+        let s = &p.search;
+        for (name, (lo, hi)) in [("x_sd", s.x_sd), ("x_ed", s.x_ed)] {
+            let allowed = format!("m in (0, D_s = {})", p.step_length);
+            in_range(
+                &format!("search.{name}.0"),
+                lo,
+                0.0,
+                false,
+                p.step_length,
+                false,
+                &allowed,
+            )?;
+            in_range(
+                &format!("search.{name}.1"),
+                hi,
+                0.0,
+                false,
+                p.step_length,
+                false,
+                &allowed,
+            )?;
+            if lo >= hi {
+                return Err(GaitError::Relation {
+                    fields: format!("search.{name}"),
+                    relation: "min < max".into(),
+                    detail: format!("search.{name} = ({lo}, {hi}) m"),
+                });
+            }
+        }
+        if !(2..=101).contains(&s.grid) {
+            return Err(GaitError::invalid(
+                "search.grid",
+                s.grid as f64,
+                "an integer in [2, 101]",
+            ));
+        }
+        if s.refine > 1000 {
+            return Err(GaitError::invalid(
+                "search.refine",
+                s.refine as f64,
+                "an integer in [0, 1000]",
+            ));
+        }
+        in_range("search.tolerance", s.tolerance, 0.0, false, 0.1, true, "m")?;
+        in_range("sample_rate", p.sample_rate, 10.0, true, 1e5, true, "Hz")?;
+        in_range("stand", p.stand, 0.0, true, 100.0, true, "s")?;
+        Ok(())
+    }
+}
+
+fn finite(field: &str, value: f64) -> Result<(), GaitError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(GaitError::invalid(field, value, "a finite number"))
+    }
+}
+
+/// Checks `lo <(=) value <(=) hi`, naming the field and the range.
+fn in_range(
+    field: &str,
+    value: f64,
+    lo: f64,
+    lo_closed: bool,
+    hi: f64,
+    hi_closed: bool,
+    unit: &str,
+) -> Result<(), GaitError> {
+    let above = if lo_closed { value >= lo } else { value > lo };
+    let below = if hi_closed { value <= hi } else { value < hi };
+    if value.is_finite() && above && below {
+        Ok(())
+    } else {
+        let (l, r) = (
+            if lo_closed { "[" } else { "(" },
+            if hi_closed { "]" } else { ")" },
+        );
+        Err(GaitError::invalid(
+            field,
+            value,
+            format!("finite and in {l}{lo}, {hi}{r} {unit}"),
+        ))
+    }
+}

@@ -1,0 +1,196 @@
+//! The planned walking pattern: joint trajectories of the whole walk, evaluated at any time.
+
+use walkspec_model::{Biped, NQ};
+use walkspec_zmp::{FootContact, SupportRule, signed_margin};
+
+use crate::plan::{WalkPlan, sample_times, zmp_of};
+use crate::search::{SearchReport, evaluate, search};
+use crate::timeline::Phase;
+use crate::{GaitError, WalkParams};
+
+/// The pattern's state at one time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PatternState {
+    /// Generalized coordinates `[x_b, z_b, phi_b, hip_R, knee_R, ankle_R, hip_L, knee_L,
+    /// ankle_L]` [m, m, rad, rad...].
+    pub q: [f64; NQ],
+    /// Their rates [m/s, rad/s].
+    pub v: [f64; NQ],
+    /// Their accelerations [m/s^2, rad/s^2].
+    pub a: [f64; NQ],
+    /// Phase of the walk.
+    pub phase: Phase,
+    /// How each foot touches the ground, `[right, left]`.
+    pub contacts: [FootContact; 2],
+}
+
+/// One sample of a [`Trajectory`].
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TrajectorySample {
+    /// [s] Time from the pattern's start.
+    pub t: f64,
+    /// Phase of the walk.
+    pub phase: Phase,
+    /// Generalized coordinates [m, rad] (order of `walkspec_model::NQ`).
+    pub q: [f64; NQ],
+    /// Rates [m/s, rad/s].
+    pub v: [f64; NQ],
+    /// Accelerations [m/s^2, rad/s^2].
+    pub a: [f64; NQ],
+    /// [m] World x of the multi-body ZMP (NaN if it does not exist).
+    pub zmp_x: f64,
+    /// [m] Sole-hull support interval `(min, max)` along x.
+    pub support: (f64, f64),
+    /// [m] Signed sole-hull stability margin (negative outside).
+    pub margin: f64,
+}
+
+/// The pattern sampled at the walk's sample rate.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Trajectory {
+    /// Samples at `t = i / sample_rate`, `i = 0..=floor(duration * sample_rate)`.
+    pub samples: Vec<TrajectorySample>,
+}
+
+/// A planned walk: foot trajectories (eqs. 1-3), hip height (eq. 4) and hip x (eq. 5) with
+/// the chosen `(x_sd, x_ed)`, and the joint trajectories from leg IK.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pattern {
+    plan: WalkPlan,
+    params: WalkParams,
+    report: SearchReport,
+}
+
+/// Validates `params`, searches `(x_sd, x_ed)` for the largest sole-hull margin over the
+/// whole walk and builds the pattern.
+///
+/// Errors: any validation failure ([`WalkParams::validate`]); no feasible candidate.
+pub fn plan(biped: &Biped, params: &WalkParams) -> Result<Pattern, GaitError> {
+    params.validate(biped)?;
+    let plan = WalkPlan::new(biped, params)?;
+    let report = search(&plan, params)?;
+    Ok(Pattern {
+        plan,
+        params: params.clone(),
+        report,
+    })
+}
+
+/// Validates `params` and builds the pattern with the given `x_sd`, `x_ed` [m] (no search).
+///
+/// Errors: validation; `x_sd` or `x_ed` outside `(0, D_s)`; a leg out of reach (or
+/// stretched) or no ZMP at some sample time ([`GaitError::Infeasible`]).
+pub fn plan_with(
+    biped: &Biped,
+    params: &WalkParams,
+    x_sd: f64,
+    x_ed: f64,
+) -> Result<Pattern, GaitError> {
+    params.validate(biped)?;
+    for (name, v) in [("x_sd", x_sd), ("x_ed", x_ed)] {
+        if !(v.is_finite() && v > 0.0 && v < params.step_length) {
+            return Err(GaitError::invalid(
+                name,
+                v,
+                format!("finite and in (0, D_s = {}) m", params.step_length),
+            ));
+        }
+    }
+    let plan = WalkPlan::new(biped, params)?;
+    let report = evaluate(&plan, params, x_sd, x_ed)?;
+    Ok(Pattern {
+        plan,
+        params: params.clone(),
+        report,
+    })
+}
+
+impl Pattern {
+    /// State at time `t` [s]: continuous (C2) in `t`, no allocation. Before 0 and after
+    /// [`Pattern::duration`] it holds the standing pose at rest.
+    ///
+    /// If the legs could not reach at `t` (impossible at the sample times, which the plan
+    /// checked; between them only for a leg within ~1e-5 rad of straight), the hip-ankle
+    /// vector is shortened to just within reach for that leg.
+    pub fn eval(&self, t: f64) -> PatternState {
+        let f = self.plan.frame(t);
+        let (x_sd, x_ed) = (self.report.x_sd, self.report.x_ed);
+        let k = match f.kin(&self.plan.biped, x_sd, x_ed) {
+            Ok(k) => k,
+            Err(_) => self.plan.kin_within_reach(&f, x_sd, x_ed),
+        };
+        PatternState {
+            q: k.q,
+            v: k.v,
+            a: k.a,
+            phase: f.phase,
+            contacts: f.contacts,
+        }
+    }
+
+    /// [s] Total duration: standing, hip start, `steps` steps, hip stop, standing.
+    pub fn duration(&self) -> f64 {
+        self.plan.timeline.duration
+    }
+
+    /// `(start, end)` [s] of the steady steps: steps 1 to N-2 rounded down to whole two-step
+    /// cycles (`2 T_c` each), so both legs swing equally; excludes the start and the stop.
+    pub fn steady_window(&self) -> (f64, f64) {
+        self.plan.timeline.steady_window()
+    }
+
+    /// `(first toe-off start, last foot flat)` [s]: the span of the steps.
+    pub fn walking_window(&self) -> (f64, f64) {
+        (self.plan.timeline.t0, self.plan.timeline.t_f)
+    }
+
+    /// The search's result (or the margins of the given `(x_sd, x_ed)` for [`plan_with`]).
+    pub fn search(&self) -> &SearchReport {
+        &self.report
+    }
+
+    /// The walking parameters.
+    pub fn params(&self) -> &WalkParams {
+        &self.params
+    }
+
+    /// The robot the pattern was planned for.
+    pub fn biped(&self) -> &Biped {
+        &self.plan.biped
+    }
+
+    /// [m] The chosen `(x_sd, x_ed)`.
+    pub fn hip_offsets(&self) -> (f64, f64) {
+        (self.report.x_sd, self.report.x_ed)
+    }
+
+    /// Samples at the walk's sample rate with the ZMP of `biped` (normally the planning
+    /// robot, [`Pattern::biped`]), the sole-hull support interval and the signed margin.
+    pub fn sample(&self, biped: &Biped) -> Trajectory {
+        let (x_sd, x_ed) = (self.report.x_sd, self.report.x_ed);
+        let samples = sample_times(&self.plan.timeline, self.params.sample_rate)
+            .map(|t| {
+                let f = self.plan.frame(t);
+                let k = match f.kin(&self.plan.biped, x_sd, x_ed) {
+                    Ok(k) => k,
+                    Err(_) => self.plan.kin_within_reach(&f, x_sd, x_ed),
+                };
+                let zmp = zmp_of(biped, &k).unwrap_or(f64::NAN);
+                let support = f
+                    .support(SupportRule::SoleHull)
+                    .expect("a foot always touches");
+                TrajectorySample {
+                    t,
+                    phase: f.phase,
+                    q: k.q,
+                    v: k.v,
+                    a: k.a,
+                    zmp_x: zmp,
+                    support,
+                    margin: signed_margin(zmp, support),
+                }
+            })
+            .collect();
+        Trajectory { samples }
+    }
+}

@@ -1,0 +1,306 @@
+//! The IK-independent parts of a walk: the clock, both feet, the hip height (eq. 4) and the
+//! hip x (eq. 5) as a linear function of `(x_sd, x_ed)`; and the per-time evaluation shared
+//! by the search, [`crate::Pattern::eval`] and [`crate::Pattern::sample`].
+
+use walkspec_model::{Biped, LinkState, Motion2, NLINKS, NQ, Pose2, Side, leg_ik, link_states};
+use walkspec_spline::CubicSpline;
+use walkspec_zmp::{FootContact, SupportRule, support_interval_from_points, zmp_x_from_states};
+
+use crate::curve::{EndState, spline_with_ends};
+use crate::foot::{SwingShape, still};
+use crate::timeline::{FootPhase, Phase, Timeline};
+use crate::{GaitError, WalkParams};
+
+/// Everything about a walk that does not depend on `(x_sd, x_ed)`.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct WalkPlan {
+    pub(crate) biped: Biped,
+    pub(crate) timeline: Timeline,
+    pub(crate) swing: SwingShape,
+    /// z_h(t), eq. (4), at rest at both ends.
+    pub(crate) hip_z: CubicSpline,
+    /// x_h(t) = base + x_sd * per_sd + x_ed * per_ed, eq. (5), at rest at both ends.
+    pub(crate) hip_x: [CubicSpline; 3],
+}
+
+/// The IK-independent state at one time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Frame {
+    pub(crate) t: f64,
+    /// Hip height (x filled in per candidate), trunk upright.
+    pub(crate) hip_z: (f64, f64, f64),
+    /// The three hip-x basis functions' (value, rate, acceleration).
+    pub(crate) hip_x: [(f64, f64, f64); 3],
+    pub(crate) right: Motion2,
+    pub(crate) left: Motion2,
+    pub(crate) contacts: [FootContact; 2],
+    pub(crate) phase: Phase,
+    /// Heel and toe x [m], `[heel_R, toe_R, heel_L, toe_L]`.
+    pub(crate) points_x: [f64; 4],
+}
+
+/// Kinematics of one candidate at one frame.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Kin {
+    pub(crate) q: [f64; NQ],
+    pub(crate) v: [f64; NQ],
+    pub(crate) a: [f64; NQ],
+}
+
+impl WalkPlan {
+    /// Builds the feet and hip splines (fields already validated).
+    pub(crate) fn new(biped: &Biped, p: &WalkParams) -> Result<Self, GaitError> {
+        let tl = Timeline::new(p);
+        let swing = SwingShape::new(biped, p)?;
+        let n = p.steps;
+        let (tc, td, ds) = (tl.tc, tl.td, tl.ds);
+        // Eq. (4): H_hmin at kT_c + T_d/2 (k = 0..=N), H_hmax at kT_c + (T_c + T_d)/2.
+        let mut zk = vec![tl.t_a];
+        let mut zv = vec![p.hip_height_min];
+        for k in 0..=n {
+            let s = tl.t0 + k as f64 * tc;
+            zk.push(s + 0.5 * td);
+            zv.push(p.hip_height_min);
+            if k < n {
+                zk.push(s + 0.5 * (tc + td));
+                zv.push(p.hip_height_max);
+            }
+        }
+        zk.push(tl.t_b);
+        zv.push(p.hip_height_min);
+        let hip_z = spline_with_ends(&zk, &zv, EndState::REST, EndState::REST)?;
+        // Eq. (5): (k+1)D_s - x_sd at kT_c + T_d, (k+1)D_s + x_ed at (k+1)T_c, k = 0..N;
+        // at rest midway between the feet at both ends.
+        let mut xk = vec![tl.t_a];
+        let mut base = vec![0.5 * ds];
+        let mut per_sd = vec![0.0];
+        let mut per_ed = vec![0.0];
+        for k in 0..n {
+            let s = tl.t0 + k as f64 * tc;
+            let stance = (k + 1) as f64 * ds;
+            xk.push(s + td);
+            base.push(stance);
+            per_sd.push(-1.0);
+            per_ed.push(0.0);
+            xk.push(s + tc);
+            base.push(stance);
+            per_sd.push(0.0);
+            per_ed.push(1.0);
+        }
+        xk.push(tl.t_b);
+        base.push((n as f64 + 0.5) * ds);
+        per_sd.push(0.0);
+        per_ed.push(0.0);
+        let hip_x = [
+            spline_with_ends(&xk, &base, EndState::REST, EndState::REST)?,
+            spline_with_ends(&xk, &per_sd, EndState::REST, EndState::REST)?,
+            spline_with_ends(&xk, &per_ed, EndState::REST, EndState::REST)?,
+        ];
+        Ok(WalkPlan {
+            biped: *biped,
+            timeline: tl,
+            swing,
+            hip_z,
+            hip_x,
+        })
+    }
+
+    /// One foot's ankle motion (world) at time `t` [s].
+    #[inline]
+    fn ankle(&self, side: Side, t: f64) -> Motion2 {
+        match self.timeline.foot(side, t) {
+            FootPhase::Still(x) => still(x, self.biped.foot.ankle_height, 0.0),
+            FootPhase::Swing { tau, x0 } => {
+                let mut m = self.swing.ankle(tau);
+                m.pos.x += x0;
+                m
+            }
+        }
+    }
+
+    /// The IK-independent state at time `t` [s]. Outside `[t_a, t_b]` the hip holds its end
+    /// position with zero rate and acceleration.
+    #[inline]
+    pub(crate) fn frame(&self, t: f64) -> Frame {
+        let tl = &self.timeline;
+        let rest = t <= tl.t_a || t >= tl.t_b;
+        let th = t.clamp(tl.t_a, tl.t_b);
+        let at = |s: &CubicSpline| {
+            let (p, v, a) = s.eval(th);
+            if rest { (p, 0.0, 0.0) } else { (p, v, a) }
+        };
+        let right = self.ankle(Side::Right, t);
+        let left = self.ankle(Side::Left, t);
+        let (contacts, phase) = tl.contacts(t);
+        let r = self.swing.heel_toe_x(&right);
+        let l = self.swing.heel_toe_x(&left);
+        Frame {
+            t,
+            hip_z: at(&self.hip_z),
+            hip_x: [at(&self.hip_x[0]), at(&self.hip_x[1]), at(&self.hip_x[2])],
+            right,
+            left,
+            contacts,
+            phase,
+            points_x: [r[0], r[1], l[0], l[1]],
+        }
+    }
+}
+
+impl Frame {
+    /// Hip motion for `(x_sd, x_ed)` [m].
+    #[inline]
+    pub(crate) fn hip(&self, x_sd: f64, x_ed: f64) -> Motion2 {
+        let [b, s, e] = self.hip_x;
+        Motion2 {
+            pos: Pose2 {
+                x: b.0 + x_sd * s.0 + x_ed * e.0,
+                z: self.hip_z.0,
+                pitch: 0.0,
+            },
+            vel: Pose2 {
+                x: b.1 + x_sd * s.1 + x_ed * e.1,
+                z: self.hip_z.1,
+                pitch: 0.0,
+            },
+            acc: Pose2 {
+                x: b.2 + x_sd * s.2 + x_ed * e.2,
+                z: self.hip_z.2,
+                pitch: 0.0,
+            },
+        }
+    }
+
+    /// Joint trajectories by leg IK of both legs for `(x_sd, x_ed)` [m].
+    #[inline]
+    pub(crate) fn kin(
+        &self,
+        biped: &Biped,
+        x_sd: f64,
+        x_ed: f64,
+    ) -> Result<Kin, (Side, GaitError)> {
+        let hip = self.hip(x_sd, x_ed);
+        let r = leg_ik(biped, &hip, &self.right).map_err(|e| (Side::Right, e.into()))?;
+        let l = leg_ik(biped, &hip, &self.left).map_err(|e| (Side::Left, e.into()))?;
+        Ok(Kin {
+            q: [
+                hip.pos.x, hip.pos.z, 0.0, r.angle[0], r.angle[1], r.angle[2], l.angle[0],
+                l.angle[1], l.angle[2],
+            ],
+            v: [
+                hip.vel.x, hip.vel.z, 0.0, r.speed[0], r.speed[1], r.speed[2], l.speed[0],
+                l.speed[1], l.speed[2],
+            ],
+            a: [
+                hip.acc.x, hip.acc.z, 0.0, r.accel[0], r.accel[1], r.accel[2], l.accel[0],
+                l.accel[1], l.accel[2],
+            ],
+        })
+    }
+
+    /// Support interval [m] under `rule`.
+    #[inline]
+    pub(crate) fn support(&self, rule: SupportRule) -> Option<(f64, f64)> {
+        support_interval_from_points(&self.points_x, self.contacts, rule)
+    }
+}
+
+/// ZMP x [m] of a candidate's kinematics (ground at z = 0).
+#[inline]
+pub(crate) fn zmp_of(biped: &Biped, k: &Kin) -> Result<f64, GaitError> {
+    let states: [LinkState; NLINKS] = link_states(biped, &k.q, &k.v, &k.a);
+    zmp_x_from_states(biped, &states, 0.0).map_err(|e| GaitError::Infeasible {
+        x_sd: f64::NAN,
+        x_ed: f64::NAN,
+        time: f64::NAN,
+        reason: e.to_string(),
+    })
+}
+
+/// Sample times of a walk: `i / rate` for `i = 0..=floor(duration * rate)`.
+pub(crate) fn sample_times(tl: &Timeline, rate: f64) -> impl Iterator<Item = f64> + '_ {
+    let n = (tl.duration * rate + 1e-9).floor() as usize;
+    (0..=n).map(move |i| i as f64 / rate)
+}
+
+/// Checks that some hip x lets both legs reach their ankles at every sample time: with the
+/// hip at height z and ankles at (x_R, z_R), (x_L, z_L), the best hip x minimises the larger
+/// hip-ankle distance; that distance must not exceed the leg length.
+pub(crate) fn check_reach(biped: &Biped, p: &WalkParams) -> Result<(), GaitError> {
+    let plan = WalkPlan::new(biped, p)?;
+    let leg = biped.leg_length();
+    let mut worst: Option<(f64, f64, f64, &'static str)> = None;
+    for t in sample_times(&plan.timeline, p.sample_rate) {
+        let f = plan.frame(t);
+        let z = f.hip_z.0;
+        let (dist, side) = min_max_distance(z, &f.right, &f.left);
+        if dist > leg && worst.is_none_or(|w| dist > w.1) {
+            worst = Some((t, dist, z, side));
+        }
+    }
+    match worst {
+        None => Ok(()),
+        Some((time, distance, hip_z, side)) => Err(GaitError::Unreachable {
+            time,
+            side,
+            hip_z,
+            distance,
+            leg_length: leg,
+            h_hmin: p.hip_height_min,
+            h_hmax: p.hip_height_max,
+        }),
+    }
+}
+
+/// `min over x of max(|hip - right|, |hip - left|)` [m] for a hip at height `z`, and the
+/// ankle that is farther at that x.
+fn min_max_distance(z: f64, r: &Motion2, l: &Motion2) -> (f64, &'static str) {
+    let d = |x: f64, a: &Motion2| (x - a.pos.x).hypot(z - a.pos.z);
+    let (mut lo, mut hi) = (r.pos.x.min(l.pos.x), r.pos.x.max(l.pos.x));
+    // The larger of two convex functions is convex: golden-section search.
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..80 {
+        let a = hi - g * (hi - lo);
+        let b = lo + g * (hi - lo);
+        if d(a, r).max(d(a, l)) <= d(b, r).max(d(b, l)) {
+            hi = b;
+        } else {
+            lo = a;
+        }
+    }
+    let x = 0.5 * (lo + hi);
+    let (dr, dl) = (d(x, r), d(x, l));
+    if dr >= dl {
+        (dr, "right")
+    } else {
+        (dl, "left")
+    }
+}
+
+impl WalkPlan {
+    /// Fallback kinematics for a time where a leg cannot reach (see [`crate::Pattern::eval`]):
+    /// that leg's ankle target is pulled toward the hip to just within reach.
+    pub(crate) fn kin_within_reach(&self, f: &Frame, x_sd: f64, x_ed: f64) -> Kin {
+        let b = &self.biped;
+        let hip = f.hip(x_sd, x_ed);
+        let reach = b.leg_length() - 1e-6;
+        let pull = |a: &Motion2| {
+            let (dx, dz) = (a.pos.x - hip.pos.x, a.pos.z - hip.pos.z);
+            let d = dx.hypot(dz);
+            let mut m = *a;
+            if d > reach {
+                m.pos.x = hip.pos.x + dx * reach / d;
+                m.pos.z = hip.pos.z + dz * reach / d;
+            }
+            m
+        };
+        let mut g = *f;
+        g.right = pull(&f.right);
+        g.left = pull(&f.left);
+        g.kin(b, x_sd, x_ed).unwrap_or(Kin {
+            q: [hip.pos.x, hip.pos.z, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            v: [0.0; NQ],
+            a: [0.0; NQ],
+        })
+    }
+}
