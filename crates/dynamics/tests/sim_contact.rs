@@ -90,7 +90,7 @@ fn point_mass_rebounds_with_restitution() {
         // (~ (v_t / v)^2); the bound 1e-3 (0.5 / v) leaves a factor >= 2.5.
         println!("Hertz point drop at {speed} m/s: rebound ratio {ratio:.5} (C_r {c_r})");
         assert!(
-            (ratio - c_r).abs() < 4e-3 * (0.5 / speed),
+            (ratio - c_r).abs() < 1e-3 * (0.5 / speed),
             "speed {speed}: ratio {ratio}"
         );
         assert!(min_normal >= 0.0, "Hertz pulled: {min_normal}");
