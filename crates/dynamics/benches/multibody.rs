@@ -65,10 +65,121 @@ fn samples() -> Vec<Sample> {
         .collect()
 }
 
+/// Minimum over 2000 batches of 256 calls [ns per call]: robust to preemption on a shared,
+/// loaded machine (a batch of ~50 us almost never straddles a scheduler tick), where
+/// criterion's means include other processes' time slices.
+fn min_batch(mut f: impl FnMut(usize)) -> f64 {
+    let mut best = f64::INFINITY;
+    let mut k = 0usize;
+    for _ in 0..2000 {
+        let t = std::time::Instant::now();
+        for _ in 0..256 {
+            k = (k + 1) & (N - 1);
+            f(k);
+        }
+        best = best.min(t.elapsed().as_secs_f64() * 1e9 / 256.0);
+    }
+    best
+}
+
+/// Prints the min-of-batches figures when `WALKSPEC_MINBATCH` is set.
+fn report_min_batch(model: &Model, data: &mut Data, s: &[Sample]) {
+    if std::env::var_os("WALKSPEC_MINBATCH").is_none() {
+        return;
+    }
+    let d = std::cell::RefCell::new(data);
+    let rows: [(&str, f64); 9] = [
+        (
+            "rnea",
+            min_batch(|k| {
+                let x = &s[k];
+                black_box(rnea(model, &mut d.borrow_mut(), black_box(&x.q), &x.v, &x.a)[3]);
+            }),
+        ),
+        (
+            "nonlinear_effects",
+            min_batch(|k| {
+                let x = &s[k];
+                black_box(nonlinear_effects(model, &mut d.borrow_mut(), black_box(&x.q), &x.v)[3]);
+            }),
+        ),
+        (
+            "crba",
+            min_batch(|k| {
+                black_box(crba(model, &mut d.borrow_mut(), black_box(&s[k].q))[(3, 4)]);
+            }),
+        ),
+        (
+            "aba",
+            min_batch(|k| {
+                let x = &s[k];
+                black_box(aba(model, &mut d.borrow_mut(), black_box(&x.q), &x.v, &x.tau)[3]);
+            }),
+        ),
+        (
+            "center_of_mass",
+            min_batch(|k| {
+                black_box(center_of_mass(
+                    model,
+                    &mut d.borrow_mut(),
+                    black_box(&s[k].q),
+                ));
+            }),
+        ),
+        (
+            "rnea_with_contacts",
+            min_batch(|k| {
+                let x = &s[k];
+                black_box(
+                    rnea_with_contacts(
+                        model,
+                        &mut d.borrow_mut(),
+                        black_box(&x.q),
+                        &x.v,
+                        &x.a,
+                        &x.f,
+                    )[3],
+                );
+            }),
+        ),
+        (
+            "contact_jacobian",
+            min_batch(|k| {
+                black_box(contact_jacobian(model, &mut d.borrow_mut(), black_box(&s[k].q))[(0, 2)]);
+            }),
+        ),
+        (
+            "contact_points",
+            min_batch(|k| {
+                let x = &s[k];
+                black_box(
+                    contact_points(model, &mut d.borrow_mut(), black_box(&x.q), &x.v)[0].pos[1],
+                );
+            }),
+        ),
+        (
+            "std sin_cos x7",
+            min_batch(|k| {
+                let q = black_box(&s[k].q);
+                let mut acc = 0.0;
+                for &x in &q[2..] {
+                    let (sn, cs) = x.sin_cos();
+                    acc += sn + cs;
+                }
+                black_box(acc);
+            }),
+        ),
+    ];
+    for (name, ns) in rows {
+        println!("min-batch {name:>20}: {ns:8.1} ns/call");
+    }
+}
+
 fn bench(c: &mut Criterion) {
     let model = Model::new(&Biped::huang1999());
     let mut data = Data::new(&model);
     let s = samples();
+    report_min_batch(&model, &mut data, &s);
     let mut g = c.benchmark_group("multibody");
     let mut k = 0usize;
     g.bench_function("rnea", |b| {

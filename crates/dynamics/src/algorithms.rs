@@ -14,6 +14,7 @@
 
 use nalgebra::SMatrix;
 
+use crate::core_trig::sin_cos7;
 use crate::data::{ContactPointState, Data};
 use crate::model::{Model, NB, PARENT};
 
@@ -78,29 +79,42 @@ fn sym_mul(a: &[f64; 6], s: &[f64; 3]) -> [f64; 3] {
     ]
 }
 
-/// Solves the symmetric 3x3 system `A x = r` by Cholesky (`A` positive definite).
+/// Solves the symmetric 3x3 system `A x = r` (`A` positive definite) by its adjugate: one
+/// division, short dependency chains.
 #[inline(always)]
 fn sym_solve(a: &[f64; 6], r: &[f64; 3]) -> [f64; 3] {
-    // A = L L^T, L lower triangular.
-    let l00 = a[0].sqrt();
-    let l10 = a[1] / l00;
-    let l20 = a[2] / l00;
-    let l11 = (a[3] - l10 * l10).sqrt();
-    let l21 = (a[4] - l20 * l10) / l11;
-    let l22 = (a[5] - l20 * l20 - l21 * l21).sqrt();
-    let y0 = r[0] / l00;
-    let y1 = (r[1] - l10 * y0) / l11;
-    let y2 = (r[2] - l20 * y0 - l21 * y1) / l22;
-    let x2 = y2 / l22;
-    let x1 = (y1 - l21 * x2) / l11;
-    let x0 = (y0 - l10 * x1 - l20 * x2) / l00;
-    [x0, x1, x2]
+    let [xx, xz, xw, zz, zw, ww] = *a;
+    let c00 = zz * ww - zw * zw;
+    let c01 = xw * zw - xz * ww;
+    let c02 = xz * zw - xw * zz;
+    let c11 = xx * ww - xw * xw;
+    let c12 = xz * xw - xx * zw;
+    let c22 = xx * zz - xz * xz;
+    let inv = 1.0 / (xx * c00 + xz * c01 + xw * c02);
+    [
+        (c00 * r[0] + c01 * r[1] + c02 * r[2]) * inv,
+        (c01 * r[0] + c11 * r[1] + c12 * r[2]) * inv,
+        (c02 * r[0] + c12 * r[1] + c22 * r[2]) * inv,
+    ]
+}
+
+/// Per-call kinematic state, kept in locals (registers and stack) rather than in [`Data`]:
+/// the optimiser then folds the structural zeros (hip joints at the reference point, the
+/// trunk's base joint) and unrolls the recursions into straight-line code.
+#[derive(Clone, Copy)]
+struct Pos {
+    /// Sine and cosine of each body's absolute pitch.
+    sc: [[f64; 2]; NB],
+    /// [m] Each body's frame origin (its proximal joint) relative to the hip point.
+    origin: [[f64; 2]; NB],
+    /// Each body's inertia `(m, m cx, m cz, I_o)` about the hip point.
+    inertia: [[f64; 4]; NB],
 }
 
 /// Position pass: sines and cosines of the absolute pitches, joint origins, centres of mass
 /// and inertias about the hip point.
 #[inline(always)]
-fn positions(model: &Model, d: &mut Data, q: &[f64; 9]) {
+fn positions(model: &Model, q: &[f64; 9]) -> Pos {
     let t0 = q[2];
     let t1 = t0 + q[3];
     let t2 = t1 + q[4];
@@ -109,60 +123,64 @@ fn positions(model: &Model, d: &mut Data, q: &[f64; 9]) {
     let t5 = t4 + q[7];
     let t6 = t5 + q[8];
     let th = [t0, t1, t2, t3, t4, t5, t6];
-    for i in 0..NB {
-        let (s, c) = th[i].sin_cos();
-        d.sc[i] = [s, c];
-    }
+    let sc = sin_cos7(&th);
     let lth = model.thigh_length;
     let lsh = model.shin_length;
-    d.origin[0] = [0.0, 0.0];
+    let mut origin = [[0.0; 2]; NB];
     for b in [1, 4] {
-        d.origin[b] = [0.0, 0.0];
-        let [s1, c1] = d.sc[b];
+        let [s1, c1] = sc[b];
         let knee = [-s1 * lth, -c1 * lth];
-        d.origin[b + 1] = knee;
-        let [s2, c2] = d.sc[b + 1];
-        d.origin[b + 2] = [knee[0] - s2 * lsh, knee[1] - c2 * lsh];
+        origin[b + 1] = knee;
+        let [s2, c2] = sc[b + 1];
+        origin[b + 2] = [knee[0] - s2 * lsh, knee[1] - c2 * lsh];
     }
+    let mut inertia = [[0.0; 4]; NB];
     for i in 0..NB {
-        let [s, c] = d.sc[i];
-        let o = d.origin[i];
+        let [s, c] = sc[i];
+        let o = origin[i];
         let [lx, lz] = model.com[i];
         let x = o[0] + c * lx + s * lz;
         let z = o[1] - s * lx + c * lz;
         let m = model.mass[i];
-        d.com[i] = [x, z];
-        d.inertia[i] = [m, m * x, m * z, model.inertia[i] + m * (x * x + z * z)];
+        inertia[i] = [m, m * x, m * z, model.inertia[i] + m * (x * x + z * z)];
+    }
+    Pos {
+        sc,
+        origin,
+        inertia,
     }
 }
 
 /// Velocity pass: spatial velocities and velocity-product accelerations `c_i = v_parent x S qd`
 /// (`c_0` is the base's `(-zd phid, xd phid, 0)`).
 #[inline(always)]
-fn velocities(d: &mut Data, v: &[f64; 9]) {
-    d.v[0] = [v[0], v[1], v[2]];
-    d.c[0] = [-v[1] * v[2], v[0] * v[2], 0.0];
+fn velocities(pos: &Pos, v: &[f64; 9]) -> ([[f64; 3]; NB], [[f64; 3]; NB]) {
+    let mut vel = [[0.0; 3]; NB];
+    let mut c = [[0.0; 3]; NB];
+    vel[0] = [v[0], v[1], v[2]];
+    c[0] = [-v[1] * v[2], v[0] * v[2], 0.0];
     for i in 1..NB {
         let p = PARENT[i];
-        let o = d.origin[i];
+        let o = pos.origin[i];
         let qd = v[i + 2];
-        let vp = d.v[p];
-        d.c[i] = cross_motion_s(&vp, &o, qd);
-        d.v[i] = [vp[0] - o[1] * qd, vp[1] + o[0] * qd, vp[2] + qd];
+        let vp = vel[p];
+        c[i] = cross_motion_s(&vp, &o, qd);
+        vel[i] = [vp[0] - o[1] * qd, vp[1] + o[0] * qd, vp[2] + qd];
     }
+    (vel, c)
 }
 
 /// Position `r` (relative to the hip) of contact `k` on its foot.
 #[inline(always)]
-fn contact_offset(model: &Model, d: &Data, k: usize) -> [f64; 2] {
+fn contact_offset(model: &Model, pos: &Pos, k: usize) -> [f64; 2] {
     let b = CONTACT_BODY[k];
     let p = if k.is_multiple_of(2) {
         model.heel
     } else {
         model.toe
     };
-    let [s, c] = d.sc[b];
-    let o = d.origin[b];
+    let [s, c] = pos.sc[b];
+    let o = pos.origin[b];
     [o[0] + c * p[0] + s * p[1], o[1] - s * p[0] + c * p[1]]
 }
 
@@ -170,56 +188,55 @@ fn contact_offset(model: &Model, d: &Data, k: usize) -> [f64; 2] {
 #[inline(always)]
 fn rnea_core(
     model: &Model,
-    d: &mut Data,
     q: &[f64; 9],
     v: &[f64; 9],
     a: &[f64; 9],
     forces: Option<&[[f64; 2]; 4]>,
 ) -> [f64; 9] {
-    positions(model, d, q);
-    velocities(d, v);
+    let pos = positions(model, q);
+    let (vel, c) = velocities(&pos, v);
     let g = model.gravity;
-    let c0 = d.c[0];
-    d.a[0] = [a[0] + c0[0], a[1] + g + c0[1], a[2]];
+    let mut acc = [[0.0; 3]; NB];
+    acc[0] = [a[0] + c[0][0], a[1] + g + c[0][1], a[2]];
     for i in 1..NB {
         let p = PARENT[i];
-        let o = d.origin[i];
+        let o = pos.origin[i];
         let qdd = a[i + 2];
-        let ap = d.a[p];
-        let ci = d.c[i];
-        d.a[i] = [
+        let ap = acc[p];
+        let ci = c[i];
+        acc[i] = [
             ap[0] + ci[0] - o[1] * qdd,
             ap[1] + ci[1] + o[0] * qdd,
             ap[2] + qdd,
         ];
     }
+    let mut f = [[0.0; 3]; NB];
     for i in 0..NB {
-        let ine = &d.inertia[i];
-        let h = inertia_mul(ine, &d.v[i]);
-        let ia = inertia_mul(ine, &d.a[i]);
-        let vh = cross_force(&d.v[i], &h);
-        d.f[i] = add3(&ia, &vh);
+        let ine = &pos.inertia[i];
+        let h = inertia_mul(ine, &vel[i]);
+        let ia = inertia_mul(ine, &acc[i]);
+        let vh = cross_force(&vel[i], &h);
+        f[i] = add3(&ia, &vh);
     }
     if let Some(fs) = forces {
         for (k, fk) in fs.iter().enumerate() {
-            let r = contact_offset(model, d, k);
-            let b = CONTACT_BODY[k];
-            let f = &mut d.f[b];
-            f[0] -= fk[0];
-            f[1] -= fk[1];
-            f[2] -= r[1] * fk[0] - r[0] * fk[1];
+            let r = contact_offset(model, &pos, k);
+            let fb = &mut f[CONTACT_BODY[k]];
+            fb[0] -= fk[0];
+            fb[1] -= fk[1];
+            fb[2] -= r[1] * fk[0] - r[0] * fk[1];
         }
     }
     let mut tau = [0.0; 9];
     for i in (1..NB).rev() {
-        let fi = d.f[i];
-        tau[i + 2] = s_dot(&d.origin[i], &fi);
+        let fi = f[i];
+        tau[i + 2] = s_dot(&pos.origin[i], &fi);
         let p = PARENT[i];
-        d.f[p] = add3(&d.f[p], &fi);
+        f[p] = add3(&f[p], &fi);
     }
-    tau[0] = d.f[0][0];
-    tau[1] = d.f[0][1];
-    tau[2] = d.f[0][2];
+    tau[0] = f[0][0];
+    tau[1] = f[0][1];
+    tau[2] = f[0][2];
     tau
 }
 
@@ -240,7 +257,7 @@ pub fn rnea<'a>(
     a: &[f64],
 ) -> &'a [f64; 9] {
     let (q, v, a) = (as9("q", q), as9("v", v), as9("a", a));
-    data.tau = rnea_core(model, data, q, v, a, None);
+    data.tau = rnea_core(model, q, v, a, None);
     &data.tau
 }
 
@@ -263,7 +280,7 @@ pub fn rnea_with_contacts<'a>(
     forces: &[[f64; 2]; 4],
 ) -> &'a [f64; 9] {
     let (q, v, a) = (as9("q", q), as9("v", v), as9("a", a));
-    data.tau = rnea_core(model, data, q, v, a, Some(forces));
+    data.tau = rnea_core(model, q, v, a, Some(forces));
     &data.tau
 }
 
@@ -278,7 +295,7 @@ pub fn nonlinear_effects<'a>(
     v: &[f64],
 ) -> &'a [f64; 9] {
     let (q, v) = (as9("q", q), as9("v", v));
-    data.nle = rnea_core(model, data, q, v, &[0.0; 9], None);
+    data.nle = rnea_core(model, q, v, &[0.0; 9], None);
     &data.nle
 }
 
@@ -290,28 +307,27 @@ pub fn nonlinear_effects<'a>(
 /// If `q` does not have length 9.
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a SMatrix<f64, 9, 9> {
     let q = as9("q", q);
-    positions(model, data, q);
-    data.composite = data.inertia;
+    let pos = positions(model, q);
+    let mut comp = pos.inertia;
     for i in (1..NB).rev() {
         let p = PARENT[i];
-        let ci = data.composite[i];
-        let cp = &mut data.composite[p];
+        let ci = comp[i];
         for k in 0..4 {
-            cp[k] += ci[k];
+            comp[p][k] += ci[k];
         }
     }
     let m = &mut data.m;
     // Entries between the right and the left leg are structurally zero: they were zeroed in
     // Data::new and nothing ever writes them.
     for i in 1..NB {
-        let o = data.origin[i];
+        let o = pos.origin[i];
         let s = [-o[1], o[0], 1.0];
-        let f = inertia_mul(&data.composite[i], &s);
+        let f = inertia_mul(&comp[i], &s);
         let di = i + 2;
         m[(di, di)] = s_dot(&o, &f);
         let mut j = PARENT[i];
         while j != 0 {
-            let x = s_dot(&data.origin[j], &f);
+            let x = s_dot(&pos.origin[j], &f);
             m[(di, j + 2)] = x;
             m[(j + 2, di)] = x;
             j = PARENT[j];
@@ -321,7 +337,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a SMatrix<f64
             m[(k, di)] = f[k];
         }
     }
-    let [mt, hx, hz, io] = data.composite[0];
+    let [mt, hx, hz, io] = comp[0];
     m[(0, 0)] = mt;
     m[(1, 1)] = mt;
     m[(0, 1)] = 0.0;
@@ -338,76 +354,79 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a SMatrix<f64
 #[inline(always)]
 fn aba_core(
     model: &Model,
-    d: &mut Data,
     q: &[f64; 9],
     v: &[f64; 9],
     tau: &[f64; 9],
     forces: Option<&[[f64; 2]; 4]>,
-) {
-    positions(model, d, q);
-    velocities(d, v);
+) -> [f64; 9] {
+    let pos = positions(model, q);
+    let (vel, c) = velocities(&pos, v);
+    let mut ia = [[0.0; 6]; NB];
+    let mut pa = [[0.0; 3]; NB];
     for i in 0..NB {
-        let ine = d.inertia[i];
-        d.ia[i] = [ine[0], 0.0, ine[2], ine[0], -ine[1], ine[3]];
-        let h = inertia_mul(&ine, &d.v[i]);
-        d.pa[i] = cross_force(&d.v[i], &h);
+        let ine = pos.inertia[i];
+        ia[i] = [ine[0], 0.0, ine[2], ine[0], -ine[1], ine[3]];
+        let h = inertia_mul(&ine, &vel[i]);
+        pa[i] = cross_force(&vel[i], &h);
     }
     if let Some(fs) = forces {
         for (k, fk) in fs.iter().enumerate() {
-            let r = contact_offset(model, d, k);
-            let b = CONTACT_BODY[k];
-            let pa = &mut d.pa[b];
-            pa[0] -= fk[0];
-            pa[1] -= fk[1];
-            pa[2] -= r[1] * fk[0] - r[0] * fk[1];
+            let r = contact_offset(model, &pos, k);
+            let pb = &mut pa[CONTACT_BODY[k]];
+            pb[0] -= fk[0];
+            pb[1] -= fk[1];
+            pb[2] -= r[1] * fk[0] - r[0] * fk[1];
         }
     }
+    let mut uvec = [[0.0; 3]; NB];
+    let mut dinv = [0.0; NB];
+    let mut uu = [0.0; NB];
     for i in (1..NB).rev() {
-        let o = d.origin[i];
+        let o = pos.origin[i];
         let s = [-o[1], o[0], 1.0];
-        let ia = d.ia[i];
-        let pa = d.pa[i];
-        let u = sym_mul(&ia, &s);
-        let dinv = 1.0 / s_dot(&o, &u);
-        let uu = tau[i + 2] - s_dot(&o, &pa);
-        d.u[i] = u;
-        d.dinv[i] = dinv;
-        d.uu[i] = uu;
-        let ud = [u[0] * dinv, u[1] * dinv, u[2] * dinv];
+        let iai = ia[i];
+        let pai = pa[i];
+        let u = sym_mul(&iai, &s);
+        let di = 1.0 / s_dot(&o, &u);
+        let ui = tau[i + 2] - s_dot(&o, &pai);
+        uvec[i] = u;
+        dinv[i] = di;
+        uu[i] = ui;
+        let ud = [u[0] * di, u[1] * di, u[2] * di];
         let iaa = [
-            ia[0] - u[0] * ud[0],
-            ia[1] - u[0] * ud[1],
-            ia[2] - u[0] * ud[2],
-            ia[3] - u[1] * ud[1],
-            ia[4] - u[1] * ud[2],
-            ia[5] - u[2] * ud[2],
+            iai[0] - u[0] * ud[0],
+            iai[1] - u[0] * ud[1],
+            iai[2] - u[0] * ud[2],
+            iai[3] - u[1] * ud[1],
+            iai[4] - u[1] * ud[2],
+            iai[5] - u[2] * ud[2],
         ];
-        let ic = sym_mul(&iaa, &d.c[i]);
+        let ic = sym_mul(&iaa, &c[i]);
         let p = PARENT[i];
         for k in 0..6 {
-            d.ia[p][k] += iaa[k];
+            ia[p][k] += iaa[k];
         }
         for k in 0..3 {
-            d.pa[p][k] += pa[k] + ic[k] + ud[k] * uu;
+            pa[p][k] += pai[k] + ic[k] + ud[k] * ui;
         }
     }
-    let pa0 = d.pa[0];
-    let rhs = [tau[0] - pa0[0], tau[1] - pa0[1], tau[2] - pa0[2]];
-    let a0 = sym_solve(&d.ia[0], &rhs);
-    d.a[0] = a0;
-    let c0 = d.c[0];
-    d.ddq[0] = a0[0] - c0[0];
-    d.ddq[1] = a0[1] - model.gravity - c0[1];
-    d.ddq[2] = a0[2];
+    let rhs = [tau[0] - pa[0][0], tau[1] - pa[0][1], tau[2] - pa[0][2]];
+    let mut acc = [[0.0; 3]; NB];
+    acc[0] = sym_solve(&ia[0], &rhs);
+    let mut ddq = [0.0; 9];
+    ddq[0] = acc[0][0] - c[0][0];
+    ddq[1] = acc[0][1] - model.gravity - c[0][1];
+    ddq[2] = acc[0][2];
     for i in 1..NB {
         let p = PARENT[i];
-        let o = d.origin[i];
-        let ap = add3(&d.a[p], &d.c[i]);
-        let u = d.u[i];
-        let qdd = (d.uu[i] - (u[0] * ap[0] + u[1] * ap[1] + u[2] * ap[2])) * d.dinv[i];
-        d.a[i] = [ap[0] - o[1] * qdd, ap[1] + o[0] * qdd, ap[2] + qdd];
-        d.ddq[i + 2] = qdd;
+        let o = pos.origin[i];
+        let ap = add3(&acc[p], &c[i]);
+        let u = uvec[i];
+        let qdd = (uu[i] - (u[0] * ap[0] + u[1] * ap[1] + u[2] * ap[2])) * dinv[i];
+        acc[i] = [ap[0] - o[1] * qdd, ap[1] + o[0] * qdd, ap[2] + qdd];
+        ddq[i + 2] = qdd;
     }
+    ddq
 }
 
 /// Forward dynamics (articulated body algorithm): the accelerations `a` solving
@@ -424,7 +443,7 @@ pub fn aba<'a>(
     tau: &[f64],
 ) -> &'a [f64; 9] {
     let (q, v, tau) = (as9("q", q), as9("v", v), as9("tau", tau));
-    aba_core(model, data, q, v, tau, None);
+    data.ddq = aba_core(model, q, v, tau, None);
     &data.ddq
 }
 
@@ -443,8 +462,19 @@ pub fn aba_with_contacts<'a>(
     forces: &[[f64; 2]; 4],
 ) -> &'a [f64; 9] {
     let (q, v, tau) = (as9("q", q), as9("v", v), as9("tau", tau));
-    aba_core(model, data, q, v, tau, Some(forces));
+    data.ddq = aba_core(model, q, v, tau, Some(forces));
     &data.ddq
+}
+
+/// First moment `sum m_i c_i` [kg m] of the bodies about the hip point.
+#[inline(always)]
+fn first_moment(pos: &Pos) -> [f64; 2] {
+    let (mut hx, mut hz) = (0.0, 0.0);
+    for i in 0..NB {
+        hx += pos.inertia[i][1];
+        hz += pos.inertia[i][2];
+    }
+    [hx, hz]
 }
 
 /// [m] World position `(x, z)` of the whole robot's centre of mass.
@@ -453,27 +483,26 @@ pub fn aba_with_contacts<'a>(
 /// If `q` does not have length 9.
 pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> [f64; 2] {
     let q = as9("q", q);
-    positions(model, data, q);
-    let (mut hx, mut hz) = (0.0, 0.0);
-    for i in 0..NB {
-        hx += data.inertia[i][1];
-        hz += data.inertia[i][2];
-    }
-    [q[0] + hx / model.total_mass, q[1] + hz / model.total_mass]
+    let h = first_moment(&positions(model, q));
+    data.com = [
+        q[0] + h[0] / model.total_mass,
+        q[1] + h[1] / model.total_mass,
+    ];
+    data.com
 }
 
 /// [J] Kinetic energy `v^T M(q) v / 2`.
 ///
 /// # Panics
 /// If `q` or `v` does not have length 9.
-pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> f64 {
+pub fn kinetic_energy(model: &Model, _data: &mut Data, q: &[f64], v: &[f64]) -> f64 {
     let (q, v) = (as9("q", q), as9("v", v));
-    positions(model, data, q);
-    velocities(data, v);
+    let pos = positions(model, q);
+    let (vel, _) = velocities(&pos, v);
     let mut e = 0.0;
     for i in 0..NB {
-        let vi = data.v[i];
-        let h = inertia_mul(&data.inertia[i], &vi);
+        let vi = vel[i];
+        let h = inertia_mul(&pos.inertia[i], &vi);
         e += vi[0] * h[0] + vi[1] * h[1] + vi[2] * h[2];
     }
     0.5 * e
@@ -484,14 +513,10 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> f
 ///
 /// # Panics
 /// If `q` does not have length 9.
-pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> f64 {
+pub fn potential_energy(model: &Model, _data: &mut Data, q: &[f64]) -> f64 {
     let q = as9("q", q);
-    positions(model, data, q);
-    let mut hz = 0.0;
-    for i in 0..NB {
-        hz += data.inertia[i][2];
-    }
-    model.gravity * (model.total_mass * q[1] + hz)
+    let h = first_moment(&positions(model, q));
+    model.gravity * (model.total_mass * q[1] + h[1])
 }
 
 /// Momentum of the whole robot: linear momentum `(p_x, p_z)` [kg m/s] and angular momentum
@@ -499,20 +524,17 @@ pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> f64 {
 ///
 /// # Panics
 /// If `q` or `v` does not have length 9.
-pub fn momentum(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> ([f64; 2], f64) {
+pub fn momentum(model: &Model, _data: &mut Data, q: &[f64], v: &[f64]) -> ([f64; 2], f64) {
     let (q, v) = (as9("q", q), as9("v", v));
-    positions(model, data, q);
-    velocities(data, v);
+    let pos = positions(model, q);
+    let (vel, _) = velocities(&pos, v);
     let mut h = [0.0; 3];
-    let (mut hx, mut hz) = (0.0, 0.0);
     for i in 0..NB {
-        let hi = inertia_mul(&data.inertia[i], &data.v[i]);
-        h = add3(&h, &hi);
-        hx += data.inertia[i][1];
-        hz += data.inertia[i][2];
+        h = add3(&h, &inertia_mul(&pos.inertia[i], &vel[i]));
     }
-    let cx = hx / model.total_mass;
-    let cz = hz / model.total_mass;
+    let fm = first_moment(&pos);
+    let cx = fm[0] / model.total_mass;
+    let cz = fm[1] / model.total_mass;
     ([h[0], h[1]], h[2] - (cz * h[0] - cx * h[1]))
 }
 
@@ -522,13 +544,13 @@ pub fn momentum(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> ([f64; 
 ///
 /// # Panics
 /// If `q` does not have length 9.
-pub fn base_inertia(model: &Model, data: &mut Data, q: &[f64]) -> [[f64; 3]; 3] {
+pub fn base_inertia(model: &Model, _data: &mut Data, q: &[f64]) -> [[f64; 3]; 3] {
     let q = as9("q", q);
-    positions(model, data, q);
+    let pos = positions(model, q);
     let mut t = [0.0; 4];
     for i in 0..NB {
         for k in 0..4 {
-            t[k] += data.inertia[i][k];
+            t[k] += pos.inertia[i][k];
         }
     }
     [[t[0], 0.0, t[2]], [0.0, t[0], -t[1]], [t[2], -t[1], t[3]]]
@@ -546,28 +568,29 @@ pub fn contact_points<'a>(
     v: &[f64],
 ) -> &'a [ContactPointState; 4] {
     let (q, v) = (as9("q", q), as9("v", v));
-    positions(model, data, q);
-    velocities(data, v);
+    let pos = positions(model, q);
+    let (vel, c) = velocities(&pos, v);
     // Spatial accelerations at zero generalized acceleration and without gravity.
-    data.a[0] = data.c[0];
+    let mut acc = [[0.0; 3]; NB];
+    acc[0] = c[0];
     for i in 1..NB {
-        data.a[i] = add3(&data.a[PARENT[i]], &data.c[i]);
+        acc[i] = add3(&acc[PARENT[i]], &c[i]);
     }
     for k in 0..4 {
-        let r = contact_offset(model, data, k);
+        let r = contact_offset(model, &pos, k);
         let b = CONTACT_BODY[k];
-        let vb = data.v[b];
-        let ab = data.a[b];
+        let vb = vel[b];
+        let ab = acc[b];
         let w = vb[2];
-        let vel = [vb[0] + w * r[1], vb[1] - w * r[0]];
-        let acc = [
-            ab[0] + ab[2] * r[1] + w * vel[1],
-            ab[1] - ab[2] * r[0] - w * vel[0],
+        let pv = [vb[0] + w * r[1], vb[1] - w * r[0]];
+        let pa = [
+            ab[0] + ab[2] * r[1] + w * pv[1],
+            ab[1] - ab[2] * r[0] - w * pv[0],
         ];
         data.contacts[k] = ContactPointState {
             pos: [q[0] + r[0], q[1] + r[1]],
-            vel,
-            bias_acc: acc,
+            vel: pv,
+            bias_acc: pa,
         };
     }
     &data.contacts
@@ -585,12 +608,12 @@ pub fn contact_jacobian<'a>(
     q: &[f64],
 ) -> &'a SMatrix<f64, 8, 9> {
     let q = as9("q", q);
-    positions(model, data, q);
+    let pos = positions(model, q);
+    let j = &mut data.jc;
     // Columns of the other leg are structurally zero (zeroed in Data::new, never written).
     for k in 0..4 {
-        let r = contact_offset(model, data, k);
+        let r = contact_offset(model, &pos, k);
         let (rx, rz) = (2 * k, 2 * k + 1);
-        let j = &mut data.jc;
         j[(rx, 0)] = 1.0;
         j[(rx, 1)] = 0.0;
         j[(rx, 2)] = r[1];
@@ -598,7 +621,7 @@ pub fn contact_jacobian<'a>(
         j[(rz, 1)] = 1.0;
         j[(rz, 2)] = -r[0];
         for &b in &LEG_CHAIN[k / 2] {
-            let o = data.origin[b];
+            let o = pos.origin[b];
             j[(rx, b + 2)] = r[1] - o[1];
             j[(rz, b + 2)] = o[0] - r[0];
         }

@@ -45,6 +45,7 @@
 // ---- multibody core: Model, Data, rnea / crba / aba / nonlinear_effects, energies,
 // ---- contact-point kinematics and Jacobians (owner: dyncore helper; edit only this block)
 mod algorithms;
+mod core_trig;
 mod data;
 mod model;
 
