@@ -5,10 +5,11 @@
 //! branch-free apart from the range guard; pure arithmetic, so the same bits on every thread
 //! and machine. Arguments with |x| >= 1e5 [rad] and non-finite ones fall back to `f64::sin_cos`.
 
-// The seven-lane version walks index-parallel arrays.
-#![allow(clippy::needless_range_loop)]
+// The seven-lane version walks index-parallel arrays; the kernel coefficients are quoted
+// digit for digit from fdlibm (k_sin.c, k_cos.c) so they can be checked against the source.
+#![allow(clippy::needless_range_loop, clippy::excessive_precision)]
 
-const TWO_OVER_PI: f64 = 0.636_619_772_367_581_4;
+const TWO_OVER_PI: f64 = std::f64::consts::FRAC_2_PI;
 /// 1.5 * 2^52: adding and subtracting it rounds to the nearest integer (ties to even).
 const ROUNDER: f64 = 6_755_399_441_055_744.0;
 /// First 33 bits of pi/2.
@@ -36,7 +37,8 @@ const C6: f64 = -1.135_964_755_778_819_482_65e-11;
 /// (its tests check the two agree bit for bit).
 #[cfg(test)]
 fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() < 1.0e5) {
+    // Also true for NaN.
+    if x.is_nan() || x.abs() >= 1.0e5 {
         return x.sin_cos();
     }
     let n = (x * TWO_OVER_PI + ROUNDER) - ROUNDER;
