@@ -2,12 +2,14 @@
 //! print a summary, write the result files.
 
 mod init;
+mod plan;
 
 use std::io::Write;
 use std::path::Path;
 
 use walkspec_actuator::{Motor, load_motors_ron};
 use walkspec_dynamics::{Ground, SimParams};
+use walkspec_gait::WalkParams;
 use walkspec_model::Biped;
 
 use crate::args::Command;
@@ -22,19 +24,19 @@ pub(crate) fn dispatch(
 ) -> CliResult<()> {
     match command {
         Command::Init(a) => init::run(&a, stdout),
-        Command::Plan(a) => {
-            let _robot = robot(a.files.robot.as_deref())?;
-            Err(not_available("plan", "walkspec-gait"))
-        }
+        Command::Plan(a) => plan::run(&a, stdout),
         Command::Simulate(a) | Command::Specs(a) => {
-            let _robot = robot(a.files.robot.as_deref())?;
+            let robot = robot(a.files.robot.as_deref())?;
+            let _walk = walk(a.files.walk.as_deref(), &robot)?;
             let _ground = ground(a.ground.as_deref())?;
             let _sim = sim_params(a.sim.as_deref())?;
             Err(not_available("simulate/specs", "walkspec-pipeline"))
         }
         Command::Gears(a) => {
-            let _robot = robot(a.sim.files.robot.as_deref())?;
+            let robot = robot(a.sim.files.robot.as_deref())?;
+            let _walk = walk(a.sim.files.walk.as_deref(), &robot)?;
             let _ground = ground(a.sim.ground.as_deref())?;
+            let _sim = sim_params(a.sim.sim.as_deref())?;
             let _motors = motors(a.motors.as_deref())?;
             Err(not_available("gears", "walkspec-pipeline"))
         }
@@ -94,5 +96,32 @@ pub(crate) fn sim_params(path: Option<&Path>) -> CliResult<SimParams> {
     match path {
         Some(p) => load("simulation settings", p, SimParams::from_ron_str),
         None => Ok(SimParams::default()),
+    }
+}
+
+/// The walk: the file if given, else the bundled Huang 1999 walk; validated against the
+/// robot (orderings, ranges, the hip within the legs' reach), errors naming the file.
+pub(crate) fn walk(path: Option<&Path>, robot: &Biped) -> CliResult<WalkParams> {
+    let (walk, shown) = match path {
+        Some(p) => (
+            load("walk", p, WalkParams::from_ron_str)?,
+            format!("walk file `{}`", p.display()),
+        ),
+        None => (WalkParams::huang1999(), "the bundled walk".to_string()),
+    };
+    walk.validate(robot)
+        .map_err(|e| CliError::input(format!("{shown}: {e}")))?;
+    Ok(walk)
+}
+
+/// (steps, D_s [m], T_c [s]) of a walk, for the summaries.
+pub(crate) fn walk_numbers(w: &WalkParams) -> (usize, f64, f64) {
+    (w.steps, w.step_length, w.step_period)
+}
+
+/// Prints the paths written.
+pub(crate) fn print_written(out: &mut dyn Write, paths: &[std::path::PathBuf]) {
+    for p in paths {
+        let _ = writeln!(out, "wrote {}", p.display());
     }
 }

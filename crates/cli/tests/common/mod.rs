@@ -269,3 +269,42 @@ pub(crate) fn put(dir: &Path, name: &str, bytes: impl AsRef<[u8]>) -> String {
     std::fs::write(&p, bytes).expect("write test file");
     p.to_str().expect("UTF-8 path").to_string()
 }
+
+/// The bundled walk as RON text (`WalkParams::huang1999()`, 4 steps: the shortest walk
+/// allowed, so tests stay quick).
+pub(crate) fn walk_text() -> String {
+    walkspec_gait::WalkParams::huang1999().to_ron_string()
+}
+
+/// Reads a CSV file into its header and rows of fields.
+pub(crate) fn read_csv(path: &Path) -> (String, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).expect("CSV readable");
+    let mut lines = text.lines();
+    let header = lines.next().expect("header").to_string();
+    let rows = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+/// The exact header of `trajectory.csv`.
+pub(crate) const TRAJECTORY_HEADER: &str = "t,phase,x_b,z_b,phi_b,hip_r,knee_r,ankle_r,hip_l,knee_l,ankle_l,v_x_b,v_z_b,v_phi_b,v_hip_r,v_knee_r,v_ankle_r,v_hip_l,v_knee_l,v_ankle_l,a_x_b,a_z_b,a_phi_b,a_hip_r,a_knee_r,a_ankle_r,a_hip_l,a_knee_l,a_ankle_l,zmp_x,support_min,support_max";
+
+/// The exact header of `simulation.csv`.
+pub(crate) const SIMULATION_HEADER: &str = "t,x_b,z_b,phi_b,hip_r,knee_r,ankle_r,hip_l,knee_l,ankle_l,v_x_b,v_z_b,v_phi_b,v_hip_r,v_knee_r,v_ankle_r,v_hip_l,v_knee_l,v_ankle_l,a_x_b,a_z_b,a_phi_b,a_hip_r,a_knee_r,a_ankle_r,a_hip_l,a_knee_l,a_ankle_l,tau_hip_r,tau_knee_r,tau_ankle_r,tau_hip_l,tau_knee_l,tau_ankle_l,fx_heel_r,fz_heel_r,fx_toe_r,fz_toe_r,fx_heel_l,fz_heel_l,fx_toe_l,fz_toe_l,cop_x";
+
+/// The exact header of `specs.csv`.
+pub(crate) const SPECS_HEADER: &str =
+    "joint,peak_torque,peak_speed,peak_power,rms_torque,positive_work,negative_work";
+
+/// Names of the files in `dir` that look like temporaries of an interrupted write.
+pub(crate) fn temporaries(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .map(|it| {
+            it.filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .filter(|n| n.contains(".tmp-"))
+                .collect()
+        })
+        .unwrap_or_default()
+}

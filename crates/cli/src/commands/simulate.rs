@@ -1,0 +1,159 @@
+//! `walkspec simulate`, `walkspec specs` and `walkspec gears`: the whole pipeline (plan,
+//! motion-driven simulation, specifications), then the outputs of each command.
+
+use std::io::Write;
+
+use walkspec_actuator::{JointColumns, JointName, SpecWindow, gear_range};
+use walkspec_pipeline::{Inputs, Results, run as run_pipeline};
+
+use crate::args::{GearsArgs, SimulateArgs};
+use crate::error::{CliError, CliResult};
+use crate::output::{OutFile, write_all};
+use crate::tables::{
+    GearRow, gears_csv, gears_table, sig, simulation_csv, specs_csv, specs_ron, specs_table,
+};
+
+/// What the command writes besides the simulation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Stage {
+    /// `simulate`: trajectory.csv and simulation.csv.
+    Simulate,
+    /// `specs`: also specs.csv and specs.ron.
+    Specs,
+}
+
+/// Loads the inputs of `simulate`/`specs`/`gears` and checks the walk against the robot.
+fn inputs(args: &SimulateArgs) -> CliResult<Inputs> {
+    let robot = super::robot(args.files.robot.as_deref())?;
+    let walk = super::walk(args.files.walk.as_deref(), &robot)?;
+    let ground = super::ground(args.ground.as_deref())?;
+    let sim = super::sim_params(args.sim.as_deref())?;
+    Ok(Inputs {
+        robot,
+        ground,
+        walk,
+        sim,
+    })
+}
+
+/// Runs the pipeline; its failure (e.g. the simulation diverged) is exit 1.
+fn pipeline(inputs: &Inputs) -> CliResult<Results> {
+    run_pipeline(inputs).map_err(|e| CliError::failed(format!("the run failed: {e}")))
+}
+
+/// Prints what the simulation did.
+fn print_simulation(out: &mut dyn Write, r: &Results) {
+    let sim = &r.simulation;
+    let d = r.base_deviation;
+    let t_end = sim.t.last().copied().unwrap_or(0.0);
+    let _ = writeln!(
+        out,
+        "motion-driven simulation: {} samples over {} s (steady window {} .. {} s)",
+        sim.len(),
+        sig(t_end),
+        sig(r.steady_window.0),
+        sig(r.steady_window.1)
+    );
+    let _ = writeln!(
+        out,
+        "free base vs planned hip: max |dx| = {} m, max |dz| = {} m, max |dpitch| = {} rad, final dx = {} m",
+        sig(d.x),
+        sig(d.z),
+        sig(d.pitch),
+        sig(d.final_x)
+    );
+}
+
+/// `simulate` and `specs`.
+pub(crate) fn run(args: &SimulateArgs, stage: Stage, out: &mut dyn Write) -> CliResult<()> {
+    let inputs = inputs(args)?;
+    let r = pipeline(&inputs)?;
+    let mut files = vec![
+        OutFile {
+            name: "trajectory.csv",
+            bytes: super::plan::trajectory_csv(&r.trajectory),
+        },
+        OutFile {
+            name: "simulation.csv",
+            bytes: simulation_csv(&r.simulation),
+        },
+    ];
+    print_simulation(out, &r);
+    if stage == Stage::Specs {
+        let ron = specs_ron(&r.specs)
+            .map_err(|e| CliError::failed(format!("cannot serialize the specifications: {e}")))?;
+        files.push(OutFile {
+            name: "specs.csv",
+            bytes: specs_csv(&r.specs),
+        });
+        files.push(OutFile {
+            name: "specs.ron",
+            bytes: ron,
+        });
+        let _ = writeln!(
+            out,
+            "\nactuator specifications over the steady steps ({} .. {} s):",
+            sig(r.steady_window.0),
+            sig(r.steady_window.1)
+        );
+        let _ = write!(out, "{}", specs_table(&r.specs, SpecWindow::Steady));
+        let _ = writeln!(
+            out,
+            "\nover the whole walk, start and stop included ({} .. {} s):",
+            sig(r.whole_window.0),
+            sig(r.whole_window.1)
+        );
+        let _ = write!(out, "{}", specs_table(&r.specs, SpecWindow::Whole));
+    }
+    let written = write_all(&args.out.out, files)?;
+    super::print_written(out, &written);
+    Ok(())
+}
+
+/// `gears`.
+pub(crate) fn gears(args: &GearsArgs, out: &mut dyn Write) -> CliResult<()> {
+    let inputs = inputs(&args.sim)?;
+    let motors = super::motors(args.motors.as_deref())?;
+    let r = pipeline(&inputs)?;
+    let sim = &r.simulation;
+    let six = |rows: &[[f64; 9]]| -> Vec<[f64; 6]> {
+        rows.iter()
+            .map(|x| [x[3], x[4], x[5], x[6], x[7], x[8]])
+            .collect()
+    };
+    let columns = JointColumns::from_rows(&sim.t, &six(&sim.q), &six(&sim.v), &six(&sim.a), &sim.tau)
+        .map_err(|e| CliError::failed(format!("the simulated joint series are unusable: {e}")))?;
+    let mut rows = Vec::with_capacity(motors.len() * 6);
+    for motor in &motors {
+        for joint in JointName::ALL {
+            let range = gear_range(motor, &columns.series(joint), r.steady_window).map_err(|e| {
+                CliError::failed(format!(
+                    "gear range of motor `{}` for {}: {e}",
+                    motor.name,
+                    joint.name()
+                ))
+            })?;
+            rows.push(GearRow {
+                motor: motor.name.clone(),
+                joint,
+                range,
+            });
+        }
+    }
+    let _ = writeln!(
+        out,
+        "reduction-ratio ranges over the steady steps ({} .. {} s): envelope, thermal (RMS) and gearbox limits",
+        sig(r.steady_window.0),
+        sig(r.steady_window.1)
+    );
+    let _ = write!(out, "{}", gears_table(&rows));
+    let written = write_all(
+        &args.sim.out.out,
+        vec![OutFile {
+            name: "gears.csv",
+            bytes: gears_csv(&rows),
+        }],
+    )?;
+    super::print_written(out, &written);
+    Ok(())
+}
