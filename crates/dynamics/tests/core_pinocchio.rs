@@ -11,9 +11,10 @@ use walkspec_dynamics::{
 use walkspec_model::Biped;
 
 /// Relative tolerance: both sides are double-precision recursions over 7 bodies with entries
-/// of order 1-600; their rounding differs by a few 1e-15 relative, so 1e-10 leaves a wide
-/// margin while any convention error (sign, order, reference point) shows up at order 1e-2.
-const TOL: f64 = 1e-10;
+/// of order 1-600; the observed differences are <= 4e-16 relative (1.1e-14 for aba, which
+/// divides by articulated inertias), so 1e-12 leaves a 100x margin while any convention error
+/// (sign, order, reference point) shows up at order 1e-2.
+const TOL: f64 = 1e-12;
 
 struct State {
     fields: Vec<(String, Vec<f64>)>,
@@ -50,33 +51,38 @@ fn states() -> Vec<State> {
     out
 }
 
-fn check(what: &str, ours: &[f64], theirs: &[f64]) {
+/// Asserts agreement and returns the largest error relative to the scale.
+fn check(what: &str, ours: &[f64], theirs: &[f64]) -> f64 {
     assert_eq!(ours.len(), theirs.len(), "{what}: length");
     let scale = theirs.iter().fold(1.0_f64, |m, x| m.max(x.abs()));
+    let mut worst = 0.0_f64;
     for (i, (a, b)) in ours.iter().zip(theirs).enumerate() {
         assert!(
             (a - b).abs() <= TOL * scale,
             "{what}[{i}]: ours {a} vs Pinocchio {b} (scale {scale})"
         );
+        worst = worst.max((a - b).abs() / scale);
     }
+    worst
 }
 
 #[test]
 fn matches_pinocchio_at_reference_states() {
     let model = Model::new(&Biped::huang1999());
     let mut data = Data::new(&model);
+    let mut worst = [0.0_f64; 7];
     for (k, s) in states().iter().enumerate() {
         let (q, v, a) = (s.get("q"), s.get("v"), s.get("a"));
-        check(
+        worst[0] = worst[0].max(check(
             &format!("state {k} rnea"),
             rnea(&model, &mut data, q, v, a),
             s.get("rnea"),
-        );
-        check(
+        ));
+        worst[1] = worst[1].max(check(
             &format!("state {k} nle"),
             nonlinear_effects(&model, &mut data, q, v),
             s.get("nle"),
-        );
+        ));
         let m = crba(&model, &mut data, q);
         let mut rows = Vec::new();
         for i in 0..9 {
@@ -84,17 +90,17 @@ fn matches_pinocchio_at_reference_states() {
                 rows.push(m[(i, j)]);
             }
         }
-        check(&format!("state {k} crba"), &rows, s.get("crba"));
-        check(
+        worst[2] = worst[2].max(check(&format!("state {k} crba"), &rows, s.get("crba")));
+        worst[3] = worst[3].max(check(
             &format!("state {k} aba"),
             aba(&model, &mut data, q, v, s.get("tau_in")),
             s.get("aba"),
-        );
-        check(
+        ));
+        worst[4] = worst[4].max(check(
             &format!("state {k} com"),
             &center_of_mass(&model, &mut data, q),
             s.get("com"),
-        );
+        ));
         let j = contact_jacobian(&model, &mut data, q);
         let mut rows = Vec::new();
         for i in 0..8 {
@@ -102,7 +108,11 @@ fn matches_pinocchio_at_reference_states() {
                 rows.push(j[(i, c)]);
             }
         }
-        check(&format!("state {k} contact jacobian"), &rows, s.get("jc"));
+        worst[5] = worst[5].max(check(
+            &format!("state {k} contact jacobian"),
+            &rows,
+            s.get("jc"),
+        ));
         let fl = s.get("forces");
         let forces = [
             [fl[0], fl[1]],
@@ -110,10 +120,15 @@ fn matches_pinocchio_at_reference_states() {
             [fl[4], fl[5]],
             [fl[6], fl[7]],
         ];
-        check(
+        worst[6] = worst[6].max(check(
             &format!("state {k} rnea with contacts"),
             rnea_with_contacts(&model, &mut data, q, v, a, &forces),
             s.get("rnea_forces"),
-        );
+        ));
     }
+    eprintln!(
+        "largest error vs Pinocchio, relative to each result's scale: rnea {:.1e}, nle {:.1e}, \
+         crba {:.1e}, aba {:.1e}, com {:.1e}, contact jacobian {:.1e}, rnea with contacts {:.1e}",
+        worst[0], worst[1], worst[2], worst[3], worst[4], worst[5], worst[6]
+    );
 }
