@@ -66,8 +66,8 @@ pub enum DynamicsError {
         time: f64,
         /// What was detected, with the value and the guard.
         reason: String,
-        /// The state at `time` (may hold non-finite entries).
-        state: StateSnapshot,
+        /// The state at `time` (may hold non-finite entries); boxed to keep the error small.
+        state: Box<StateSnapshot>,
     },
     /// The adaptive integrator needed a step below its lower bound to meet its tolerance.
     #[error(
@@ -124,10 +124,10 @@ mod tests {
         let e = DynamicsError::Diverged {
             time: 0.125,
             reason: "penetration 0.06 m beyond guard 0.05 m".into(),
-            state: StateSnapshot {
+            state: Box::new(StateSnapshot {
                 q: [1.0; 9],
                 v: [f64::NAN; 9],
-            },
+            }),
         };
         let s = e.to_string();
         assert!(s.contains("t = 0.125000 s"), "{s}");

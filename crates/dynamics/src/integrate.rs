@@ -152,7 +152,7 @@ impl<const N: usize> Integrator<N> {
         if t_end <= *t {
             return Ok(());
         }
-        if self.kind == IntegratorKind::SemiImplicitEuler && N % 2 != 0 {
+        if self.kind == IntegratorKind::SemiImplicitEuler && !N.is_multiple_of(2) {
             return Err(DynamicsError::invalid(
                 "state dimension",
                 N as f64,

@@ -511,7 +511,7 @@ impl Guards {
         let diverged = |reason: String| DynamicsError::Diverged {
             time: t,
             reason,
-            state: StateSnapshot { q: *q, v: *v },
+            state: Box::new(StateSnapshot { q: *q, v: *v }),
         };
         if let Some(i) = q.iter().chain(v).position(|x| !x.is_finite()) {
             let what = if i < 9 { "q" } else { "v" };
@@ -792,7 +792,7 @@ fn push_checked(out: &mut SimOutput, s: &Sample) -> Result<(), DynamicsError> {
         return Err(DynamicsError::Diverged {
             time: s.t,
             reason: "non-finite acceleration, torque or contact force".into(),
-            state: StateSnapshot { q: s.q, v: s.v },
+            state: Box::new(StateSnapshot { q: s.q, v: s.v }),
         });
     }
     out.push(s);

@@ -120,8 +120,10 @@ fn bad_inputs_are_errors() {
     let nan = |_t: f64, j: &mut JointTarget| j.q[1] = f64::NAN;
     let r = sim.run_motion_driven(0.0, [0.0, 1.0, 0.0], [0.0; 3], 0.5, nan, &mut out);
     assert!(matches!(r, Err(DynamicsError::Diverged { .. })), "{r:?}");
-    let mut bad = SimParams::default();
-    bad.output_interval = 0.0;
+    let bad = SimParams {
+        output_interval: 0.0,
+        ..SimParams::default()
+    };
     assert!(Simulator::new(&Biped::huang1999(), Ground::huang1999(), bad).is_err());
     // Standing too deep for the guard: no static height.
     let params = SimParams {
