@@ -143,8 +143,25 @@ fn init_writes_the_bundled_files_and_refuses_to_overwrite() {
         walkspec_model::Biped::from_ron_str(&robot).expect("parses"),
         walkspec_model::Biped::huang1999()
     );
-    let ground = std::fs::read_to_string(dir.join("ground.ron")).expect("ground.ron");
-    assert_eq!(ground, fixture("ground/huang1999.ron"));
+    for (name, fixture_path) in [
+        ("ground.ron", "ground/huang1999.ron"),
+        ("walk.ron", "walks/huang1999.ron"),
+        ("motors.ron", "motors/catalogue.ron"),
+        ("sweep.ron", "sweeps/fig7.ron"),
+    ] {
+        let text = std::fs::read_to_string(dir.join(name)).expect(name);
+        assert_eq!(text, fixture(fixture_path), "{name}");
+    }
+    let sim = std::fs::read_to_string(dir.join("sim.ron")).expect("sim.ron");
+    assert_eq!(
+        walkspec_dynamics::SimParams::from_ron_str(&sim).expect("sim.ron parses"),
+        walkspec_dynamics::SimParams::default()
+    );
+    let walk = std::fs::read_to_string(dir.join("walk.ron")).expect("walk.ron");
+    assert_eq!(
+        walkspec_gait::WalkParams::from_ron_str(&walk).expect("walk.ron parses"),
+        walkspec_gait::WalkParams::huang1999()
+    );
 
     // A second init refuses, names the file and changes nothing.
     std::fs::write(dir.join("robot.ron"), "edited").expect("edit");

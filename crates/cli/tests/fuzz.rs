@@ -21,6 +21,8 @@ fn cfg(cases: u32) -> ProptestConfig {
     ProptestConfig {
         cases,
         failure_persistence: None,
+        // Fixed seed: the same cases every run, so the suite's time is reproducible.
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_0001),
         ..ProptestConfig::default()
     }
 }
@@ -49,6 +51,15 @@ fn loaders() -> Vec<(&'static str, String, fn(&str) -> Result<(), String>)> {
                 .map_err(|e| e.to_string())
         }),
     ]
+}
+
+/// The `sim.ron` that `walkspec init` writes.
+fn init_sim_ron() -> String {
+    let d = tempfile::tempdir().expect("temp dir");
+    let dir = d.path().join("init");
+    let o = run(&["init", dir.to_str().expect("UTF-8")]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    std::fs::read_to_string(dir.join("sim.ron")).expect("sim.ron")
 }
 
 #[test]
@@ -88,7 +99,7 @@ proptest! {
     #![proptest_config(cfg(LOADER_CASES))]
 
     #[test]
-    fn mutated_files_load_or_fail_cleanly(which in 0usize..4, m in mutations()) {
+    fn mutated_files_load_or_fail_cleanly(which in 0usize..60, m in mutations()) {
         let all = loaders();
         let (kind, text, load) = &all[which % all.len()];
         let bytes = mutate(text, &m);
@@ -98,7 +109,7 @@ proptest! {
     }
 
     #[test]
-    fn arbitrary_text_fails_cleanly(which in 0usize..4, text in "\\PC{0,200}") {
+    fn arbitrary_text_fails_cleanly(which in 0usize..60, text in "\\PC{0,200}") {
         let all = loaders();
         let (kind, _, load) = &all[which % all.len()];
         if let Err(e) = load(&text) {
@@ -115,7 +126,9 @@ fn cli_case(kind: &str, bytes: &[u8]) -> Result<(), TestCaseError> {
     let out = out.to_str().expect("UTF-8");
     let args: Vec<&str> = match kind {
         "robot" => vec!["plan", "--robot", &file, "--out", out],
+        "walk" => vec!["plan", "--walk", &file, "--out", out],
         "ground" => vec!["simulate", "--ground", &file, "--out", out],
+        "sim" => vec!["simulate", "--sim", &file, "--out", out],
         _ => vec!["gears", "--motors", &file, "--out", out],
     };
     let o = run(&args);
@@ -130,7 +143,7 @@ proptest! {
     #![proptest_config(cfg(CLI_CASES))]
 
     #[test]
-    fn cli_in_process_survives_mutated_files(which in 0usize..4, m in mutations()) {
+    fn cli_in_process_survives_mutated_files(which in 0usize..60, m in mutations()) {
         let all = loaders();
         let (kind, text, _) = &all[which % all.len()];
         cli_case(kind, &mutate(text, &m))?;
@@ -141,7 +154,7 @@ proptest! {
     #![proptest_config(cfg(BINARY_CASES))]
 
     #[test]
-    fn binary_survives_arbitrary_bytes(which in 0usize..4, bytes in proptest::collection::vec(any::<u8>(), 0..300)) {
+    fn binary_survives_arbitrary_bytes(which in 0usize..60, bytes in proptest::collection::vec(any::<u8>(), 0..300)) {
         let all = loaders();
         let (kind, _, _) = &all[which % all.len()];
         let d = tempfile::tempdir().expect("temp dir");

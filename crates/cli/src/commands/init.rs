@@ -7,7 +7,7 @@ use crate::error::{CliError, CliResult};
 use crate::output::prepare_dir;
 
 /// The bundled files, as written by `init`: (file name, contents).
-pub(crate) const FILES: &[(&str, &str)] = &[
+const FILES: &[(&str, &str)] = &[
     (
         "robot.ron",
         include_str!("../../../../fixtures/robots/huang1999.ron"),
@@ -16,15 +16,53 @@ pub(crate) const FILES: &[(&str, &str)] = &[
         "ground.ron",
         include_str!("../../../../fixtures/ground/huang1999.ron"),
     ),
+    (
+        "walk.ron",
+        include_str!("../../../../fixtures/walks/huang1999.ron"),
+    ),
     ("motors.ron", super::BUNDLED_MOTORS),
+    (
+        "sweep.ron",
+        include_str!("../../../../fixtures/sweeps/fig7.ron"),
+    ),
 ];
 
-/// Writes [`FILES`] into the directory; refuses to overwrite any existing file (before writing
+/// Every file `init` writes: [`FILES`] and `sim.ron`.
+fn files() -> Vec<(&'static str, String)> {
+    let mut all: Vec<(&'static str, String)> =
+        FILES.iter().map(|(n, t)| (*n, (*t).to_string())).collect();
+    all.push(("sim.ron", sim_ron()));
+    all
+}
+
+/// The simulation settings file written by `init`: every field at its default
+/// (`SimParams::default()`), with a comment on each field's unit.
+fn sim_ron() -> String {
+    let body = ron::ser::to_string_pretty(
+        &walkspec_dynamics::SimParams::default(),
+        ron::ser::PrettyConfig::default(),
+    )
+    .unwrap_or_else(|_| "()".to_string());
+    format!(
+        "// Simulation settings for `walkspec simulate/specs/gears/sweep --sim sim.ron`.
+// Every field is optional; the values below are the defaults.
+// integrator: Rk4, SemiImplicitEuler or DormandPrince (adaptive);
+// dt [s]: fixed step (first trial step of DormandPrince); output_interval [s]: sample interval;
+// rtol [-], atol [m, m/s, rad, rad/s]: DormandPrince tolerances; dt_min, dt_max [s]: its step
+// bounds; max_penetration [m], max_base_speed [m/s], max_angular_speed [rad/s]: divergence
+// guards (a run exceeding one stops with exit status 1).
+{body}
+"
+    )
+}
+
+/// Writes [`files`] into the directory; refuses to overwrite any existing file (before writing
 /// anything) unless `--force`.
 pub(crate) fn run(args: &InitArgs, stdout: &mut dyn Write) -> CliResult<()> {
     prepare_dir(&args.dir)?;
+    let files = files();
     if !args.force {
-        let existing: Vec<String> = FILES
+        let existing: Vec<String> = files
             .iter()
             .map(|(name, _)| args.dir.join(name))
             .filter(|p| p.exists())
@@ -37,11 +75,11 @@ pub(crate) fn run(args: &InitArgs, stdout: &mut dyn Write) -> CliResult<()> {
             )));
         }
     }
-    let files = FILES
-        .iter()
+    let files = files
+        .into_iter()
         .map(|(name, text)| crate::output::OutFile {
             name,
-            bytes: text.as_bytes().to_vec(),
+            bytes: text.into_bytes(),
         })
         .collect();
     let written = crate::output::write_all(&args.dir, files)
