@@ -26,29 +26,29 @@ pub(crate) enum Command {
     ///
     /// Prints the optimum (x_sd, x_ed) [m] and the stability margins [m] (steady steps and
     /// whole walk, per phase, the pivot-aware diagnostic, candidates tried) and writes
-    /// OUT/trajectory.csv (one row per sample: time, phase, coordinates, speeds,
+    /// DIR/trajectory.csv (one row per sample: time, phase, coordinates, speeds,
     /// accelerations, ZMP and support interval).
     Plan(PlanArgs),
     /// Run the motion-driven simulation: joints follow the plan, the base is free, contact
     /// forces come from the ground law.
     ///
-    /// Writes OUT/trajectory.csv and OUT/simulation.csv (coordinates, speeds, accelerations,
+    /// Writes DIR/trajectory.csv and DIR/simulation.csv (coordinates, speeds, accelerations,
     /// joint torques, contact forces, centre of pressure).
     Simulate(SimulateArgs),
     /// Compute the per-joint actuator specifications and print them as a table.
     ///
     /// Peak torque [N m], peak speed [rad/s], peak power [W], RMS torque [N m], positive and
-    /// negative work [J] over the steady steps. Writes OUT/trajectory.csv,
-    /// OUT/simulation.csv, OUT/specs.csv and OUT/specs.ron (steady steps and whole walk).
+    /// negative work [J] over the steady steps. Writes DIR/trajectory.csv,
+    /// DIR/simulation.csv, DIR/specs.csv and DIR/specs.ron (steady steps and whole walk).
     Specs(SimulateArgs),
     /// The reduction-ratio range of each motor for each joint.
     ///
     /// An empty range names the limit that fails (torque, speed, RMS torque...), where and by
-    /// how much. Writes OUT/gears.csv.
+    /// how much. Writes DIR/gears.csv.
     Gears(GearsArgs),
     /// Run a parameter sweep (same file format as fixtures/sweeps/) in parallel.
     ///
-    /// Writes OUT/sweep.csv, one row per point with a `status` and an `error` column. Points
+    /// Writes DIR/sweep.csv, one row per point with a `status` and an `error` column. Points
     /// that fail (unreachable, diverged) are marked and the others finish; the exit status is
     /// then 1 with a summary.
     Sweep(SweepArgs),
@@ -136,6 +136,10 @@ pub(crate) struct SweepArgs {
     pub(crate) sim: Option<PathBuf>,
     #[command(flatten)]
     pub(crate) out: OutDir,
+    /// Run the sweep's dense variant: `dense` evenly spaced points per series between its
+    /// first and last point (the file's `dense` field, >= 2).
+    #[arg(long)]
+    pub(crate) dense: bool,
     /// Worker threads [count, >= 1]. Default: one per CPU core. Results do not depend on it.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     pub(crate) jobs: Option<u16>,

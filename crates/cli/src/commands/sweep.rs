@@ -125,7 +125,12 @@ pub(crate) fn run(args: &SweepArgs, stdout: &mut dyn Write) -> CliResult<()> {
     let ground = super::ground(args.ground.as_deref())?;
     let sim = super::sim_params(args.sim.as_deref())?;
     let shown = args.sweep.display();
-    let points = expand(&spec, false)
+    if args.dense && spec.dense == 0 {
+        return Err(CliError::input(format!(
+            "sweep file `{shown}` has no dense variant (`dense` is 0): set `dense` to the number of points per series (>= 2) or drop --dense"
+        )));
+    }
+    let points = expand(&spec, args.dense)
         .map_err(|e| CliError::input(format!("sweep file `{shown}`: {e}")))?;
     if points.is_empty() {
         return Err(CliError::input(format!(
