@@ -438,3 +438,60 @@ pub(crate) fn gears_table(rows: &[GearRow]) -> String {
         &[0, 1, 4],
     )
 }
+
+#[cfg(test)]
+mod gear_tests {
+    use super::*;
+
+    fn rows() -> Vec<GearRow> {
+        vec![
+            GearRow {
+                motor: "m1".into(),
+                joint: JointName::KneeR,
+                range: GearRange::Feasible {
+                    min: 30.0,
+                    max: f64::INFINITY,
+                    min_set_by: Bound::Gearbox,
+                    max_set_by: Bound::Unbounded,
+                    best: 95.5,
+                    best_thermal_use: 0.5,
+                    best_envelope_use: 0.7,
+                },
+            },
+            GearRow {
+                motor: "m2".into(),
+                joint: JointName::AnkleL,
+                range: GearRange::Empty {
+                    limit: Limit::Thermal,
+                    time: 2.5,
+                    ratio: 120.0,
+                    factor: 1.25,
+                    excess: 0.05,
+                    needed: None,
+                },
+            },
+        ]
+    }
+
+    #[test]
+    fn gears_csv_fills_the_columns_of_each_case() {
+        let text = String::from_utf8(gears_csv(&rows())).expect("utf8");
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], GEARS_CSV_HEADER);
+        assert_eq!(lines[1], "m1,knee_r,true,30,inf,95.5,gearbox,none,,,,,");
+        assert_eq!(lines[2], "m2,ankle_l,false,,,,,,thermal,2.5,120,1.25,0.05");
+    }
+
+    #[test]
+    fn empty_ranges_say_which_limit_where_and_by_how_much() {
+        let r = rows();
+        assert_eq!(empty_reason(&r[0].range), None);
+        let why = empty_reason(&r[1].range).expect("empty");
+        assert!(why.starts_with("thermal limit"), "{why}");
+        assert!(why.contains("1.250x") && why.contains("t = 2.500 s"), "{why}");
+        let table = gears_table(&r);
+        assert!(table.contains("30.00 .. inf"), "{table}");
+        let m2 = table.lines().find(|l| l.starts_with("m2")).expect("m2 row");
+        assert!(m2.contains(" empty ") && m2.contains("thermal limit"), "{m2}");
+    }
+}
