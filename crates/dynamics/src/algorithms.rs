@@ -24,16 +24,21 @@ const CONTACT_BODY: [usize; 4] = [3, 3, 6, 6];
 /// Ancestor bodies of each foot with a revolute joint (the base pitch is handled apart).
 const LEG_CHAIN: [[usize; 3]; 2] = [[1, 2, 3], [4, 5, 6]];
 
-#[inline]
+/// Views a slice as the nine generalized entries, or panics naming it.
+#[inline(always)]
 #[track_caller]
 fn as9<'a>(name: &str, s: &'a [f64]) -> &'a [f64; 9] {
     match s.try_into() {
         Ok(a) => a,
-        Err(_) => panic!(
-            "walkspec-dynamics: `{name}` has length {} but must have length 9 (nv)",
-            s.len()
-        ),
+        Err(_) => wrong_length(name, s.len()),
     }
+}
+
+#[cold]
+#[inline(never)]
+#[track_caller]
+fn wrong_length(name: &str, len: usize) -> ! {
+    panic!("walkspec-dynamics: `{name}` has length {len} but must have length 9 (nv)")
 }
 
 /// `S^T f` for a revolute joint at `o`: the moment of `f` about `o`.
