@@ -14,7 +14,7 @@ import subprocess
 import sys
 import tempfile
 
-root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 binary = os.path.abspath(sys.argv[1])
 template = open(os.path.join(root, "crates/cli/scripts/cli.md.in")).read()
 out = []
@@ -29,7 +29,8 @@ with tempfile.TemporaryDirectory() as work:
             text = p.stdout + p.stderr
             out.append("```text")
             out.append(f"$ walkspec {shown}")
-            out.append(text.rstrip("\n"))
+            if text.strip():
+                out.append(text.rstrip("\n"))
             if p.returncode != 0:
                 out.append(f"$ echo $?\n{p.returncode}")
             out.append("```")
@@ -38,7 +39,9 @@ with tempfile.TemporaryDirectory() as work:
             p = subprocess.run(cmd, shell=True, cwd=work, capture_output=True, text=True)
             out.append("```text")
             out.append(f"$ {cmd}")
-            out.append((p.stdout + p.stderr).rstrip("\n"))
+            text = (p.stdout + p.stderr).rstrip("\n")
+            if text:
+                out.append(text)
             out.append("```")
         else:
             out.append(line)
