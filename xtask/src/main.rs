@@ -4,7 +4,11 @@
 //! - `reproduce-figures`: rerun the paper's sweeps (Figs. 7-9) and write data, plots and a report.
 //! - `tidy`: house-rule checks over the source tree (also run as a test by `cargo test`).
 
+mod anim;
 mod flags;
+mod plots;
+mod report;
+mod rows;
 mod tidy;
 
 use std::path::PathBuf;

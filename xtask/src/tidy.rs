@@ -12,7 +12,11 @@ pub(crate) fn run(root: &Path) -> anyhow::Result<()> {
         println!("tidy: ok");
         Ok(())
     } else {
-        anyhow::bail!("tidy found {} problem(s):\n{}", problems.len(), problems.join("\n"))
+        anyhow::bail!(
+            "tidy found {} problem(s):\n{}",
+            problems.len(),
+            problems.join("\n")
+        )
     }
 }
 
@@ -26,7 +30,11 @@ fn check_tree(root: &Path) -> anyhow::Result<Vec<String>> {
     let mut problems = Vec::new();
     for file in &files {
         let text = fs::read_to_string(file)?;
-        let rel = file.strip_prefix(root).unwrap_or(file).display().to_string();
+        let rel = file
+            .strip_prefix(root)
+            .unwrap_or(file)
+            .display()
+            .to_string();
         problems.extend(check_source(&rel, &text));
     }
     Ok(problems)
@@ -54,7 +62,9 @@ fn collect_rs(dir: &Path, out: &mut Vec<PathBuf>) -> anyhow::Result<()> {
 fn check_source(path: &str, text: &str) -> Vec<String> {
     let mut problems = Vec::new();
     if !text.starts_with("//!") {
-        problems.push(format!("{path}:1: file does not open with a `//!` doc comment"));
+        problems.push(format!(
+            "{path}:1: file does not open with a `//!` doc comment"
+        ));
     }
     // Split the patterns so this file does not flag itself.
     let banned = [concat!("#[", "ignore"), concat!("#[", "should_panic")];
@@ -83,7 +93,11 @@ mod tests {
     fn workspace_is_tidy() {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
         let problems = check_tree(root).unwrap();
-        assert!(problems.is_empty(), "tidy problems:\n{}", problems.join("\n"));
+        assert!(
+            problems.is_empty(),
+            "tidy problems:\n{}",
+            problems.join("\n")
+        );
     }
 
     #[test]

@@ -1,0 +1,225 @@
+//! The default walk as a moving stick figure (the paper's Fig. 6 made to move): an animated
+//! GIF drawn with plotters' `bitmap_gif` from the simulated coordinates, with the ground
+//! reaction forces as arrows at the contact points.
+
+use std::path::Path;
+
+use anyhow::anyhow;
+use plotters::prelude::*;
+use walkspec_model::{Biped, link_poses};
+
+use crate::plots::{PALETTE, register_font};
+
+/// Frames per second of the animation.
+pub(crate) const FPS: f64 = 25.0;
+/// Size of the animation [px].
+const SIZE: (u32, u32) = (480, 320);
+/// [m/N] Arrow length per newton of ground reaction force (1 m per 1000 N).
+pub(crate) const FORCE_SCALE: f64 = 1.0e-3;
+
+/// The simulated walk the animation draws.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Motion {
+    /// [s] Sample times (increasing).
+    pub(crate) t: Vec<f64>,
+    /// Generalized coordinates per sample.
+    pub(crate) q: Vec<[f64; 9]>,
+    /// [N] Contact forces `[fx, fz]` on `[heel_R, toe_R, heel_L, toe_L]` per sample.
+    pub(crate) force: Vec<[[f64; 2]; 4]>,
+}
+
+/// World points of the stick figure at `q`: trunk top, hip, knees, ankles, heels, toes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Stick {
+    /// [m] Top of the trunk.
+    pub(crate) head: [f64; 2],
+    /// [m] Hip point.
+    pub(crate) hip: [f64; 2],
+    /// [m] Knee, ankle, heel, toe of the right (index 0) and left (1) leg.
+    pub(crate) legs: [[[f64; 2]; 4]; 2],
+}
+
+/// `origin + R(pitch) p` with the project's rotation convention.
+fn place(origin: [f64; 2], pitch: f64, p: [f64; 2]) -> [f64; 2] {
+    let (s, c) = pitch.sin_cos();
+    [
+        origin[0] + c * p[0] + s * p[1],
+        origin[1] - s * p[0] + c * p[1],
+    ]
+}
+
+/// The stick figure of `robot` at `q` (from `walkspec_model::link_poses`).
+pub(crate) fn stick(robot: &Biped, q: &[f64; 9]) -> Stick {
+    let links = link_poses(robot, q);
+    let trunk = links[0];
+    let head = place(trunk.origin, trunk.pitch, [0.0, robot.trunk.length]);
+    let f = &robot.foot;
+    let leg = |base: usize| {
+        let shin = links[base + 1];
+        let foot = links[base + 2];
+        [
+            shin.origin,
+            foot.origin,
+            place(foot.origin, foot.pitch, [-f.heel_length, -f.ankle_height]),
+            place(foot.origin, foot.pitch, [f.toe_length, -f.ankle_height]),
+        ]
+    };
+    Stick {
+        head,
+        hip: trunk.origin,
+        legs: [leg(1), leg(4)],
+    }
+}
+
+/// The frame times: every 1/FPS from the first to the last sample.
+pub(crate) fn frame_times(t: &[f64]) -> Vec<f64> {
+    let (Some(&t0), Some(&t1)) = (t.first(), t.last()) else {
+        return Vec::new();
+    };
+    let n = ((t1 - t0) * FPS).floor() as usize + 1;
+    (0..n).map(|k| t0 + k as f64 / FPS).collect()
+}
+
+/// Index of the sample nearest to `time` (samples increasing).
+fn nearest(t: &[f64], time: f64) -> usize {
+    let i = t.partition_point(|&s| s < time);
+    if i == 0 {
+        0
+    } else if i >= t.len() {
+        t.len() - 1
+    } else if time - t[i - 1] <= t[i] - time {
+        i - 1
+    } else {
+        i
+    }
+}
+
+/// Writes the animation to `path` (GIF, 25 frames per second); returns the frame count.
+pub(crate) fn write_gif(path: &Path, robot: &Biped, motion: &Motion) -> anyhow::Result<usize> {
+    register_font()?;
+    if motion.t.is_empty() {
+        return Err(anyhow!("the simulation has no samples to animate"));
+    }
+    let times = frame_times(&motion.t);
+    // A fixed view over the whole walk, 1:1 scale.
+    let sticks: Vec<Stick> = motion.q.iter().map(|q| stick(robot, q)).collect();
+    let xs = sticks.iter().flat_map(|s| {
+        [s.head[0], s.hip[0]]
+            .into_iter()
+            .chain(s.legs.iter().flatten().map(|p| p[0]))
+    });
+    let (xlo, xhi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+        (a.min(x), b.max(x))
+    });
+    let height = 1.75;
+    let width = height * f64::from(SIZE.0) / f64::from(SIZE.1 - 30);
+    let centre = 0.5 * (xlo + xhi);
+    let view_x = (centre - 0.5 * width)..(centre + 0.5 * width);
+    let view_z = -0.1..(height - 0.1);
+    let delay_ms = (1000.0 / FPS).round() as u32;
+    let root = BitMapBackend::gif(path, SIZE, delay_ms)
+        .map_err(|e| anyhow!("cannot start {}: {e:?}", path.display()))?
+        .into_drawing_area();
+    let err = |e: DrawingAreaErrorKind<_>| anyhow!("drawing {} failed: {e:?}", path.display());
+    for &time in &times {
+        let k = nearest(&motion.t, time);
+        let s = &sticks[k];
+        root.fill(&WHITE).map_err(err)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                format!("default walk, t = {time:.2} s (GRF: 1 m per 1000 N)"),
+                ("sans-serif", 14),
+            )
+            .margin(4)
+            .build_cartesian_2d(view_x.clone(), view_z.clone())
+            .map_err(err)?;
+        // Ground.
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(view_x.start, 0.0), (view_x.end, 0.0)],
+                BLACK.stroke_width(1),
+            )))
+            .map_err(err)?;
+        // Legs: the far (left) leg lighter, drawn first.
+        for (leg, colour) in [(1usize, PALETTE[3].mix(0.6)), (0, PALETTE[0].mix(1.0))] {
+            let [knee, ankle, heel, toe] = s.legs[leg];
+            let pts = vec![
+                (s.hip[0], s.hip[1]),
+                (knee[0], knee[1]),
+                (ankle[0], ankle[1]),
+                (heel[0], heel[1]),
+                (toe[0], toe[1]),
+                (ankle[0], ankle[1]),
+            ];
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    pts,
+                    colour.stroke_width(3),
+                )))
+                .map_err(err)?;
+        }
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(s.hip[0], s.hip[1]), (s.head[0], s.head[1])],
+                BLACK.stroke_width(4),
+            )))
+            .map_err(err)?;
+        // Ground reaction force arrows at [heel_R, toe_R, heel_L, toe_L].
+        let points = [s.legs[0][2], s.legs[0][3], s.legs[1][2], s.legs[1][3]];
+        let green = PALETTE[2];
+        for (p, f) in points.iter().zip(&motion.force[k]) {
+            let len = (f[0] * f[0] + f[1] * f[1]).sqrt() * FORCE_SCALE;
+            if len < 0.01 {
+                continue;
+            }
+            let tip = (p[0] + f[0] * FORCE_SCALE, p[1] + f[1] * FORCE_SCALE);
+            // Arrow head: two short strokes back from the tip.
+            let (ux, uz) = (f[0] * FORCE_SCALE / len, f[1] * FORCE_SCALE / len);
+            let h = 0.04_f64.min(0.4 * len);
+            let left = (tip.0 - h * (ux - 0.5 * uz), tip.1 - h * (uz + 0.5 * ux));
+            let right = (tip.0 - h * (ux + 0.5 * uz), tip.1 - h * (uz - 0.5 * ux));
+            chart
+                .draw_series([
+                    PathElement::new(vec![(p[0], p[1]), tip], green.stroke_width(2)),
+                    PathElement::new(vec![left, tip, right], green.stroke_width(2)),
+                ])
+                .map_err(err)?;
+        }
+        root.present().map_err(err)?;
+    }
+    Ok(times.len())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Exact for sums of a few products of lengths and unit sines (a few ulps of 1 m).
+    const TOL: f64 = 1e-12;
+
+    #[test]
+    fn standing_stick_matches_the_table_lengths() {
+        let robot = Biped::huang1999();
+        let q = [0.0, 0.9, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let s = stick(&robot, &q);
+        assert!((s.head[1] - 1.5).abs() < TOL);
+        let [knee, ankle, heel, toe] = s.legs[0];
+        assert!((knee[1] - 0.5).abs() < TOL && (ankle[1] - 0.1).abs() < TOL);
+        assert!((heel[0] + 0.10).abs() < TOL && heel[1].abs() < TOL);
+        assert!((toe[0] - 0.13).abs() < TOL && toe[1].abs() < TOL);
+        // A forward trunk pitch moves its top forward (+z turns toward +x).
+        let q = [0.0, 0.9, 0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        assert!(stick(&robot, &q).head[0] > 0.0);
+    }
+
+    #[test]
+    fn frames_every_forty_milliseconds() {
+        let t: Vec<f64> = (0..=1000).map(|k| k as f64 * 1e-3).collect();
+        let f = frame_times(&t);
+        assert_eq!(f.len(), 26);
+        assert!((f[25] - 1.0).abs() < 1e-12);
+        assert_eq!(nearest(&t, 0.0404), 40);
+        assert_eq!(nearest(&t, 5.0), 1000);
+        assert!(frame_times(&[]).is_empty());
+    }
+}
