@@ -198,3 +198,49 @@ fn locked_robot_dropped_flat_rebounds_with_about_restitution() {
     assert!((ratio - c_r).abs() < 0.01 * c_r, "ratio {ratio}");
     assert!(out.normal_force.iter().all(|f| *f >= 0.0));
 }
+
+#[test]
+fn point_slides_down_a_slope_at_g_sin_minus_mu_cos() {
+    // Slope 0.3 rad (tan = 0.31) with mu = 0.2: the point slides; along the slope its
+    // acceleration is g (sin s - mu cos s) once the slip is >> v_t.
+    let mut ground = Ground::huang1999();
+    ground.slope = 0.3;
+    ground.height = 0.1;
+    ground.friction.mu = 0.2;
+    let (mass, g) = (15.0, 9.81);
+    let (sin, cos) = ground.slope.sin_cos();
+    let h = hertz_of(&ground);
+    let depth = (mass * g * cos / h.stiffness()).powf(2.0 / 3.0);
+    // Start at rest on the line at x = 1 m, sunk to the static normal depth.
+    let n = ground.normal_direction();
+    let on = [1.0, 0.1 + 0.3_f64.tan()];
+    let x0 = [on[0] - depth * n[0], on[1] - depth * n[1], 0.0, 0.0];
+    let mut sys = PointMass {
+        ground,
+        mass,
+        gravity: g,
+        min_normal: f64::INFINITY,
+        max_normal: f64::NEG_INFINITY,
+    };
+    let mut integ = integrator(IntegratorKind::Rk4, 1e-4);
+    let (mut t, mut x) = (0.0, x0);
+    integ
+        .advance(&mut sys, &mut t, &mut x, 0.5, no_check)
+        .unwrap();
+    let t_dir = ground.tangent();
+    let along = |x: &[f64; 4]| x[2] * t_dir[0] + x[3] * t_dir[1];
+    let v1 = along(&x);
+    integ
+        .advance(&mut sys, &mut t, &mut x, 1.0, no_check)
+        .unwrap();
+    let v2 = along(&x);
+    let accel = (v2 - v1) / 0.5;
+    let expect = -g * (sin - 0.2 * cos);
+    // Slip ~0.4-0.9 m/s >> v_t = 0.02 m/s: tanh = 1 to 1e-17; the normal force stays at
+    // m g cos s (motion along the line). 1e-9 relative is the integrator's accuracy.
+    assert!(
+        (accel - expect).abs() < 1e-9 * expect.abs(),
+        "{accel} vs {expect}"
+    );
+    assert!((ground.depth([x[0], x[1]]) - depth).abs() < 1e-12);
+}
