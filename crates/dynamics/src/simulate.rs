@@ -549,6 +549,22 @@ impl Guards {
 /// The simulator: model, workspace, ground, parameters and integrators, sized once.
 ///
 /// Runs write into a caller-owned [`SimOutput`]; the steps never allocate.
+///
+/// ```
+/// use walkspec_dynamics::{Ground, JointTarget, SimOutput, SimParams, Simulator};
+/// use walkspec_model::Biped;
+///
+/// let biped = Biped::huang1999();
+/// let mut sim = Simulator::new(&biped, Ground::huang1999(), SimParams::default()).unwrap();
+/// // Stand still in the zero pose, starting settled on the ground.
+/// let z = sim.static_base_height(&[0.0; 9]).unwrap();
+/// let hold = |_t: f64, j: &mut JointTarget| *j = JointTarget::default();
+/// let mut out = SimOutput::default();
+/// sim.run_motion_driven(0.0, [0.0, z, 0.0], [0.0; 3], 0.1, hold, &mut out).unwrap();
+/// assert_eq!(out.len(), 101);
+/// let weight = biped.total_mass() * biped.gravity;
+/// assert!((out.normal_force[100] / weight - 1.0).abs() < 1e-2);
+/// ```
 #[derive(Debug, Clone)]
 pub struct Simulator {
     model: Model,
@@ -562,6 +578,10 @@ pub struct Simulator {
 /// Relative slack on the number of output samples, so that a span that is an integer
 /// multiple of the output interval up to rounding gets its last sample.
 const SAMPLE_SLACK: f64 = 1e-9;
+
+/// Most output samples of one run (~2.5 GB of output): beyond it a run is refused rather
+/// than reserving unbounded memory.
+const MAX_SAMPLES: f64 = 1e7;
 
 impl Simulator {
     /// A simulator of `biped` on `ground` with `params` (both validated).
@@ -599,7 +619,24 @@ impl Simulator {
     /// the output interval after it up to `t_end`.
     pub fn sample_count(&self, t0: f64, t_end: f64) -> usize {
         let span = (t_end - t0).max(0.0);
-        (span / self.params.output_interval + SAMPLE_SLACK).floor() as usize + 1
+        let n = (span / self.params.output_interval + SAMPLE_SLACK).floor();
+        n.min(MAX_SAMPLES) as usize + 1
+    }
+
+    fn checked_sample_count(&self, t0: f64, t_end: f64) -> Result<usize, DynamicsError> {
+        check_times(t0, t_end)?;
+        let n = ((t_end - t0) / self.params.output_interval + SAMPLE_SLACK).floor();
+        if n > MAX_SAMPLES {
+            return Err(DynamicsError::invalid(
+                "t_end",
+                t_end,
+                format!(
+                    "at most {MAX_SAMPLES:e} output intervals of {} s after t0 = {t0} s",
+                    self.params.output_interval
+                ),
+            ));
+        }
+        Ok(n as usize + 1)
     }
 
     /// Motion-driven simulation (as DADS): the joints follow `joints(t, target)`, the base
@@ -619,8 +656,7 @@ impl Simulator {
         mut joints: J,
         out: &mut SimOutput,
     ) -> Result<(), DynamicsError> {
-        check_times(t0, t_end)?;
-        let n = self.sample_count(t0, t_end);
+        let n = self.checked_sample_count(t0, t_end)?;
         out.reserve_total(out.len() + n);
         self.motion.reset();
         let mut x = [
@@ -693,8 +729,7 @@ impl Simulator {
         mut controller: C,
         out: &mut SimOutput,
     ) -> Result<(), DynamicsError> {
-        check_times(t0, t_end)?;
-        let n = self.sample_count(t0, t_end);
+        let n = self.checked_sample_count(t0, t_end)?;
         out.reserve_total(out.len() + n);
         self.torque.reset();
         let mut x = [0.0; 18];

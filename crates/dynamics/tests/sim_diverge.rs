@@ -125,6 +125,12 @@ fn bad_inputs_are_errors() {
         ..SimParams::default()
     };
     assert!(Simulator::new(&Biped::huang1999(), Ground::huang1999(), bad).is_err());
+    // An output of more than 1e7 samples is refused, not reserved.
+    let r = sim.run_motion_driven(0.0, [0.0, 1.0, 0.0], [0.0; 3], 1e6, hold, &mut out);
+    assert!(
+        matches!(r, Err(DynamicsError::InvalidField { .. })),
+        "{r:?}"
+    );
     // Standing too deep for the guard: no static height.
     let params = SimParams {
         max_penetration: 1e-5,
