@@ -3,7 +3,9 @@
 //! formula over `walkspec_model::link_states`) equals the centre of pressure of the
 //! simulated contact forces.
 
-use walkspec_dynamics::{Ground, JointTarget, SimOutput, SimParams, Simulator};
+use walkspec_dynamics::{
+    Data, Ground, JointTarget, Model, SimOutput, SimParams, Simulator, rnea_with_contacts,
+};
 use walkspec_model::{Biped, link_states};
 
 /// [s] Period of the knee bend.
@@ -74,11 +76,27 @@ fn zmp_equals_centre_of_pressure() {
         &mut out,
     )
     .unwrap();
+    let model = Model::new(&biped);
+    let mut data = Data::new(&model);
+    let mut worst_base: f64 = 0.0;
+    let mut worst_tau: f64 = 0.0;
     let mut worst_exact: f64 = 0.0;
     let mut worst_raw: f64 = 0.0;
     let mut worst_wrong_sign: f64 = 0.0;
     let mut zmp_range = (f64::INFINITY, f64::NEG_INFINITY);
     for k in 0..out.len() {
+        // The recorded motion satisfies eq. 9 with the recorded forces: zero generalized
+        // force on the free base, and the recorded drive torques on the joints.
+        let r = rnea_with_contacts(
+            &model,
+            &mut data,
+            &out.q[k],
+            &out.v[k],
+            &out.a[k],
+            &out.contact_force[k],
+        );
+        worst_base = worst_base.max(r[0].abs().max(r[1].abs()).max(r[2].abs()));
+        worst_tau = (0..6).fold(worst_tau, |w, j| w.max((r[3 + j] - out.tau[k][j]).abs()));
         let zmp = zmp_x(&biped, &out.q[k], &out.v[k], &out.a[k], -1.0);
         let wrong = zmp_x(&biped, &out.q[k], &out.v[k], &out.a[k], 1.0);
         let cop = out.cop_x[k].expect("both feet stay down");
@@ -105,9 +123,12 @@ fn zmp_equals_centre_of_pressure() {
         zmp_range = (zmp_range.0.min(zmp), zmp_range.1.max(zmp));
     }
     println!(
-        "ZMP vs CoP: exact form {worst_exact:.2e} m (wrong I sign {worst_wrong_sign:.2e} m), raw CoP {worst_raw:.2e} m, ZMP range [{:.4}, {:.4}] m",
+        "base residual {worst_base:.1e} N; ZMP vs CoP: exact form {worst_exact:.2e} m (wrong I sign {worst_wrong_sign:.2e} m), raw CoP {worst_raw:.2e} m, ZMP range [{:.4}, {:.4}] m",
         zmp_range.0, zmp_range.1
     );
+    // Base residual: rounding of ~600 N forces (measured 2.8e-13 N); torques bit-equal.
+    assert!(worst_base < 1e-9, "base residual {worst_base:e}");
+    assert_eq!(worst_tau, 0.0);
     // The base acceleration solves the same Newton-Euler balance the ZMP formula sums, so
     // the two agree to rounding: measured 2e-17 m; 1e-12 m leaves room for the ~1e3 N m
     // moments' rounding on other platforms.
