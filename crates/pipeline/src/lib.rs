@@ -1,1 +1,44 @@
-//! walkspec-pipeline (under construction: see docs/architecture.md).
+//! walkspec-pipeline: one call from (robot, ground, walk) to actuator specifications.
+//!
+//! Orchestration only (no physics or planning of its own, no file access):
+//! 1. plan the walk (`walkspec_gait::plan`: foot and hip trajectories, the (x_sd, x_ed)
+//!    search for the largest ZMP margin, joint motion);
+//! 2. settle the pattern's standing pose on the ground (the dynamics' static-height helper)
+//!    and simulate it with the six joints driven along the pattern and the base free
+//!    (`walkspec_dynamics`, eqs. 6-9);
+//! 3. extract the specifications from the simulated joint torques and the prescribed joint
+//!    motion, over the steady steps and the whole walk (`walkspec_actuator`).
+//!
+//! Every intermediate is kept in [`Results`]. Beside it: the fast inverse-dynamics
+//! [`estimate`] (no simulation), the torque-driven [`check_actuators`] of chosen motors and
+//! gears, and parameter sweeps ([`SweepSpec`], [`expand`], [`run_sweep`]) run in parallel
+//! with one [`Workspace`] per worker and results in input order.
+//!
+//! ```no_run
+//! use walkspec_pipeline::{Inputs, run};
+//! let results = run(&Inputs::huang1999())?;
+//! let knee = results.specs.max_over_legs().steady[1];
+//! println!("knee: {:.1} N m, {:.2} rad/s", knee.peak_torque, knee.peak_speed);
+//! # Ok::<(), walkspec_pipeline::PipelineError>(())
+//! ```
+
+mod check;
+mod distribute;
+mod error;
+mod estimate;
+mod overrides;
+mod run;
+mod sweep;
+
+pub use check::{
+    ActuatorCheck, ActuatorLimit, CheckParams, FeedForward, check_actuators, check_actuators_with,
+};
+pub use error::{PipelineError, Stage};
+pub use estimate::{Estimate, estimate};
+pub use run::{
+    BaseDeviation, Inputs, KindSummary, PointSummary, Results, Workspace, run, run_with,
+};
+pub use sweep::{
+    HipMode, PointOutcome, SweepPoint, SweepSeries, SweepSpec, expand, expand_for, run_point,
+    run_sweep, sweep_parameters,
+};

@@ -1,0 +1,44 @@
+//! Criterion benches of the pipeline: the full default walk (plan + simulate + specs), the
+//! fast inverse-dynamics estimate of the same walk, and a 6-step walk.
+//!
+//! Run: `cargo bench -p walkspec-pipeline -- --warm-up-time 1 --measurement-time 2`.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use walkspec_pipeline::{Inputs, Workspace, estimate, run_with};
+
+fn inputs_with_steps(steps: usize) -> Inputs {
+    let mut inputs = Inputs::huang1999();
+    inputs.walk.steps = steps;
+    inputs
+}
+
+fn bench(c: &mut Criterion) {
+    let mut group = c.benchmark_group("pipeline");
+    group.sample_size(10);
+
+    let default = Inputs::huang1999();
+    let mut ws = Workspace::new(&default);
+    group.bench_function(format!("full_default_{}_steps", default.walk.steps), |b| {
+        b.iter(|| run_with(&mut ws, black_box(&default)).expect("default walk runs"))
+    });
+
+    let pattern = walkspec_gait::plan(&default.robot, &default.walk).expect("default walk plans");
+    group.bench_function("estimate_default", |b| {
+        b.iter(|| estimate(&mut ws, black_box(&default), black_box(&pattern)).expect("estimate"))
+    });
+
+    group.bench_function("plan_default", |b| {
+        b.iter(|| walkspec_gait::plan(black_box(&default.robot), black_box(&default.walk)))
+    });
+
+    let six = inputs_with_steps(6);
+    group.bench_function("full_6_steps", |b| {
+        b.iter(|| run_with(&mut ws, black_box(&six)).expect("6-step walk runs"))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,389 @@
+//! The one-call pipeline: plan the walk, drive the joints along it in the motion-driven
+//! simulation, extract the actuator specifications; and the reusable [`Workspace`].
+
+use walkspec_actuator::{JointKind, Specs, specs_from_series};
+use walkspec_dynamics::{Data, Ground, Model, SimOutput, SimParams, Simulator};
+use walkspec_gait::{Pattern, Trajectory, WalkParams};
+use walkspec_model::Biped;
+
+use crate::error::{PipelineError, Stage};
+use crate::estimate::{Estimate, estimate_into};
+
+/// Everything one pipeline run needs: the robot, the ground, the walk and the simulation
+/// settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Inputs {
+    /// The robot (lengths [m], masses [kg], inertias [kg m^2]).
+    pub robot: Biped,
+    /// The ground (contact and friction laws).
+    pub ground: Ground,
+    /// The walk (the paper's parameters).
+    pub walk: WalkParams,
+    /// The simulation settings (integrator, step [s], output rate).
+    pub sim: SimParams,
+}
+
+impl Inputs {
+    /// The bundled defaults: `Biped::huang1999()`, `Ground::huang1999()`,
+    /// `WalkParams::huang1999()`, `SimParams::default()` (RK4, dt = 0.5 ms, output every
+    /// 1 ms).
+    pub fn huang1999() -> Inputs {
+        Inputs {
+            robot: Biped::huang1999(),
+            ground: Ground::huang1999(),
+            walk: WalkParams::huang1999(),
+            sim: SimParams::default(),
+        }
+    }
+}
+
+/// The largest deviation of the simulated (free) base from the planned hip, over the walk.
+///
+/// The base is not driven: only the six joints follow the pattern, so the hip goes where the
+/// contact forces push it. A small deviation means the pattern is dynamically consistent
+/// with the ground model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BaseDeviation {
+    /// [m] max |x_b - x_h| (simulated base minus planned hip, along x).
+    pub x: f64,
+    /// [m] max |z_b - z_h|.
+    pub z: f64,
+    /// [rad] max |phi_b - phi_h| (planned trunk pitch: 0 on level ground).
+    pub pitch: f64,
+    /// [m] x_b - x_h at the end of the walk (the distance gained or lost).
+    pub final_x: f64,
+}
+
+/// Every intermediate and result of one pipeline run.
+#[derive(Debug, Clone)]
+pub struct Results {
+    /// The planned walk (foot and hip trajectories, joint motion, search report).
+    pub pattern: Pattern,
+    /// The planned walk sampled at the walk's sample rate (q, v, a, phase, ZMP, margin).
+    pub trajectory: Trajectory,
+    /// [m, m, rad x7] The settled initial state the simulation starts from: the pattern's
+    /// standing pose at t = 0 with the base height from the static-height helper.
+    pub initial_q: [f64; 9],
+    /// The motion-driven simulation (base free, joints driven along the pattern).
+    pub simulation: SimOutput,
+    /// [s] The steady window (start and stop steps excluded), from the pattern.
+    pub steady_window: (f64, f64),
+    /// [s] The whole walk, `(0, duration)`.
+    pub whole_window: (f64, f64),
+    /// Specifications from the simulated joint torques and the prescribed joint motion,
+    /// over the steady window and the whole walk.
+    pub specs: Specs,
+    /// How far the simulated base strayed from the planned hip.
+    pub base_deviation: BaseDeviation,
+    /// The inverse-dynamics estimate of the same walk (always `Some` from [`run`] and
+    /// [`run_with`]; `None` where a caller asked to skip it, as the sweeps do).
+    pub estimate: Option<Estimate>,
+}
+
+/// Reusable state of the pipeline for one (robot, ground, simulation settings): the
+/// simulator (its model, workspace and integrators), a dynamics `Model`/`Data` pair for the
+/// inverse dynamics, and the series buffers of the specification arithmetic. One per sweep
+/// worker; calls with different robot, ground or settings rebuild it (cheap, no run state).
+#[derive(Debug, Clone)]
+pub struct Workspace {
+    pub(crate) robot: Biped,
+    pub(crate) ground: Ground,
+    pub(crate) sim_params: SimParams,
+    pub(crate) sim: Option<Simulator>,
+    /// The torque-driven check's simulator and its settings (built on first use).
+    pub(crate) check_sim: Option<(SimParams, Simulator)>,
+    pub(crate) model: Model,
+    pub(crate) data: Data,
+    pub(crate) t: Vec<f64>,
+    pub(crate) angle: Vec<[f64; 6]>,
+    pub(crate) speed: Vec<[f64; 6]>,
+    pub(crate) accel: Vec<[f64; 6]>,
+    pub(crate) torque: Vec<[f64; 6]>,
+}
+
+impl Workspace {
+    /// A workspace for the robot, ground and simulation settings of `inputs` (its walk is
+    /// not used). Invalid ground or settings are reported by the first run.
+    pub fn new(inputs: &Inputs) -> Workspace {
+        let model = Model::new(&inputs.robot);
+        let data = Data::new(&model);
+        Workspace {
+            robot: inputs.robot,
+            ground: inputs.ground,
+            sim_params: inputs.sim,
+            sim: Simulator::new(&inputs.robot, inputs.ground, inputs.sim).ok(),
+            check_sim: None,
+            model,
+            data,
+            t: Vec::new(),
+            angle: Vec::new(),
+            speed: Vec::new(),
+            accel: Vec::new(),
+            torque: Vec::new(),
+        }
+    }
+
+    /// The dynamics model of the workspace's robot.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The robot the workspace was built for.
+    pub fn robot(&self) -> &Biped {
+        &self.robot
+    }
+
+    /// Rebuilds the workspace if `inputs` has another robot, ground or settings.
+    pub(crate) fn ensure(&mut self, inputs: &Inputs) {
+        if self.robot != inputs.robot
+            || self.ground != inputs.ground
+            || self.sim_params != inputs.sim
+        {
+            *self = Workspace::new(inputs);
+        }
+    }
+
+    /// The simulator, or the error that prevented building it (invalid ground or settings).
+    pub(crate) fn simulator(&mut self, stage: Stage) -> Result<&mut Simulator, PipelineError> {
+        if self.sim.is_none() {
+            let sim = Simulator::new(&self.robot, self.ground, self.sim_params)
+                .map_err(PipelineError::dynamics(stage))?;
+            self.sim = Some(sim);
+        }
+        Ok(self.sim.as_mut().expect("just built"))
+    }
+
+    /// A simulator with other settings `params` (the torque-driven check's), kept for reuse.
+    pub(crate) fn simulator_with(
+        &mut self,
+        params: SimParams,
+        stage: Stage,
+    ) -> Result<&mut Simulator, PipelineError> {
+        if self.check_sim.as_ref().is_none_or(|(p, _)| *p != params) {
+            let sim = Simulator::new(&self.robot, self.ground, params)
+                .map_err(PipelineError::dynamics(stage))?;
+            self.check_sim = Some((params, sim));
+        }
+        Ok(&mut self.check_sim.as_mut().expect("just built").1)
+    }
+
+    pub(crate) fn clear_rows(&mut self) {
+        self.t.clear();
+        self.angle.clear();
+        self.speed.clear();
+        self.accel.clear();
+        self.torque.clear();
+    }
+
+    /// Specifications from the rows currently in the buffers.
+    pub(crate) fn specs(
+        &self,
+        steady: (f64, f64),
+        whole: (f64, f64),
+        step_period: f64,
+        stage: Stage,
+    ) -> Result<Specs, PipelineError> {
+        specs_from_series(
+            &self.t,
+            &self.angle,
+            &self.speed,
+            &self.accel,
+            &self.torque,
+            steady,
+            whole,
+            step_period,
+        )
+        .map_err(PipelineError::actuator(stage))
+    }
+}
+
+/// Runs the whole pipeline with a fresh [`Workspace`]: see [`run_with`].
+pub fn run(inputs: &Inputs) -> Result<Results, PipelineError> {
+    let mut ws = Workspace::new(inputs);
+    run_with(&mut ws, inputs)
+}
+
+/// Runs the whole pipeline in `ws`: plan (`walkspec_gait::plan`), settle the standing pose,
+/// simulate with the joints driven along the pattern, extract the specifications from the
+/// simulated torques, compare the base with the planned hip, and compute the estimate.
+pub fn run_with(ws: &mut Workspace, inputs: &Inputs) -> Result<Results, PipelineError> {
+    run_inner(ws, inputs, true)
+}
+
+pub(crate) fn run_inner(
+    ws: &mut Workspace,
+    inputs: &Inputs,
+    with_estimate: bool,
+) -> Result<Results, PipelineError> {
+    ws.ensure(inputs);
+    let pattern = walkspec_gait::plan(&inputs.robot, &inputs.walk)
+        .map_err(PipelineError::gait(Stage::Plan))?;
+    let trajectory = pattern.sample(&inputs.robot);
+    let initial_q = settled_start(ws, inputs, &pattern)?;
+    let simulation = simulate_pattern(ws, &pattern, &initial_q)?;
+    let steady_window = pattern.steady_window();
+    let whole_window = (0.0, pattern.duration());
+    let step_period = inputs.walk.step_period;
+    ws.clear_rows();
+    for (k, &t) in simulation.t.iter().enumerate() {
+        let target = pattern.eval(t);
+        ws.t.push(t);
+        ws.angle.push(joints(&target.q));
+        ws.speed.push(joints(&target.v));
+        ws.accel.push(joints(&target.a));
+        ws.torque.push(simulation.tau[k]);
+    }
+    let specs = ws.specs(steady_window, whole_window, step_period, Stage::Specs)?;
+    let base_deviation = base_deviation(&pattern, &simulation);
+    let estimate = if with_estimate {
+        Some(estimate_into(ws, inputs, &pattern)?)
+    } else {
+        None
+    };
+    Ok(Results {
+        pattern,
+        trajectory,
+        initial_q,
+        simulation,
+        steady_window,
+        whole_window,
+        specs,
+        base_deviation,
+        estimate,
+    })
+}
+
+/// The six joint entries `q[3..9]` of a generalized vector.
+pub(crate) fn joints(x: &[f64; 9]) -> [f64; 6] {
+    [x[3], x[4], x[5], x[6], x[7], x[8]]
+}
+
+/// The pattern's standing pose at t = 0 with the base lowered to where the ground holds it.
+pub(crate) fn settled_start(
+    ws: &mut Workspace,
+    _inputs: &Inputs,
+    pattern: &Pattern,
+) -> Result<[f64; 9], PipelineError> {
+    let mut q = pattern.eval(0.0).q;
+    let sim = ws.simulator(Stage::Settle)?;
+    q[1] = sim
+        .static_base_height(&q)
+        .map_err(PipelineError::dynamics(Stage::Settle))?;
+    Ok(q)
+}
+
+pub(crate) fn simulate_pattern(
+    ws: &mut Workspace,
+    pattern: &Pattern,
+    q0: &[f64; 9],
+) -> Result<SimOutput, PipelineError> {
+    let sim = ws.simulator(Stage::Simulate)?;
+    let duration = pattern.duration();
+    let mut out = SimOutput::with_capacity(sim.sample_count(0.0, duration));
+    sim.run_motion_driven(
+        0.0,
+        [q0[0], q0[1], q0[2]],
+        [0.0; 3],
+        duration,
+        |t, target| {
+            let s = pattern.eval(t);
+            target.q = joints(&s.q);
+            target.v = joints(&s.v);
+            target.a = joints(&s.a);
+        },
+        &mut out,
+    )
+    .map_err(PipelineError::dynamics(Stage::Simulate))?;
+    Ok(out)
+}
+
+fn base_deviation(pattern: &Pattern, sim: &SimOutput) -> BaseDeviation {
+    let mut d = BaseDeviation {
+        x: 0.0,
+        z: 0.0,
+        pitch: 0.0,
+        final_x: 0.0,
+    };
+    for (k, &t) in sim.t.iter().enumerate() {
+        let plan = pattern.eval(t).q;
+        let q = &sim.q[k];
+        let dx = q[0] - plan[0];
+        d.x = d.x.max(dx.abs());
+        d.z = d.z.max((q[1] - plan[1]).abs());
+        d.pitch = d.pitch.max((q[2] - plan[2]).abs());
+        d.final_x = dx;
+    }
+    d
+}
+
+/// Per joint kind, the larger-of-the-two-legs figures of one window.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KindSummary {
+    /// Hip, knee or ankle.
+    pub kind: JointKind,
+    /// [N m] Peak |torque|, max over the two legs.
+    pub peak_torque: f64,
+    /// [rad/s] Peak |speed|, max over the two legs.
+    pub peak_speed: f64,
+    /// [W] Peak |power|, max over the two legs.
+    pub peak_power: f64,
+    /// [N m] RMS torque, max over the two legs.
+    pub rms_torque: f64,
+    /// [J] Energy per step (positive plus returned work, per step), max over the two legs.
+    pub energy_per_step: f64,
+}
+
+/// What a sweep keeps of one run: the swept values, the planner's choices and the
+/// per-kind specifications over the steady steps.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointSummary {
+    /// The swept parameter values, sorted by name (units of each parameter).
+    pub parameters: Vec<(String, f64)>,
+    /// [m] The hip heights used, `(H_hmax, H_hmin)` (after a `Highest` adjustment).
+    pub hip_height: (f64, f64),
+    /// [m] The searched x_sd (hip behind the stance ankle at the start of single support).
+    pub x_sd: f64,
+    /// [m] The searched x_ed (hip ahead of the stance ankle at its end).
+    pub x_ed: f64,
+    /// [m] ZMP stability margin over the steady steps.
+    pub margin_steady: f64,
+    /// [m] ZMP stability margin over the whole walk.
+    pub margin_whole: f64,
+    /// Hip, knee, ankle over the steady window (simulated torques).
+    pub steady: [KindSummary; 3],
+    /// How far the simulated base strayed from the planned hip.
+    pub base_deviation: BaseDeviation,
+}
+
+impl PointSummary {
+    /// Summarizes a run of `inputs` with the swept `parameters`.
+    pub fn new(
+        inputs: &Inputs,
+        results: &Results,
+        parameters: &[(String, f64)],
+    ) -> Result<PointSummary, PipelineError> {
+        let specs = &results.specs.steady;
+        let steady = JointKind::ALL.map(|kind| {
+            let [r, l] = kind.joints().map(|j| &specs[j.index()]);
+            KindSummary {
+                kind,
+                peak_torque: r.peak_torque.value.max(l.peak_torque.value),
+                peak_speed: r.peak_speed.value.max(l.peak_speed.value),
+                peak_power: r.peak_power.value.max(l.peak_power.value),
+                rms_torque: r.rms_torque.max(l.rms_torque),
+                energy_per_step: r.energy_per_step.max(l.energy_per_step),
+            }
+        });
+        let report = results.pattern.search();
+        Ok(PointSummary {
+            parameters: parameters.to_vec(),
+            hip_height: (inputs.walk.hip_height_max, inputs.walk.hip_height_min),
+            x_sd: report.x_sd,
+            x_ed: report.x_ed,
+            margin_steady: report.steady.overall,
+            margin_whole: report.margin.overall,
+            steady,
+            base_deviation: results.base_deviation,
+        })
+    }
+}

@@ -1,0 +1,408 @@
+//! Parameter sweeps: the RON sweep format, its expansion into walks, and the parallel run.
+//!
+//! A [`SweepSpec`] names the walk parameters to vary by their paper symbols (`H_ao`, `q_b`,
+//! ...), exactly as `walkspec_gait::WalkParams` serializes them; overrides are applied
+//! generically on the serialized form, so any numeric `WalkParams` field can be swept.
+
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use walkspec_gait::WalkParams;
+use walkspec_model::Biped;
+
+use crate::error::{PipelineError, Stage};
+use crate::overrides::{self, OverrideError};
+use crate::run::{Inputs, PointSummary, Workspace, run_with};
+
+/// How the hip height of each sweep point is chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum HipMode {
+    /// Use `H_hmax` and `H_hmin` of the point's walk as they are.
+    Fixed,
+    /// Replace `H_hmax` and `H_hmin` by the highest hip the legs reach with at least
+    /// `min_knee_bend` [rad] of knee flexion (`walkspec_gait::highest_hip`), per point.
+    Highest {
+        /// [rad] Smallest knee flexion allowed anywhere in the walk.
+        min_knee_bend: f64,
+    },
+}
+
+impl std::fmt::Display for HipMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            HipMode::Fixed => f.write_str("fixed"),
+            HipMode::Highest { min_knee_bend } => write!(f, "highest({min_knee_bend})"),
+        }
+    }
+}
+
+fn default_hip() -> Vec<HipMode> {
+    vec![HipMode::Fixed]
+}
+
+/// One curve of a sweep: a label and the parameter values of each point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSeries {
+    /// Label of the curve (legend text, CSV column).
+    pub label: String,
+    /// Each point maps walk-parameter names (paper symbols, e.g. `"H_ao"`) to values in the
+    /// parameter's unit ([m], [s], [rad]).
+    pub points: Vec<BTreeMap<String, f64>>,
+}
+
+/// A sweep file (`fixtures/sweeps/*.ron`): which walks to run and how to group them.
+///
+/// ```
+/// use walkspec_pipeline::{SweepSpec, expand};
+/// let spec = SweepSpec::from_ron_str(r#"(
+///     name: "clearance",
+///     title: "Foot clearance",
+///     series: [(label: "H_ao", points: [{"H_ao": 0.12}, {"H_ao": 0.16}])],
+///     dense: 5,
+/// )"#).unwrap();
+/// assert_eq!(expand(&spec, false).unwrap().len(), 2);
+/// assert_eq!(expand(&spec, true).unwrap().len(), 5);
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// Short name (file stem, output directory).
+    pub name: String,
+    /// Human-readable title (plot title).
+    pub title: String,
+    /// Base walk; `None` (the default) means `WalkParams::huang1999()`. In RON write
+    /// `walk: Some((...))`, or enable `#![enable(implicit_some)]`.
+    #[serde(default)]
+    pub walk: Option<WalkParams>,
+    /// Overrides applied to the base walk before each point's own (same names and units as
+    /// the points), e.g. `{"D_s": 0.5, "T_c": 0.9}`. Default: none.
+    #[serde(default)]
+    pub set: BTreeMap<String, f64>,
+    /// Hip modes; every point runs once per mode. Default: `[Fixed]`.
+    #[serde(default = "default_hip")]
+    pub hip: Vec<HipMode>,
+    /// The curves.
+    pub series: Vec<SweepSeries>,
+    /// Dense variant: 0 = none; otherwise each series becomes `dense` (>= 2) points evenly
+    /// spaced by linear interpolation between its first and last point. Default 0.
+    #[serde(default)]
+    pub dense: usize,
+}
+
+impl SweepSpec {
+    /// Parses a RON document and validates it (see [`SweepSpec::validate`]).
+    ///
+    /// Unknown fields, missing fields and wrong types are parse errors with line and column.
+    pub fn from_ron_str(text: &str) -> Result<SweepSpec, PipelineError> {
+        let spec: SweepSpec = ron::from_str(text).map_err(|e| PipelineError::from_ron(&e))?;
+        spec.validate()?;
+        Ok(spec)
+    }
+
+    /// Serializes to pretty RON (the inverse of [`SweepSpec::from_ron_str`]).
+    pub fn to_ron_string(&self) -> String {
+        ron::ser::to_string_pretty(self, ron::ser::PrettyConfig::default())
+            .expect("a SweepSpec of plain data always serializes")
+    }
+
+    /// Checks the sweep without running it and without a robot: at least one series and hip
+    /// mode, no empty series, `dense` 0 or >= 2, knee bends in [0, 1] rad, known parameter
+    /// names, finite values, integers where the walk has integers. Errors name the series,
+    /// point and parameter. [`expand_for`] also validates each walk against a robot.
+    pub fn validate(&self) -> Result<(), PipelineError> {
+        expand(self, false)?;
+        if self.dense > 0 {
+            expand(self, true)?;
+        }
+        Ok(())
+    }
+
+    /// The base walk of every point: `walk` (or `WalkParams::huang1999()`) with `set` applied.
+    pub fn base_walk(&self) -> Result<WalkParams, PipelineError> {
+        let base = self.walk.clone().unwrap_or_else(WalkParams::huang1999);
+        let set: Vec<(String, f64)> = self.set.iter().map(|(k, v)| (k.clone(), *v)).collect();
+        apply_overrides(&base, &set, &self.name, "set", 0, None)
+    }
+}
+
+/// One expanded sweep point: where it comes from and the walk it runs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepPoint {
+    /// 0-based position in the expanded list (the output order).
+    pub index: usize,
+    /// Label of the series it belongs to.
+    pub series: String,
+    /// 0-based index within its series (after densification).
+    pub point: usize,
+    /// The hip mode it runs with.
+    pub hip: HipMode,
+    /// The swept parameter values, sorted by name ([m], [s], [rad] per parameter).
+    pub overrides: Vec<(String, f64)>,
+    /// The resulting walk (before a [`HipMode::Highest`] adjustment, which needs the robot
+    /// and happens in [`run_sweep`]).
+    pub walk: WalkParams,
+}
+
+/// The outcome of one sweep point: its summary, or why it failed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointOutcome {
+    /// The point.
+    pub point: SweepPoint,
+    /// The summary, or the failure's message (unreachable pose, no feasible search
+    /// candidate, divergence, ...).
+    pub result: Result<PointSummary, String>,
+}
+
+/// The names a sweep point may set: the numeric fields of `WalkParams`, sorted.
+pub fn sweep_parameters() -> Vec<String> {
+    overrides::numeric_fields(&WalkParams::huang1999()).unwrap_or_default()
+}
+
+/// Applies `overrides` to `base`; with a robot, validates the result against it
+/// (`WalkParams::validate`).
+pub(crate) fn apply_overrides(
+    base: &WalkParams,
+    overrides: &[(String, f64)],
+    sweep: &str,
+    series: &str,
+    point: usize,
+    robot: Option<&Biped>,
+) -> Result<WalkParams, PipelineError> {
+    let value_of = |name: &str| {
+        overrides
+            .iter()
+            .find(|(n, _)| n == name)
+            .map_or(f64::NAN, |(_, v)| *v)
+    };
+    overrides::apply(base, overrides, |text| {
+        let walk: WalkParams = ron::from_str(text).map_err(|e| e.to_string())?;
+        if let Some(robot) = robot {
+            walk.validate(robot).map_err(|e| e.to_string())?;
+        }
+        Ok(walk)
+    })
+    .map_err(|(parameter, e)| match e {
+        OverrideError::Unknown { allowed } => PipelineError::UnknownParameter {
+            sweep: sweep.to_string(),
+            series: series.to_string(),
+            point,
+            parameter,
+            allowed: allowed.join(", "),
+        },
+        other => {
+            let reason = match other {
+                OverrideError::NonFinite => "must be finite".to_string(),
+                OverrideError::NotInteger => "must be a non-negative integer".to_string(),
+                OverrideError::Rejected { message } => message,
+                OverrideError::Serialize { message } => message,
+                OverrideError::Unknown { .. } => unreachable!("handled above"),
+            };
+            PipelineError::InvalidParameter {
+                sweep: sweep.to_string(),
+                series: series.to_string(),
+                point,
+                value: value_of(&parameter),
+                parameter,
+                reason,
+            }
+        }
+    })
+}
+
+/// Expands a sweep into its points: for each series, for each hip mode, each point (the
+/// series' own points, or with `dense` and `spec.dense > 0` the densified ones).
+///
+/// Errors: no series or hip modes, an empty series, `dense` = 1, a knee bend outside
+/// [0, 1] rad, an unknown parameter (the message lists the allowed ones), a non-finite
+/// value, a fraction for an integer parameter, a dense series whose first and last points
+/// set different parameters. The walks are not checked against a robot (see [`expand_for`]);
+/// [`run_sweep`] reports an invalid walk as that point's failure.
+pub fn expand(spec: &SweepSpec, dense: bool) -> Result<Vec<SweepPoint>, PipelineError> {
+    expand_inner(spec, dense, None)
+}
+
+/// [`expand`], and every walk validated against `robot` (`WalkParams::validate`: ranges,
+/// relations between the parameters, the legs' reach); the first invalid point is an error
+/// naming its series, point and parameter.
+pub fn expand_for(
+    spec: &SweepSpec,
+    dense: bool,
+    robot: &Biped,
+) -> Result<Vec<SweepPoint>, PipelineError> {
+    expand_inner(spec, dense, Some(robot))
+}
+
+fn expand_inner(
+    spec: &SweepSpec,
+    dense: bool,
+    robot: Option<&Biped>,
+) -> Result<Vec<SweepPoint>, PipelineError> {
+    if spec.series.is_empty() {
+        return Err(PipelineError::EmptySweep {
+            sweep: spec.name.clone(),
+            field: "series",
+        });
+    }
+    if spec.hip.is_empty() {
+        return Err(PipelineError::EmptySweep {
+            sweep: spec.name.clone(),
+            field: "hip",
+        });
+    }
+    if spec.dense == 1 {
+        return Err(PipelineError::invalid("dense", 1.0, "0 (none) or >= 2"));
+    }
+    for (i, mode) in spec.hip.iter().enumerate() {
+        if let HipMode::Highest { min_knee_bend } = mode
+            && !(min_knee_bend.is_finite() && (0.0..=1.0).contains(min_knee_bend))
+        {
+            return Err(PipelineError::invalid(
+                format!("hip[{i}].min_knee_bend"),
+                *min_knee_bend,
+                "finite and in [0, 1] rad",
+            ));
+        }
+    }
+    let base = spec.base_walk()?;
+    let mut out = Vec::new();
+    for series in &spec.series {
+        let points = series_points(spec, series, dense)?;
+        // Validate each point once, then emit it per hip mode.
+        let mut walks = Vec::with_capacity(points.len());
+        for (k, p) in points.iter().enumerate() {
+            walks.push(apply_overrides(
+                &base,
+                p,
+                &spec.name,
+                &series.label,
+                k,
+                robot,
+            )?);
+        }
+        for mode in &spec.hip {
+            for (k, (p, walk)) in points.iter().zip(&walks).enumerate() {
+                out.push(SweepPoint {
+                    index: out.len(),
+                    series: series.label.clone(),
+                    point: k,
+                    hip: *mode,
+                    overrides: p.clone(),
+                    walk: walk.clone(),
+                });
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn series_points(
+    spec: &SweepSpec,
+    series: &SweepSeries,
+    dense: bool,
+) -> Result<Vec<Vec<(String, f64)>>, PipelineError> {
+    if series.points.is_empty() {
+        return Err(PipelineError::EmptySeries {
+            sweep: spec.name.clone(),
+            series: series.label.clone(),
+        });
+    }
+    let as_vec = |m: &BTreeMap<String, f64>| -> Vec<(String, f64)> {
+        m.iter().map(|(k, v)| (k.clone(), *v)).collect()
+    };
+    if !dense || spec.dense == 0 {
+        return Ok(series.points.iter().map(as_vec).collect());
+    }
+    let first = &series.points[0];
+    let last = &series.points[series.points.len() - 1];
+    if !first.keys().eq(last.keys()) {
+        let names = |m: &BTreeMap<String, f64>| m.keys().cloned().collect::<Vec<_>>().join(", ");
+        return Err(PipelineError::DenseMismatch {
+            sweep: spec.name.clone(),
+            series: series.label.clone(),
+            first: names(first),
+            last: names(last),
+        });
+    }
+    let n = spec.dense;
+    Ok((0..n)
+        .map(|i| {
+            let s = i as f64 / (n - 1) as f64;
+            first
+                .iter()
+                .map(|(k, a)| {
+                    let b = last[k];
+                    // Exact end points: s = 0 gives a, s = 1 gives b.
+                    let v = if i == n - 1 { b } else { a + s * (b - a) };
+                    (k.clone(), v)
+                })
+                .collect()
+        })
+        .collect())
+}
+
+/// Runs sweep points in parallel on a local pool of `jobs` threads (`None`: one per core),
+/// one preallocated [`Workspace`] per worker. `base` supplies the robot, ground and
+/// simulation parameters (its `walk` is replaced by each point's).
+///
+/// Results come back in input order and are bitwise identical for any thread count (each
+/// point is computed independently from its inputs alone). A failing point records its
+/// reason and does not stop the others. `progress` is called once per finished point with
+/// the number of points finished so far (in completion order, from worker threads).
+pub fn run_sweep(
+    points: &[SweepPoint],
+    base: &Inputs,
+    jobs: Option<usize>,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Vec<PointOutcome> {
+    let done = AtomicUsize::new(0);
+    let work = |ws: &mut Workspace, p: &SweepPoint| {
+        let result = run_point(ws, base, p).map_err(|e| e.to_string());
+        progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+        PointOutcome {
+            point: p.clone(),
+            result,
+        }
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.unwrap_or(0))
+        .build();
+    match pool {
+        Ok(pool) => pool.install(|| {
+            points
+                .par_iter()
+                .map_init(|| Workspace::new(base), work)
+                .collect()
+        }),
+        // No threads available: run serially (same results by construction).
+        Err(_) => {
+            let mut ws = Workspace::new(base);
+            points.iter().map(|p| work(&mut ws, p)).collect()
+        }
+    }
+}
+
+/// Runs one sweep point through the whole pipeline and summarizes it.
+pub fn run_point(
+    ws: &mut Workspace,
+    base: &Inputs,
+    point: &SweepPoint,
+) -> Result<PointSummary, PipelineError> {
+    let walk = match point.hip {
+        HipMode::Fixed => point.walk.clone(),
+        HipMode::Highest { min_knee_bend } => {
+            walkspec_gait::highest_hip(&base.robot, &point.walk, min_knee_bend)
+                .map_err(PipelineError::gait(Stage::HighestHip))?
+        }
+    };
+    let inputs = Inputs {
+        robot: base.robot,
+        ground: base.ground,
+        walk,
+        sim: base.sim,
+    };
+    let results = run_with(ws, &inputs)?;
+    PointSummary::new(&inputs, &results, &point.overrides)
+}
