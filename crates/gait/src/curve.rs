@@ -81,3 +81,99 @@ pub(crate) fn spline_with_ends(
     let ub = (a00 * r1 - a10 * r0) / det;
     Ok(clamped(&fill(ua, ub, 1.0), start.slope, end.slope)?)
 }
+
+/// A linear condition on a spline S: `S^(order)(t) - S^(order)(t_ref) = 0` (`t_ref` given)
+/// or `S^(order)(t) = 0`, order 1 (slope) or 2 (curvature).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Condition {
+    /// See the type's documentation.
+    Derivative {
+        /// [t] where the derivative is taken.
+        t: f64,
+        /// [t] the reference time whose derivative is subtracted, if any.
+        t_ref: Option<f64>,
+        /// Derivative order: 1 (slope) or 2 (curvature).
+        order: u8,
+    },
+}
+
+impl Condition {
+    /// The condition's left-hand side for spline `s`.
+    fn apply(&self, s: &CubicSpline) -> f64 {
+        let Condition::Derivative { t, t_ref, order } = *self;
+        let d = |t: f64| {
+            let (_, v, a) = s.eval(t);
+            if order == 1 { v } else { a }
+        };
+        d(t) - t_ref.map_or(0.0, d)
+    }
+}
+
+/// The clamped C2 cubic spline through `(knots[j], values[j])` with end slopes
+/// `start_slope`, `end_slope` [f/t], in which the values at the knot indices `free` are
+/// unknowns chosen so that every condition of `conds` holds (as many conditions as free
+/// values). The spline is linear in its values, so the unknowns solve a small dense linear
+/// system built from one base spline and one unit response per free value.
+pub(crate) fn spline_with_conditions(
+    knots: &[f64],
+    values: &[f64],
+    start_slope: f64,
+    end_slope: f64,
+    free: &[usize],
+    conds: &[Condition],
+) -> Result<CubicSpline, GaitError> {
+    let m = free.len();
+    debug_assert_eq!(m, conds.len());
+    let clamped = |f: &[f64], s0: f64, s1: f64| {
+        CubicSpline::new(knots, f, Boundary::Clamped(s0), Boundary::Clamped(s1))
+    };
+    let mut f = values.to_vec();
+    for &i in free {
+        f[i] = 0.0;
+    }
+    let base = clamped(&f, start_slope, end_slope)?;
+    // a[c][j]: condition c of the unit response of free value j (every condition is
+    // homogeneous: zero right-hand side).
+    let mut a = vec![vec![0.0; m + 1]; m];
+    let mut unit = vec![0.0; knots.len()];
+    for (j, &i) in free.iter().enumerate() {
+        unit[i] = 1.0;
+        let s = clamped(&unit, 0.0, 0.0)?;
+        unit[i] = 0.0;
+        for (c, cond) in conds.iter().enumerate() {
+            a[c][j] = cond.apply(&s);
+        }
+    }
+    for (c, cond) in conds.iter().enumerate() {
+        a[c][m] = -cond.apply(&base);
+    }
+    let u = solve_dense(a);
+    for (j, &i) in free.iter().enumerate() {
+        f[i] = u[j];
+    }
+    Ok(clamped(&f, start_slope, end_slope)?)
+}
+
+/// Gaussian elimination with partial pivoting of an augmented `m x (m+1)` system.
+fn solve_dense(mut a: Vec<Vec<f64>>) -> Vec<f64> {
+    let m = a.len();
+    for col in 0..m {
+        let piv = (col..m)
+            .max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))
+            .unwrap_or(col);
+        a.swap(col, piv);
+        let pivot_row = a[col].clone();
+        for row in a.iter_mut().skip(col + 1) {
+            let factor = row[col] / pivot_row[col];
+            for (x, p) in row.iter_mut().zip(pivot_row.iter()).skip(col) {
+                *x -= factor * p;
+            }
+        }
+    }
+    let mut x = vec![0.0; m];
+    for r in (0..m).rev() {
+        let s: f64 = (r + 1..m).map(|k| a[r][k] * x[k]).sum();
+        x[r] = (a[r][m] - s) / a[r][r];
+    }
+    x
+}

@@ -10,7 +10,7 @@
 //! use walkspec_model::Biped;
 //! let robot = Biped::huang1999();
 //! let pattern = plan(&robot, &WalkParams::huang1999()).unwrap();
-//! assert!(pattern.search().candidates > 0);
+//! assert!(pattern.search().margin.overall > 0.0);
 //! let s = pattern.eval(0.5 * pattern.duration());
 //! assert!(s.q[4] > 0.0); // the right knee is bent
 //! ```

@@ -6,7 +6,7 @@ use walkspec_model::{Biped, LinkState, Motion2, NLINKS, NQ, Pose2, Side, leg_ik,
 use walkspec_spline::CubicSpline;
 use walkspec_zmp::{FootContact, SupportRule, support_interval_from_points, zmp_x_from_states};
 
-use crate::curve::{EndState, spline_with_ends};
+use crate::curve::{Condition, EndState, spline_with_conditions, spline_with_ends};
 use crate::foot::{SwingShape, still};
 use crate::timeline::{FootPhase, Phase, Timeline};
 use crate::{GaitError, WalkParams};
@@ -70,11 +70,31 @@ impl WalkPlan {
         zv.push(p.hip_height_min);
         let hip_z = spline_with_ends(&zk, &zv, EndState::REST, EndState::REST)?;
         // Eq. (5): (k+1)D_s - x_sd at kT_c + T_d, (k+1)D_s + x_ed at (k+1)T_c, k = 0..N;
-        // at rest midway between the feet at both ends.
+        // at rest at both ends, with two free knots in the start ramp and two in the stop
+        // ramp: zero acceleration at both ends, and the hip's speed and acceleration at the
+        // first single support's start equal to those at the same instant two steps later,
+        // so every step from the first single support on is the steady, periodic one (see
+        // docs/method/gait.md).
+        let t1 = tl.t0 + td;
+        let tn = tl.t0 + n as f64 * tc;
+        // The hip starts at rest `run` behind its first single-support knot and stops `run`
+        // beyond its last one: a cubic run-up x ~ t^3 over the start ramp and the first
+        // double support (T_c + T_d) reaches the mean walking speed D_s / T_c after
+        // (D_s / T_c)(T_c + T_d) / 3.
+        let run = ds / tc * (tl.t0 - tl.t_a + td) / 3.0;
         let mut xk = vec![tl.t_a];
-        let mut base = vec![0.5 * ds];
-        let mut per_sd = vec![0.0];
+        let mut base = vec![ds - run];
+        let mut per_sd = vec![-1.0];
         let mut per_ed = vec![0.0];
+        let mut free = vec![];
+        let fr = [1.0 / 3.0, 2.0 / 3.0];
+        for f in fr {
+            free.push(xk.len());
+            xk.push(tl.t_a + f * (t1 - tl.t_a));
+            base.push(0.0);
+            per_sd.push(0.0);
+            per_ed.push(0.0);
+        }
         for k in 0..n {
             let s = tl.t0 + k as f64 * tc;
             let stance = (k + 1) as f64 * ds;
@@ -87,15 +107,26 @@ impl WalkPlan {
             per_sd.push(0.0);
             per_ed.push(1.0);
         }
+        for f in fr {
+            free.push(xk.len());
+            xk.push(tn + f * (tl.t_b - tn));
+            base.push(0.0);
+            per_sd.push(0.0);
+            per_ed.push(0.0);
+        }
         xk.push(tl.t_b);
-        base.push((n as f64 + 0.5) * ds);
+        base.push(n as f64 * ds + run);
         per_sd.push(0.0);
-        per_ed.push(0.0);
-        let hip_x = [
-            spline_with_ends(&xk, &base, EndState::REST, EndState::REST)?,
-            spline_with_ends(&xk, &per_sd, EndState::REST, EndState::REST)?,
-            spline_with_ends(&xk, &per_ed, EndState::REST, EndState::REST)?,
+        per_ed.push(1.0);
+        let der = |t: f64, t_ref: Option<f64>, order: u8| Condition::Derivative { t, t_ref, order };
+        let conds = [
+            der(tl.t_a, None, 2),
+            der(t1, Some(t1 + 2.0 * tc), 1),
+            der(t1, Some(t1 + 2.0 * tc), 2),
+            der(tl.t_b, None, 2),
         ];
+        let build = |v: &[f64]| spline_with_conditions(&xk, v, 0.0, 0.0, &free, &conds);
+        let hip_x = [build(&base)?, build(&per_sd)?, build(&per_ed)?];
         Ok(WalkPlan {
             biped: *biped,
             timeline: tl,

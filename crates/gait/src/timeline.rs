@@ -52,6 +52,9 @@ pub(crate) enum FootPhase {
     Swing { tau: f64, x0: f64 },
 }
 
+/// Length of the hip's start and stop ramps, in step periods.
+pub(crate) const RAMP: f64 = 1.0;
+
 /// Event times of the walk [s] and its step geometry.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Timeline {
@@ -79,9 +82,9 @@ impl Timeline {
         let td = p.double_support;
         let n = p.steps as f64;
         let t_a = p.stand;
-        let t0 = t_a + tc;
+        let t0 = t_a + RAMP * tc;
         let t_f = t0 + n * tc + td;
-        let t_b = t_f + tc;
+        let t_b = t_f + RAMP * tc;
         Timeline {
             steps: p.steps,
             ds: p.step_length,
