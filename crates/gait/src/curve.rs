@@ -82,30 +82,46 @@ pub(crate) fn spline_with_ends(
     Ok(clamped(&fill(ua, ub, 1.0), start.slope, end.slope)?)
 }
 
-/// A linear condition on a spline S: `S^(order)(t) - S^(order)(t_ref) = 0` (`t_ref` given)
-/// or `S^(order)(t) = 0`, order 1 (slope) or 2 (curvature).
+/// A linear condition on a spline S: `S^(order)(t) - S^(order)(t_ref) = target` (`t_ref`
+/// given) or `S^(order)(t) = target`, order 1, 2 or 3. The third derivative is piecewise
+/// constant: at a knot it is taken on the interval to its right, except at the last knot.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum Condition {
-    /// See the type's documentation.
-    Derivative {
-        /// [t] where the derivative is taken.
-        t: f64,
-        /// [t] the reference time whose derivative is subtracted, if any.
-        t_ref: Option<f64>,
-        /// Derivative order: 1 (slope) or 2 (curvature).
-        order: u8,
-    },
+pub(crate) struct Condition {
+    /// [t] where the derivative is taken.
+    pub(crate) t: f64,
+    /// [t] the reference time whose derivative is subtracted, if any.
+    pub(crate) t_ref: Option<f64>,
+    /// Derivative order: 1, 2 or 3.
+    pub(crate) order: u8,
+    /// [f/t^order] required value.
+    pub(crate) target: f64,
+}
+
+/// Third derivative [f/t^3] of `s` at `t`: on the interval to the right of `t`, or to the
+/// left when `from_left` (and always the last interval at the last knot).
+pub(crate) fn third_derivative(s: &CubicSpline, t: f64, from_left: bool) -> f64 {
+    let k = s.knots();
+    let m = s.second_derivatives();
+    let n = k.len();
+    let p = if from_left {
+        k.partition_point(|&x| x < t)
+    } else {
+        k.partition_point(|&x| x <= t)
+    };
+    let j = p.saturating_sub(1).min(n - 2);
+    (m[j + 1] - m[j]) / (k[j + 1] - k[j])
 }
 
 impl Condition {
-    /// The condition's left-hand side for spline `s`.
+    /// The condition's left-hand side (without the target) for spline `s`.
     fn apply(&self, s: &CubicSpline) -> f64 {
-        let Condition::Derivative { t, t_ref, order } = *self;
-        let d = |t: f64| {
-            let (_, v, a) = s.eval(t);
-            if order == 1 { v } else { a }
+        let order = self.order;
+        let d = |t: f64| match order {
+            1 => s.derivative(t),
+            2 => s.second_derivative(t),
+            _ => third_derivative(s, t, false),
         };
-        d(t) - t_ref.map_or(0.0, d)
+        d(self.t) - self.t_ref.map_or(0.0, d)
     }
 }
 
@@ -132,8 +148,7 @@ pub(crate) fn spline_with_conditions(
         f[i] = 0.0;
     }
     let base = clamped(&f, start_slope, end_slope)?;
-    // a[c][j]: condition c of the unit response of free value j (every condition is
-    // homogeneous: zero right-hand side).
+    // a[c][j]: condition c (without its target) of the unit response of free value j.
     let mut a = vec![vec![0.0; m + 1]; m];
     let mut unit = vec![0.0; knots.len()];
     for (j, &i) in free.iter().enumerate() {
@@ -145,7 +160,7 @@ pub(crate) fn spline_with_conditions(
         }
     }
     for (c, cond) in conds.iter().enumerate() {
-        a[c][m] = -cond.apply(&base);
+        a[c][m] = cond.target - cond.apply(&base);
     }
     let u = solve_dense(a);
     for (j, &i) in free.iter().enumerate() {

@@ -17,7 +17,9 @@
 use walkspec_model::{Biped, Motion2, Pose2};
 use walkspec_spline::CubicSpline;
 
-use crate::curve::{EndState, spline_with_ends};
+use crate::curve::{
+    Condition, EndState, spline_with_conditions, spline_with_ends, third_derivative,
+};
 use crate::{GaitError, WalkParams};
 
 /// One swing's trajectory shape (see the module docs).
@@ -98,17 +100,54 @@ impl SwingShape {
                 curvature: land.acc.x,
             },
         )?;
-        let air_z = spline_with_ends(
-            &knots,
-            &[lift.pos.z, params.apex_height, land.pos.z],
-            EndState {
-                slope: lift.vel.z,
-                curvature: lift.acc.z,
-            },
-            EndState {
-                slope: land.vel.z,
-                curvature: land.acc.z,
-            },
+        // z also gets its third derivative at both ends, so that the toe leaves the ground
+        // (and the heel reaches it) along +-J (t - t_end)^3 / 6, not below ground: J is the
+        // jerk of a cubic rise to the clearance H_ao - l_an over the time to (from) the apex.
+        let clearance = params.apex_height - biped.foot.ankle_height;
+        let to = params.apex_time;
+        let j_up = 6.0 * clearance / (to - td).powi(3);
+        let j_down = -6.0 * clearance / (tc - to).powi(3);
+        let point_jerk = |p: [f64; 2], t: f64, from_left: bool| {
+            // z offset f(th) = -p_x sin th + p_z cos th of a foot point; its second
+            // derivative in th is -f and its third -f1 (f1 the first).
+            let (th, w, al) = pitch.eval(t);
+            let jerk = third_derivative(&pitch, t, from_left);
+            let (s, c) = th.sin_cos();
+            let f = -p[0] * s + p[1] * c;
+            let f1 = -p[0] * c - p[1] * s;
+            -f1 * w * w * w - 3.0 * f * w * al + f1 * jerk
+        };
+        let lift_jerk = j_up - point_jerk(toe, td, false);
+        let land_jerk = j_down - point_jerk(heel, tc, true);
+        let third = |a: f64, b: f64| [a + (b - a) / 3.0, a + 2.0 * (b - a) / 3.0];
+        let [z1, z2] = third(td, to);
+        let [z4, z5] = third(to, tc);
+        let cond = |t: f64, order: u8, target: f64| Condition {
+            t,
+            t_ref: None,
+            order,
+            target,
+        };
+        let air_z = spline_with_conditions(
+            &[td, z1, z2, to, z4, z5, tc],
+            &[
+                lift.pos.z,
+                0.0,
+                0.0,
+                params.apex_height,
+                0.0,
+                0.0,
+                land.pos.z,
+            ],
+            lift.vel.z,
+            land.vel.z,
+            &[1, 2, 4, 5],
+            &[
+                cond(td, 2, lift.acc.z),
+                cond(tc, 2, land.acc.z),
+                cond(td, 3, lift_jerk),
+                cond(tc, 3, land_jerk),
+            ],
         )?;
         Ok(SwingShape {
             tc,

@@ -32,3 +32,6 @@ pub use pattern::{Pattern, PatternState, Trajectory, TrajectorySample, plan, pla
 pub use search::SearchReport;
 pub use timeline::Phase;
 pub use walkspec_zmp::FootContact;
+
+#[cfg(test)]
+mod tests;

@@ -118,7 +118,12 @@ impl WalkPlan {
         base.push(n as f64 * ds + run);
         per_sd.push(0.0);
         per_ed.push(1.0);
-        let der = |t: f64, t_ref: Option<f64>, order: u8| Condition::Derivative { t, t_ref, order };
+        let der = |t: f64, t_ref: Option<f64>, order: u8| Condition {
+            t,
+            t_ref,
+            order,
+            target: 0.0,
+        };
         let conds = [
             der(tl.t_a, None, 2),
             der(t1, Some(t1 + 2.0 * tc), 1),

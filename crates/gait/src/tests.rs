@@ -1,0 +1,318 @@
+//! Unit tests of the trajectory internals: breakpoints of eqs. (1)-(5), pivots, ground
+//! clearance, continuity at every breakpoint, rest at both ends, periodicity.
+
+use walkspec_model::{Biped, Motion2, Side};
+
+use crate::WalkParams;
+use crate::plan::WalkPlan;
+use crate::timeline::{FootPhase, Phase};
+
+/// Breakpoint values are computed by the same closed forms (pivot kinematics, spline
+/// interpolation): equal to rounding, 1e-12.
+const TOL_KNOT: f64 = 1e-12;
+/// The pivot point is fixed by construction; rounding of sin/cos of ~1 m lengths: 1e-9 m.
+const TOL_PIVOT: f64 = 1e-9;
+/// One-sided limits are taken `EPS` before and after a breakpoint.
+const EPS: f64 = 1e-9;
+/// Jumps allowed across a breakpoint for a C2 trajectory: value changes by at most
+/// |v| 2 EPS ~ 1e-8, rate by |a| 2 EPS ~ 1e-7, acceleration by |jerk| 2 EPS with jerks of
+/// up to ~1e3 m/s^3 (rad/s^3): 1e-5. A real discontinuity of the acceleration of this
+/// pattern is of order 1 m/s^2.
+const TOL_JUMP: [f64; 3] = [1e-7, 1e-6, 1e-4];
+
+fn setup() -> (Biped, WalkParams, WalkPlan) {
+    setup_with(WalkParams::huang1999())
+}
+
+fn setup_with(p: WalkParams) -> (Biped, WalkParams, WalkPlan) {
+    let b = Biped::huang1999();
+    p.validate(&b).unwrap();
+    let plan = WalkPlan::new(&b, &p).unwrap();
+    (b, p, plan)
+}
+
+fn comps(m: &Motion2) -> [[f64; 3]; 3] {
+    [
+        [m.pos.x, m.vel.x, m.acc.x],
+        [m.pos.z, m.vel.z, m.acc.z],
+        [m.pos.pitch, m.vel.pitch, m.acc.pitch],
+    ]
+}
+
+fn check_continuous(name: &str, t: f64, before: [[f64; 3]; 3], after: [[f64; 3]; 3]) {
+    for c in 0..3 {
+        for d in 0..3 {
+            let jump = (before[c][d] - after[c][d]).abs();
+            assert!(
+                jump < TOL_JUMP[d],
+                "{name} at t = {t}: component {c} derivative {d} jumps by {jump}"
+            );
+        }
+    }
+}
+
+#[test]
+fn foot_breakpoints_of_eqs_1_to_3() {
+    let (b, p, plan) = setup();
+    let (lan, lab, laf) = (b.foot.ankle_height, b.foot.heel_length, b.foot.toe_length);
+    let (qb, qf, ds) = (p.lift_off_slope, p.landing_slope, p.step_length);
+    let tl = plan.timeline;
+    for k in 0..p.steps {
+        let side = if k % 2 == 0 { Side::Right } else { Side::Left };
+        let s = tl.t0 + k as f64 * p.step_period;
+        let kd = k as f64 * ds;
+        let table = [
+            (s, kd, lan, 0.0),
+            (
+                s + p.double_support,
+                kd + laf * (1.0 - qb.cos()) + lan * qb.sin(),
+                lan * qb.cos() + laf * qb.sin(),
+                qb,
+            ),
+            (
+                s + p.step_period,
+                kd + 2.0 * ds - lab * (1.0 - qf.cos()) - lan * qf.sin(),
+                lan * qf.cos() + lab * qf.sin(),
+                -qf,
+            ),
+            (
+                s + p.step_period + p.double_support,
+                kd + 2.0 * ds,
+                lan,
+                0.0,
+            ),
+        ];
+        for (t, x, z, pitch) in table {
+            let a = plan.frame(t);
+            let m = if side == Side::Right { a.right } else { a.left };
+            assert!(
+                (m.pos.x - x).abs() < TOL_KNOT,
+                "k {k} t {t}: x {} vs {x}",
+                m.pos.x
+            );
+            assert!(
+                (m.pos.z - z).abs() < TOL_KNOT,
+                "k {k} t {t}: z {} vs {z}",
+                m.pos.z
+            );
+            assert!((m.pos.pitch - pitch).abs() < TOL_KNOT, "k {k} t {t}: pitch");
+        }
+        // Apex (x, z) at kT_c + T_o.
+        let a = plan.frame(s + p.apex_time);
+        let m = if side == Side::Right { a.right } else { a.left };
+        assert!((m.pos.x - (kd + p.apex_forward)).abs() < TOL_KNOT);
+        assert!((m.pos.z - p.apex_height).abs() < TOL_KNOT);
+        // At rest at both ends of the swing.
+        for t in [s, s + p.step_period + p.double_support] {
+            let a = plan.frame(t);
+            let m = if side == Side::Right { a.right } else { a.left };
+            for v in [m.vel.x, m.vel.z, m.vel.pitch, m.acc.x, m.acc.z, m.acc.pitch] {
+                assert!(v.abs() < TOL_KNOT, "k {k} t {t}: not at rest ({v})");
+            }
+        }
+    }
+}
+
+/// The walks of the figures' sweeps: flat feet (Fig. 9, q = 0), steep slopes, high and low
+/// clearance (Fig. 7), and the default.
+fn variants() -> Vec<WalkParams> {
+    let d = WalkParams::huang1999();
+    let mut out = vec![d.clone()];
+    for (qb, qf, hao) in [
+        (0.0, 0.0, 0.15),
+        (0.5, 0.5, 0.15),
+        (0.1, 0.4, 0.25),
+        (0.35, 0.35, 0.12),
+    ] {
+        let mut p = d.clone();
+        p.lift_off_slope = qb;
+        p.landing_slope = qf;
+        p.apex_height = hao;
+        out.push(p);
+    }
+    out
+}
+
+#[test]
+fn pivots_stay_put_feet_stay_above_ground_stance_foot_still() {
+    for p in variants() {
+        pivots_and_ground(p);
+    }
+}
+
+fn pivots_and_ground(p: WalkParams) {
+    let (b, p, plan) = setup_with(p);
+    let tl = plan.timeline;
+    let toe = b.toe_point();
+    let heel = b.heel_point();
+    let world = |m: &Motion2, pt: [f64; 2]| {
+        let (s, c) = m.pos.pitch.sin_cos();
+        [
+            m.pos.x + pt[0] * c + pt[1] * s,
+            m.pos.z - pt[0] * s + pt[1] * c,
+        ]
+    };
+    let n = (tl.duration * 1000.0) as usize;
+    let mut lowest = f64::INFINITY;
+    for i in 0..=n {
+        let t = i as f64 / 1000.0;
+        let f = plan.frame(t);
+        for (side, m) in [(Side::Right, f.right), (Side::Left, f.left)] {
+            let h = world(&m, heel);
+            let o = world(&m, toe);
+            lowest = lowest.min(h[1]).min(o[1]);
+            assert!(
+                h[1] > -TOL_PIVOT && o[1] > -TOL_PIVOT,
+                "t {t}: a foot below ground: heel {} toe {}",
+                h[1],
+                o[1]
+            );
+            match tl.foot(side, t) {
+                FootPhase::Still(x) => {
+                    assert!((m.pos.x - x).abs() < TOL_KNOT && m.vel.x == 0.0 && m.acc.z == 0.0);
+                    assert!((h[1]).abs() < TOL_PIVOT && o[1].abs() < TOL_PIVOT);
+                }
+                FootPhase::Swing { tau, x0 } => {
+                    if tau < p.double_support {
+                        assert!(o[1].abs() < TOL_PIVOT, "t {t}: toe off the ground");
+                        assert!((o[0] - (x0 + toe[0])).abs() < TOL_PIVOT, "t {t}: toe slips");
+                        assert!(m.pos.pitch >= -TOL_KNOT, "toe pivot turns the heel down");
+                    } else if tau >= p.step_period {
+                        assert!(h[1].abs() < TOL_PIVOT, "t {t}: heel off the ground");
+                        let hx = x0 + 2.0 * p.step_length + heel[0];
+                        assert!((h[0] - hx).abs() < TOL_PIVOT, "t {t}: heel slips");
+                        assert!(m.pos.pitch <= TOL_KNOT, "heel pivot turns the toe down");
+                    } else if tau > p.double_support + 0.01 && tau < p.step_period - 0.01 {
+                        assert!(h[1] > 0.0 && o[1] > 0.0, "t {t}: swing foot touches");
+                    }
+                }
+            }
+        }
+    }
+    assert!(lowest > -TOL_PIVOT);
+}
+
+#[test]
+fn continuity_at_every_breakpoint() {
+    let (_, p, plan) = setup();
+    let tl = plan.timeline;
+    let mut times = vec![tl.t_a, tl.t0, tl.t_f, tl.t_b];
+    for k in 0..=p.steps {
+        let s = tl.t0 + k as f64 * p.step_period;
+        for dt in [
+            0.0,
+            0.5 * p.double_support,
+            p.double_support,
+            p.apex_time,
+            0.5 * (p.step_period + p.double_support),
+            p.step_period,
+        ] {
+            times.push(s + dt);
+        }
+    }
+    times.extend_from_slice(plan.hip_x[0].knots());
+    times.extend_from_slice(plan.hip_z.knots());
+    let (x_sd, x_ed) = (0.18, 0.15);
+    for &t in &times {
+        let (a, c) = (plan.frame(t - EPS), plan.frame(t + EPS));
+        check_continuous("right ankle", t, comps(&a.right), comps(&c.right));
+        check_continuous("left ankle", t, comps(&a.left), comps(&c.left));
+        check_continuous(
+            "hip",
+            t,
+            comps(&a.hip(x_sd, x_ed)),
+            comps(&c.hip(x_sd, x_ed)),
+        );
+    }
+    // The test can fail: a point inside a swing against one 1 ms later differs by far more.
+    let (a, c) = (plan.frame(tl.t0 + 0.3), plan.frame(tl.t0 + 0.301));
+    assert!((a.right.acc.x - c.right.acc.x).abs() > TOL_JUMP[2]);
+}
+
+#[test]
+fn hip_breakpoints_of_eqs_4_and_5_and_rest_at_both_ends() {
+    let (_, p, plan) = setup();
+    let tl = plan.timeline;
+    let (tc, td, ds) = (p.step_period, p.double_support, p.step_length);
+    let (x_sd, x_ed) = (0.17, 0.14);
+    for k in 0..p.steps {
+        let s = tl.t0 + k as f64 * tc;
+        let f = plan.frame(s + 0.5 * td);
+        assert!((f.hip_z.0 - p.hip_height_min).abs() < TOL_KNOT);
+        let f = plan.frame(s + 0.5 * (tc + td));
+        assert!((f.hip_z.0 - p.hip_height_max).abs() < TOL_KNOT);
+        let stance = (k + 1) as f64 * ds;
+        let h = plan.frame(s + td).hip(x_sd, x_ed);
+        assert!(
+            (h.pos.x - (stance - x_sd)).abs() < TOL_KNOT,
+            "eq. 5 x_sd, step {k}"
+        );
+        let h = plan.frame(s + tc).hip(x_sd, x_ed);
+        assert!(
+            (h.pos.x - (stance + x_ed)).abs() < TOL_KNOT,
+            "eq. 5 x_ed, step {k}"
+        );
+        assert!(h.pos.pitch == 0.0 && h.vel.pitch == 0.0 && h.acc.pitch == 0.0);
+    }
+    let last = tl.t0 + p.steps as f64 * tc + 0.5 * td;
+    assert!((plan.frame(last).hip_z.0 - p.hip_height_min).abs() < TOL_KNOT);
+    // At rest (zero speed and acceleration) at both ends, approached continuously.
+    for t in [tl.t_a, tl.t_b] {
+        for tt in [t - EPS, t, t + EPS] {
+            let h = plan.frame(tt).hip(x_sd, x_ed);
+            for v in [h.vel.x, h.vel.z, h.acc.x, h.acc.z] {
+                assert!(v.abs() < TOL_JUMP[1], "hip not at rest near t = {t}: {v}");
+            }
+        }
+    }
+}
+
+#[test]
+fn hip_is_periodic_from_the_first_single_support() {
+    let (_, p, plan) = setup();
+    let tl = plan.timeline;
+    let two = 2.0 * p.step_period;
+    let (x_sd, x_ed) = (0.19, 0.15);
+    // Periodicity up to the rounding amplified by the spline solve: 1e-9.
+    let tol = 1e-9;
+    let t1 = tl.t0 + p.double_support;
+    let mut t = t1;
+    while t + two <= tl.t0 + p.steps as f64 * p.step_period + 1e-12 {
+        let a = plan.frame(t).hip(x_sd, x_ed);
+        let c = plan.frame(t + two).hip(x_sd, x_ed);
+        assert!(
+            (c.pos.x - a.pos.x - 2.0 * p.step_length).abs() < tol,
+            "t {t}"
+        );
+        assert!(
+            (c.vel.x - a.vel.x).abs() < tol,
+            "t {t}: {} vs {}",
+            c.vel.x,
+            a.vel.x
+        );
+        assert!((c.acc.x - a.acc.x).abs() < 1e3 * tol, "t {t}");
+        t += 0.01;
+    }
+}
+
+#[test]
+fn phases_and_contacts() {
+    let (_, p, plan) = setup();
+    let tl = plan.timeline;
+    let (tc, td) = (p.step_period, p.double_support);
+    use walkspec_zmp::FootContact::{Air, Flat, HeelPivot, ToePivot};
+    let at = |t: f64| tl.contacts(t);
+    assert_eq!(at(0.0), ([Flat, Flat], Phase::Stand));
+    assert_eq!(at(tl.t0 + 0.5 * td), ([ToePivot, Flat], Phase::Double));
+    assert_eq!(at(tl.t0 + 0.5 * tc), ([Air, Flat], Phase::SingleLeft));
+    assert_eq!(
+        at(tl.t0 + tc + 0.5 * td),
+        ([HeelPivot, ToePivot], Phase::Double)
+    );
+    assert_eq!(at(tl.t0 + 1.5 * tc), ([Flat, Air], Phase::SingleRight));
+    assert_eq!(at(tl.t_f + 0.01), ([Flat, Flat], Phase::Stand));
+    assert_eq!(Phase::SingleRight.name(), "single_r");
+    assert_eq!(Phase::SingleLeft.name(), "single_l");
+    assert_eq!(Phase::Double.name(), "double");
+    assert_eq!(Phase::Stand.name(), "stand");
+}
