@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use anyhow::anyhow;
+use plotters::coord::Shift;
 use plotters::prelude::*;
 use walkspec_model::{Biped, link_poses};
 
@@ -94,15 +95,10 @@ fn nearest(t: &[f64], time: f64) -> usize {
     }
 }
 
-/// Writes the animation to `path` (GIF, 25 frames per second); returns the frame count.
-pub(crate) fn write_gif(path: &Path, robot: &Biped, motion: &Motion) -> anyhow::Result<usize> {
-    register_font()?;
-    if motion.t.is_empty() {
-        return Err(anyhow!("the simulation has no samples to animate"));
-    }
-    let times = frame_times(&motion.t);
-    // A fixed view over the whole walk, 1:1 scale.
-    let sticks: Vec<Stick> = motion.q.iter().map(|q| stick(robot, q)).collect();
+/// The fixed view over the whole walk (1:1 scale): x and z ranges [m].
+type View = (std::ops::Range<f64>, std::ops::Range<f64>);
+
+fn view_of(sticks: &[Stick]) -> View {
     let xs = sticks.iter().flat_map(|s| {
         [s.head[0], s.hip[0]]
             .into_iter()
@@ -114,79 +110,119 @@ pub(crate) fn write_gif(path: &Path, robot: &Biped, motion: &Motion) -> anyhow::
     let height = 1.75;
     let width = height * f64::from(SIZE.0) / f64::from(SIZE.1 - 30);
     let centre = 0.5 * (xlo + xhi);
-    let view_x = (centre - 0.5 * width)..(centre + 0.5 * width);
-    let view_z = -0.1..(height - 0.1);
-    let delay_ms = (1000.0 / FPS).round() as u32;
-    let root = BitMapBackend::gif(path, SIZE, delay_ms)
-        .map_err(|e| anyhow!("cannot start {}: {e:?}", path.display()))?
-        .into_drawing_area();
-    let err = |e: DrawingAreaErrorKind<_>| anyhow!("drawing {} failed: {e:?}", path.display());
-    for &time in &times {
-        let k = nearest(&motion.t, time);
-        let s = &sticks[k];
-        root.fill(&WHITE).map_err(err)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(
-                format!("default walk, t = {time:.2} s (GRF: 1 m per 1000 N)"),
-                ("sans-serif", 14),
-            )
-            .margin(4)
-            .build_cartesian_2d(view_x.clone(), view_z.clone())
-            .map_err(err)?;
-        // Ground.
+    (
+        (centre - 0.5 * width)..(centre + 0.5 * width),
+        -0.1..(height - 0.1),
+    )
+}
+
+/// Draws one frame: ground, legs (the left one lighter), trunk, force arrows.
+fn draw_frame<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    view: &View,
+    s: &Stick,
+    force: &[[f64; 2]; 4],
+    time: f64,
+) -> anyhow::Result<()> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing a frame failed: {e:?}");
+    root.fill(&WHITE).map_err(err)?;
+    let mut chart = ChartBuilder::on(root)
+        .caption(
+            format!("default walk, t = {time:.2} s (GRF: 1 m per 1000 N)"),
+            ("sans-serif", 14),
+        )
+        .margin(4)
+        .build_cartesian_2d(view.0.clone(), view.1.clone())
+        .map_err(err)?;
+    chart
+        .draw_series(std::iter::once(PathElement::new(
+            vec![(view.0.start, 0.0), (view.0.end, 0.0)],
+            BLACK.stroke_width(1),
+        )))
+        .map_err(err)?;
+    for (leg, colour) in [(1usize, PALETTE[3].mix(0.6)), (0, PALETTE[0].mix(1.0))] {
+        let [knee, ankle, heel, toe] = s.legs[leg];
+        let pts = vec![
+            (s.hip[0], s.hip[1]),
+            (knee[0], knee[1]),
+            (ankle[0], ankle[1]),
+            (heel[0], heel[1]),
+            (toe[0], toe[1]),
+            (ankle[0], ankle[1]),
+        ];
         chart
             .draw_series(std::iter::once(PathElement::new(
-                vec![(view_x.start, 0.0), (view_x.end, 0.0)],
-                BLACK.stroke_width(1),
+                pts,
+                colour.stroke_width(3),
             )))
             .map_err(err)?;
-        // Legs: the far (left) leg lighter, drawn first.
-        for (leg, colour) in [(1usize, PALETTE[3].mix(0.6)), (0, PALETTE[0].mix(1.0))] {
-            let [knee, ankle, heel, toe] = s.legs[leg];
-            let pts = vec![
-                (s.hip[0], s.hip[1]),
-                (knee[0], knee[1]),
-                (ankle[0], ankle[1]),
-                (heel[0], heel[1]),
-                (toe[0], toe[1]),
-                (ankle[0], ankle[1]),
-            ];
-            chart
-                .draw_series(std::iter::once(PathElement::new(
-                    pts,
-                    colour.stroke_width(3),
-                )))
-                .map_err(err)?;
-        }
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                vec![(s.hip[0], s.hip[1]), (s.head[0], s.head[1])],
-                BLACK.stroke_width(4),
-            )))
-            .map_err(err)?;
-        // Ground reaction force arrows at [heel_R, toe_R, heel_L, toe_L].
-        let points = [s.legs[0][2], s.legs[0][3], s.legs[1][2], s.legs[1][3]];
-        let green = PALETTE[2];
-        for (p, f) in points.iter().zip(&motion.force[k]) {
-            let len = (f[0] * f[0] + f[1] * f[1]).sqrt() * FORCE_SCALE;
-            if len < 0.01 {
-                continue;
-            }
-            let tip = (p[0] + f[0] * FORCE_SCALE, p[1] + f[1] * FORCE_SCALE);
-            // Arrow head: two short strokes back from the tip.
-            let (ux, uz) = (f[0] * FORCE_SCALE / len, f[1] * FORCE_SCALE / len);
-            let h = 0.04_f64.min(0.4 * len);
-            let left = (tip.0 - h * (ux - 0.5 * uz), tip.1 - h * (uz + 0.5 * ux));
-            let right = (tip.0 - h * (ux + 0.5 * uz), tip.1 - h * (uz - 0.5 * ux));
-            chart
-                .draw_series([
-                    PathElement::new(vec![(p[0], p[1]), tip], green.stroke_width(2)),
-                    PathElement::new(vec![left, tip, right], green.stroke_width(2)),
-                ])
-                .map_err(err)?;
-        }
-        root.present().map_err(err)?;
     }
+    chart
+        .draw_series(std::iter::once(PathElement::new(
+            vec![(s.hip[0], s.hip[1]), (s.head[0], s.head[1])],
+            BLACK.stroke_width(4),
+        )))
+        .map_err(err)?;
+    // Ground reaction force arrows at [heel_R, toe_R, heel_L, toe_L].
+    let points = [s.legs[0][2], s.legs[0][3], s.legs[1][2], s.legs[1][3]];
+    let green = PALETTE[2];
+    for (p, f) in points.iter().zip(force) {
+        let len = (f[0] * f[0] + f[1] * f[1]).sqrt() * FORCE_SCALE;
+        if len < 0.01 {
+            continue;
+        }
+        let tip = (p[0] + f[0] * FORCE_SCALE, p[1] + f[1] * FORCE_SCALE);
+        // Arrow head: two short strokes back from the tip.
+        let (ux, uz) = (f[0] * FORCE_SCALE / len, f[1] * FORCE_SCALE / len);
+        let h = 0.04_f64.min(0.4 * len);
+        let left = (tip.0 - h * (ux - 0.5 * uz), tip.1 - h * (uz + 0.5 * ux));
+        let right = (tip.0 - h * (ux + 0.5 * uz), tip.1 - h * (uz - 0.5 * ux));
+        chart
+            .draw_series([
+                PathElement::new(vec![(p[0], p[1]), tip], green.stroke_width(2)),
+                PathElement::new(vec![left, tip, right], green.stroke_width(2)),
+            ])
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// Writes the animation to `gif` (25 frames per second) and the frame nearest to `still_at`
+/// [s] to `still` (PNG); returns the frame count.
+pub(crate) fn write_gif(
+    gif: &Path,
+    still: &Path,
+    still_at: f64,
+    robot: &Biped,
+    motion: &Motion,
+) -> anyhow::Result<usize> {
+    register_font()?;
+    if motion.t.is_empty()
+        || motion.force.len() != motion.t.len()
+        || motion.q.len() != motion.t.len()
+    {
+        return Err(anyhow!("the simulation has no samples to animate"));
+    }
+    let times = frame_times(&motion.t);
+    let sticks: Vec<Stick> = motion.q.iter().map(|q| stick(robot, q)).collect();
+    let view = view_of(&sticks);
+    let delay_ms = (1000.0 / FPS).round() as u32;
+    {
+        let root = BitMapBackend::gif(gif, SIZE, delay_ms)
+            .map_err(|e| anyhow!("cannot start {}: {e:?}", gif.display()))?
+            .into_drawing_area();
+        for &time in &times {
+            let k = nearest(&motion.t, time);
+            draw_frame(&root, &view, &sticks[k], &motion.force[k], time)?;
+            root.present()
+                .map_err(|e| anyhow!("writing {} failed: {e:?}", gif.display()))?;
+        }
+    }
+    let root = BitMapBackend::new(still, SIZE).into_drawing_area();
+    let k = nearest(&motion.t, still_at);
+    draw_frame(&root, &view, &sticks[k], &motion.force[k], motion.t[k])?;
+    root.present()
+        .map_err(|e| anyhow!("writing {} failed: {e:?}", still.display()))?;
     Ok(times.len())
 }
 

@@ -5,6 +5,7 @@
 //! - `tidy`: house-rule checks over the source tree (also run as a test by `cargo test`).
 
 mod anim;
+mod figures;
 mod flags;
 mod plots;
 mod report;
@@ -20,9 +21,7 @@ fn main() -> ExitCode {
     let flags = flags::Xtask::parse();
     let root = project_root();
     let result = match flags.command {
-        flags::Command::ReproduceFigures(_cmd) => Err(anyhow::anyhow!(
-            "reproduce-figures is not built yet: it needs the pipeline crate (see the open issues)"
-        )),
+        flags::Command::ReproduceFigures(cmd) => figures::command(&root, &cmd),
         flags::Command::Tidy => tidy::run(&root),
     };
     match result {

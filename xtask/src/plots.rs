@@ -157,7 +157,7 @@ pub(crate) fn bar_grid(stem: &Path, title: &str, rows: &[Row]) -> anyhow::Result
                     .margin(8)
                     .x_label_area_size(55)
                     .y_label_area_size(60)
-                    .build_cartesian_2d((0..n_slots as i32).into_segmented(), 0.0..ymax)
+                    .build_cartesian_2d((0..n_slots as i32 - 1).into_segmented(), 0.0..ymax)
                     .map_err(draw_err)?;
                 let label_of = |v: &SegmentValue<i32>| -> String {
                     match v {
@@ -179,6 +179,7 @@ pub(crate) fn bar_grid(stem: &Path, title: &str, rows: &[Row]) -> anyhow::Result
                 };
                 chart
                     .configure_mesh()
+                    .max_light_lines(1)
                     .disable_x_mesh()
                     .x_labels(n_slots + 1)
                     .x_label_formatter(&label_of)
@@ -311,6 +312,7 @@ pub(crate) fn curve_grid(stem: &Path, title: &str, rows: &[Row]) -> anyhow::Resu
                     .map_err(draw_err)?;
                 chart
                     .configure_mesh()
+                    .max_light_lines(1)
                     .x_desc(xaxis.as_str())
                     .y_desc(format!(
                         "peak {} [{}]",
@@ -399,6 +401,7 @@ pub(crate) fn torque_series(stem: &Path, cycle: &Cycle) -> anyhow::Result<()> {
                     .map_err(draw_err)?;
                 chart
                     .configure_mesh()
+                    .max_light_lines(1)
                     .x_desc("time in cycle [s]")
                     .y_desc("torque [N m]")
                     .label_style(("sans-serif", 12))
@@ -470,6 +473,7 @@ pub(crate) fn zmp_series(stem: &Path, cycle: &Cycle) -> anyhow::Result<()> {
                 .map_err(draw_err)?;
             chart
                 .configure_mesh()
+                .max_light_lines(1)
                 .x_desc("time in cycle [s]")
                 .y_desc("x [m]")
                 .label_style(("sans-serif", 14))

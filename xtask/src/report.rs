@@ -117,7 +117,8 @@ pub(crate) enum Verdict {
 }
 
 impl Verdict {
-    fn text(self) -> &'static str {
+    /// "holds", "does not hold" or "undetermined".
+    pub(crate) fn text(self) -> &'static str {
         match self {
             Verdict::Holds => "holds",
             Verdict::Fails => "does not hold",

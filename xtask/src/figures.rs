@@ -1,0 +1,520 @@
+//! `cargo xtask reproduce-figures`: reruns the paper's sweeps (Figs. 7-9) through the whole
+//! pipeline in parallel and writes, per figure, the CSV data, the 2x3 plot (PNG and SVG) and,
+//! for the default walk, torque and ZMP time series and a stick-figure animation, then
+//! `report.md` with the paper's claims beside the measured numbers.
+//!
+//! Everything written to files is a function of the inputs alone (no times, no thread
+//! counts): the data files are byte-identical whatever `--jobs` is. Timing goes to stdout.
+
+use std::cell::RefCell;
+use std::collections::BTreeMap;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, anyhow, bail};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use walkspec_actuator::JointKind;
+use walkspec_gait::{Phase, WalkParams};
+use walkspec_pipeline::{
+    HipMode, Inputs, PipelineError, PointOutcome, Results, SweepPoint, SweepSpec, expand, run,
+    run_sweep,
+};
+
+use crate::anim::{self, Motion};
+use crate::plots::{self, Cycle};
+use crate::report::{self, FigureRows};
+use crate::rows::{self, JOINTS, Measured, PARAMS, Row, short};
+
+/// The figures, in order.
+pub(crate) const FIGURES: [&str; 3] = ["fig7", "fig8", "fig9"];
+
+/// What to run and where to write it.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Options {
+    /// Only this figure (`fig7`, `fig8`, `fig9`), or all.
+    pub(crate) only: Option<String>,
+    /// Output folder (created if missing).
+    pub(crate) out: PathBuf,
+    /// Worker threads (None: one per core).
+    pub(crate) jobs: Option<usize>,
+    /// Also run the dense sweeps.
+    pub(crate) dense: bool,
+    /// Keep only the first `n` points of each expanded sweep (tests).
+    pub(crate) limit: Option<usize>,
+    /// Show the progress bar on stderr.
+    pub(crate) progress: bool,
+}
+
+/// One figure's sweep, loaded and expanded.
+#[derive(Debug, Clone)]
+struct Sweep {
+    name: String,
+    title: String,
+    points: Vec<SweepPoint>,
+    dense: Vec<SweepPoint>,
+}
+
+/// What a run wrote and how long it took.
+#[derive(Debug, Clone)]
+pub(crate) struct Summary {
+    /// Files written, in order.
+    pub(crate) files: Vec<PathBuf>,
+    /// Per figure: name, points, failed points (sweep and dense together).
+    pub(crate) figures: Vec<(String, usize, usize)>,
+    /// The claims table.
+    pub(crate) claims: Vec<report::Claim>,
+    /// Sweep points run.
+    pub(crate) points: usize,
+    /// [s] Wall time of the sweep points alone.
+    pub(crate) sweep_seconds: f64,
+    /// [s] Wall time of everything.
+    pub(crate) total_seconds: f64,
+    /// Worker threads used.
+    pub(crate) threads: usize,
+}
+
+/// Reads and expands `fixtures/sweeps/<name>.ron`; errors name the file, line and column.
+fn load_sweep(root: &Path, name: &str, opts: &Options) -> anyhow::Result<Sweep> {
+    let path = root
+        .join("fixtures")
+        .join("sweeps")
+        .join(format!("{name}.ron"));
+    let text = fs::read_to_string(&path)
+        .with_context(|| format!("cannot read the sweep file {}", path.display()))?;
+    let spec = parse_sweep(&path, &text)?;
+    let mut points = expand(&spec, false).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+    let mut dense = if opts.dense && spec.dense > 0 {
+        expand(&spec, true).map_err(|e| anyhow!("{}: {e}", path.display()))?
+    } else {
+        Vec::new()
+    };
+    if let Some(n) = opts.limit {
+        points.truncate(n);
+        dense.truncate(n);
+    }
+    Ok(Sweep {
+        name: name.to_string(),
+        title: spec.title.clone(),
+        points,
+        dense,
+    })
+}
+
+/// Parses a sweep document, naming the file (and line and column for syntax errors).
+pub(crate) fn parse_sweep(path: &Path, text: &str) -> anyhow::Result<SweepSpec> {
+    SweepSpec::from_ron_str(text).map_err(|e| match e {
+        PipelineError::Parse {
+            line,
+            column,
+            message,
+        } => anyhow!(
+            "{}:{line}:{column}: invalid sweep file: {message}",
+            path.display()
+        ),
+        other => anyhow!("{}: invalid sweep: {other}", path.display()),
+    })
+}
+
+/// The five paper parameters of a walk, read by their serialized (paper) names so this
+/// stays right whatever the Rust field names are.
+pub(crate) fn walk_params(walk: &WalkParams) -> anyhow::Result<[f64; 5]> {
+    let text = ron::to_string(walk)?;
+    let value: ron::Value = ron::from_str(&text)?;
+    let ron::Value::Map(map) = value else {
+        bail!("a walk does not serialize to a RON map");
+    };
+    let mut out = [f64::NAN; 5];
+    for (k, v) in map.iter() {
+        if let (ron::Value::String(name), ron::Value::Number(n)) = (k, v)
+            && let Some(i) = PARAMS.iter().position(|p| p == name)
+        {
+            out[i] = n.into_f64();
+        }
+    }
+    if let Some(i) = out.iter().position(|x| x.is_nan()) {
+        bail!("the walk has no field `{}`", PARAMS[i]);
+    }
+    Ok(out)
+}
+
+fn hip_name(mode: HipMode) -> &'static str {
+    match mode {
+        HipMode::Fixed => "fixed",
+        HipMode::Highest { .. } => "highest",
+    }
+}
+
+/// A sweep outcome as a row (the hip heights are the ones actually used).
+fn to_row(outcome: &PointOutcome) -> anyhow::Result<Row> {
+    let p = &outcome.point;
+    let mut params = walk_params(&p.walk)?;
+    let outcome = match &outcome.result {
+        Ok(s) => {
+            params[1] = s.hip_height.0;
+            params[2] = s.hip_height.1;
+            let mut peaks = [[0.0; 3]; 3];
+            for (j, k) in s.steady.iter().enumerate() {
+                peaks[0][j] = k.peak_torque;
+                peaks[1][j] = k.peak_speed;
+                peaks[2][j] = k.peak_power;
+            }
+            Ok(Measured {
+                x_sd: s.x_sd,
+                x_ed: s.x_ed,
+                margin: s.margin_steady,
+                peaks,
+            })
+        }
+        Err(reason) => {
+            if matches!(p.hip, HipMode::Highest { .. }) {
+                // The hip height was never decided.
+                params[1] = f64::NAN;
+                params[2] = f64::NAN;
+            }
+            Err(reason.clone())
+        }
+    };
+    Ok(Row {
+        series: p.series.clone(),
+        hip: hip_name(p.hip).to_string(),
+        point: p.point,
+        swept: p.overrides.clone(),
+        params,
+        outcome,
+    })
+}
+
+/// The inputs of one sweep point (the walk after a `Highest` hip adjustment).
+fn point_inputs(base: &Inputs, p: &SweepPoint) -> anyhow::Result<Inputs> {
+    let walk = match p.hip {
+        HipMode::Fixed => p.walk.clone(),
+        HipMode::Highest { min_knee_bend } => {
+            walkspec_gait::highest_hip(&base.robot, &p.walk, min_knee_bend)?
+        }
+    };
+    Ok(Inputs {
+        walk,
+        ..base.clone()
+    })
+}
+
+/// Which legs the plan has on the ground in `phase`.
+fn phase_text(phase: Phase) -> &'static str {
+    match phase {
+        Phase::Stand => "standing",
+        Phase::Double => "double support",
+        Phase::SingleRight => "single support on the right foot",
+        Phase::SingleLeft => "single support on the left foot",
+    }
+}
+
+/// Where the peak of `quantity` at `joint` sits in a full run: which leg, when, in which
+/// phase, whether that leg stands or swings.
+pub(crate) fn locate_peak(results: &Results, step: f64, quantity: usize, joint: usize) -> String {
+    let kind = JointKind::ALL[joint];
+    let pair = kind.joints().map(|j| &results.specs.steady[j.index()]);
+    let peak = |s: &walkspec_actuator::JointSpec| match quantity {
+        0 => s.peak_torque,
+        1 => s.peak_speed,
+        _ => s.peak_power,
+    };
+    let (side, p) = if peak(pair[0]).value >= peak(pair[1]).value {
+        ("right", peak(pair[0]))
+    } else {
+        ("left", peak(pair[1]))
+    };
+    let samples = &results.trajectory.samples;
+    let i = samples
+        .partition_point(|s| s.t < p.time)
+        .min(samples.len().saturating_sub(1));
+    let phase = samples.get(i).map_or(Phase::Stand, |s| s.phase);
+    let role = match (phase, side) {
+        (Phase::SingleRight, "right") | (Phase::SingleLeft, "left") => "its stance leg",
+        (Phase::SingleRight, _) | (Phase::SingleLeft, _) => "its swing leg",
+        (Phase::Double, _) => "both feet down",
+        (Phase::Stand, _) => "standing",
+    };
+    let into = ((p.time - results.steady_window.0) / step).rem_euclid(1.0) * 100.0;
+    format!(
+        "{side} {} at t = {} s, {:.0} % into its step, {}, {role}; signed value {}",
+        JOINTS[joint],
+        short(p.time),
+        into,
+        phase_text(phase),
+        short(p.signed)
+    )
+}
+
+/// One steady cycle (2 T_c from the steady window's start) of a run.
+fn cycle_of(results: &Results, step: f64) -> Cycle {
+    let start = results.steady_window.0;
+    let end = (start + 2.0 * step).min(results.steady_window.1.max(start + 2.0 * step));
+    let inside = |t: f64| t >= start - 1e-9 && t <= end + 1e-9;
+    let sim = &results.simulation;
+    let mut c = Cycle {
+        start,
+        t: Vec::new(),
+        tau: Vec::new(),
+        cop: Vec::new(),
+        t_plan: Vec::new(),
+        zmp: Vec::new(),
+        support: Vec::new(),
+    };
+    for (k, &t) in sim.t.iter().enumerate() {
+        if inside(t) {
+            c.t.push(t);
+            c.tau.push(sim.tau[k]);
+            c.cop.push(sim.cop_x[k]);
+        }
+    }
+    for s in &results.trajectory.samples {
+        if inside(s.t) {
+            c.t_plan.push(s.t);
+            c.zmp.push(s.zmp_x);
+            c.support.push(s.support);
+        }
+    }
+    c
+}
+
+fn write(path: &Path, text: &str, files: &mut Vec<PathBuf>) -> anyhow::Result<()> {
+    fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))?;
+    files.push(path.to_path_buf());
+    Ok(())
+}
+
+fn settings_text(base: &Inputs, sweeps: &[Sweep]) -> anyhow::Result<String> {
+    let w = &base.walk;
+    let p = walk_params(w)?;
+    let mut s = format!(
+        "- Robot: `Biped::huang1999()` (Table 1); ground: `Ground::huang1999()`; simulation: \
+         `SimParams::default()` ({:?}).\n- Default walk `WalkParams::huang1999()`: \
+         H_ao = {} m, H_hmax = {} m, H_hmin = {} m, q_b = {} rad, q_f = {} rad \
+         (full walk: `{}`).\n- Specifications over the steady steps (start and stop steps \
+         excluded), larger of the two legs.\n",
+        base.sim,
+        short(p[0]),
+        short(p[1]),
+        short(p[2]),
+        short(p[3]),
+        short(p[4]),
+        ron::to_string(w)?
+    );
+    for sw in sweeps {
+        s.push_str(&format!(
+            "- `fixtures/sweeps/{}.ron` ({}): {} points{}.\n",
+            sw.name,
+            sw.title,
+            sw.points.len(),
+            if sw.dense.is_empty() {
+                String::new()
+            } else {
+                format!(", dense {} points", sw.dense.len())
+            }
+        ));
+    }
+    Ok(s)
+}
+
+/// Runs the reproduction: see the module docs.
+pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> {
+    let started = Instant::now();
+    let names: Vec<&str> = match &opts.only {
+        Some(only) => {
+            let Some(name) = FIGURES.iter().find(|f| **f == only.as_str()) else {
+                bail!("--only {only} is not a figure: expected one of fig7, fig8, fig9");
+            };
+            vec![*name]
+        }
+        None => FIGURES.to_vec(),
+    };
+    if opts.jobs == Some(0) {
+        bail!("--jobs 0 is invalid: must be at least 1");
+    }
+    let sweeps = names
+        .iter()
+        .map(|n| load_sweep(root, n, opts))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    fs::create_dir_all(&opts.out)
+        .with_context(|| format!("cannot create the output folder {}", opts.out.display()))?;
+    let base = Inputs::huang1999();
+    let step = base.walk.step_period;
+
+    // Every point of every figure in one parallel run (better load balance).
+    let all: Vec<SweepPoint> = sweeps
+        .iter()
+        .flat_map(|s| s.points.iter().chain(&s.dense).cloned())
+        .collect();
+    let bar = if opts.progress {
+        ProgressBar::with_draw_target(Some(all.len() as u64), ProgressDrawTarget::stderr())
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} points {elapsed}")
+            .map_err(|e| anyhow!("{e}"))?
+            .progress_chars("=> "),
+    );
+    bar.set_prefix("sweeps");
+    let threads = opts.jobs.unwrap_or_else(rayon::current_num_threads);
+    let sweep_start = Instant::now();
+    let outcomes = run_sweep(&all, &base, Some(threads), &|n| bar.set_position(n as u64));
+    let sweep_seconds = sweep_start.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+
+    let mut files = Vec::new();
+    let mut figures = Vec::new();
+    let mut claims = Vec::new();
+    let mut figure_rows: Vec<(String, Vec<Row>)> = Vec::new();
+    let mut offset = 0;
+    for sw in &sweeps {
+        let n = sw.points.len();
+        let m = sw.dense.len();
+        let mine = &outcomes[offset..offset + n];
+        let dense = &outcomes[offset + n..offset + n + m];
+        offset += n + m;
+        let rows = mine
+            .iter()
+            .map(to_row)
+            .collect::<anyhow::Result<Vec<_>>>()?;
+        let dense_rows = dense
+            .iter()
+            .map(to_row)
+            .collect::<anyhow::Result<Vec<_>>>()?;
+        let with_hip = sw.name == "fig9";
+        let stem = opts.out.join(&sw.name);
+        write(
+            &stem.with_extension("csv"),
+            &rows::to_csv(&rows, with_hip)?,
+            &mut files,
+        )?;
+        plots::bar_grid(&stem, &sw.title, &rows)?;
+        files.extend([stem.with_extension("png"), stem.with_extension("svg")]);
+        if !dense_rows.is_empty() {
+            let dstem = opts.out.join(format!("{}_dense", sw.name));
+            write(
+                &dstem.with_extension("csv"),
+                &rows::to_csv(&dense_rows, with_hip)?,
+                &mut files,
+            )?;
+            plots::curve_grid(&dstem, &format!("{} (dense)", sw.title), &dense_rows)?;
+            files.extend([dstem.with_extension("png"), dstem.with_extension("svg")]);
+        }
+        let failed = rows
+            .iter()
+            .chain(&dense_rows)
+            .filter(|r| r.outcome.is_err())
+            .count();
+        figures.push((sw.name.clone(), n + m, failed));
+        // Locating a peak reruns that point in full (only for claims that do not hold).
+        // Each point is rerun at most once (cached).
+        let cache: RefCell<BTreeMap<usize, Option<(Results, f64)>>> = RefCell::default();
+        let locate = |row: &Row, quantity: usize, joint: usize| -> Option<String> {
+            let k = rows.iter().position(|r| std::ptr::eq(r, row))?;
+            let mut cache = cache.borrow_mut();
+            let entry = cache.entry(k).or_insert_with(|| {
+                let inputs = point_inputs(&base, &mine[k].point).ok()?;
+                let results = run(&inputs).ok()?;
+                Some((results, inputs.walk.step_period))
+            });
+            let (results, step) = entry.as_ref()?;
+            Some(locate_peak(results, *step, quantity, joint))
+        };
+        claims.extend(report::claims(
+            &[FigureRows {
+                name: &sw.name,
+                rows: &rows,
+            }],
+            &locate,
+        ));
+        figure_rows.push((sw.name.clone(), rows));
+    }
+
+    // The default walk: time series and the animation.
+    let default = run(&base).map_err(|e| anyhow!("the default walk failed: {e}"))?;
+    let cycle = cycle_of(&default, step);
+    let torque_stem = opts.out.join("torques_cycle");
+    plots::torque_series(&torque_stem, &cycle)?;
+    let zmp_stem = opts.out.join("zmp_cycle");
+    plots::zmp_series(&zmp_stem, &cycle)?;
+    files.extend([
+        torque_stem.with_extension("png"),
+        torque_stem.with_extension("svg"),
+        zmp_stem.with_extension("png"),
+        zmp_stem.with_extension("svg"),
+    ]);
+    let gif = opts.out.join("walk.gif");
+    let motion = Motion {
+        t: default.simulation.t.clone(),
+        q: default.simulation.q.clone(),
+        force: default.simulation.contact_force.clone(),
+    };
+    let still = opts.out.join("walk_still.png");
+    // The still: mid single support of the first steady step.
+    let still_at = default.steady_window.0 + 0.5 * (step + base.walk.double_support);
+    anim::write_gif(&gif, &still, still_at, &base.robot, &motion)?;
+    files.extend([gif, still]);
+
+    let report_rows: Vec<FigureRows<'_>> = figure_rows
+        .iter()
+        .map(|(name, rows)| FigureRows { name, rows })
+        .collect();
+    let md = report::markdown(&report_rows, &claims, &settings_text(&base, &sweeps)?);
+    write(&opts.out.join("report.md"), &md, &mut files)?;
+    Ok(Summary {
+        files,
+        figures,
+        claims,
+        points: all.len(),
+        sweep_seconds,
+        total_seconds: started.elapsed().as_secs_f64(),
+        threads,
+    })
+}
+
+/// The command: runs [`reproduce`] and prints the summary table and where everything went.
+pub(crate) fn command(root: &Path, flags: &crate::flags::ReproduceFigures) -> anyhow::Result<()> {
+    let out = if flags.out.is_absolute() {
+        flags.out.clone()
+    } else {
+        root.join(&flags.out)
+    };
+    let opts = Options {
+        only: flags.only.clone(),
+        out,
+        jobs: flags.jobs,
+        dense: flags.dense,
+        limit: None,
+        progress: true,
+    };
+    let s = reproduce(root, &opts)?;
+    println!("figure  points  failed");
+    for (name, points, failed) in &s.figures {
+        println!("{name:<6}  {points:>6}  {failed:>6}");
+    }
+    println!();
+    println!("claim                                                              verdict");
+    for c in &s.claims {
+        let mut text = format!("{} {}", c.figure, c.claim);
+        if text.len() > 66 {
+            text.truncate(63);
+            text.push_str("...");
+        }
+        println!("{text:<66} {}", c.verdict.text());
+    }
+    println!();
+    println!("wrote {} files to {}:", s.files.len(), opts.out.display());
+    for f in &s.files {
+        println!("  {}", f.strip_prefix(&opts.out).unwrap_or(f).display());
+    }
+    println!(
+        "{} sweep points in {:.2} s on {} thread(s) ({:.1} points/s); total wall time {:.2} s",
+        s.points,
+        s.sweep_seconds,
+        s.threads,
+        s.points as f64 / s.sweep_seconds.max(1e-9),
+        s.total_seconds
+    );
+    Ok(())
+}
