@@ -488,10 +488,16 @@ mod gear_tests {
         assert_eq!(empty_reason(&r[0].range), None);
         let why = empty_reason(&r[1].range).expect("empty");
         assert!(why.starts_with("thermal limit"), "{why}");
-        assert!(why.contains("1.250x") && why.contains("t = 2.500 s"), "{why}");
+        assert!(
+            why.contains("1.250x") && why.contains("t = 2.500 s"),
+            "{why}"
+        );
         let table = gears_table(&r);
         assert!(table.contains("30.00 .. inf"), "{table}");
         let m2 = table.lines().find(|l| l.starts_with("m2")).expect("m2 row");
-        assert!(m2.contains(" empty ") && m2.contains("thermal limit"), "{m2}");
+        assert!(
+            m2.contains(" empty ") && m2.contains("thermal limit"),
+            "{m2}"
+        );
     }
 }

@@ -27,30 +27,65 @@ fn cfg(cases: u32) -> ProptestConfig {
     }
 }
 
-/// Every loader of the command line, by kind, with its bundled file.
-fn loaders() -> Vec<(&'static str, String, fn(&str) -> Result<(), String>)> {
-    vec![
-        ("robot", fixture("robots/huang1999.ron"), |t| {
-            walkspec_model::Biped::from_ron_str(t)
-                .map(drop)
-                .map_err(|e| e.to_string())
-        }),
-        ("ground", fixture("ground/huang1999.ron"), |t| {
-            walkspec_dynamics::Ground::from_ron_str(t)
-                .map(drop)
-                .map_err(|e| e.to_string())
-        }),
-        ("ground", fixture("ground/spring_damper.ron"), |t| {
-            walkspec_dynamics::Ground::from_ron_str(t)
-                .map(drop)
-                .map_err(|e| e.to_string())
-        }),
-        ("motors", fixture("motors/catalogue.ron"), |t| {
-            walkspec_actuator::load_motors_ron(t)
-                .map(drop)
-                .map_err(|e| e.to_string())
-        }),
-    ]
+/// A loader under test: parses and validates a text, the error as its message.
+type Loader = fn(&str) -> Result<(), String>;
+
+/// A one-point sweep: the base of the mutated sweeps the command line runs (a full sweep per
+/// case would be slow).
+const MINI_SWEEP: &str = "(name: \"mini\", title: \"one point\", set: {\"D_s\": 0.5}, hip: [Fixed], series: [(label: \"H_ao\", points: [{\"H_ao\": 0.18}])], dense: 0)";
+
+fn robot(t: &str) -> Result<(), String> {
+    walkspec_model::Biped::from_ron_str(t)
+        .map(drop)
+        .map_err(|e| e.to_string())
+}
+
+fn ground(t: &str) -> Result<(), String> {
+    walkspec_dynamics::Ground::from_ron_str(t)
+        .map(drop)
+        .map_err(|e| e.to_string())
+}
+
+fn motors(t: &str) -> Result<(), String> {
+    walkspec_actuator::load_motors_ron(t)
+        .map(drop)
+        .map_err(|e| e.to_string())
+}
+
+fn walk(t: &str) -> Result<(), String> {
+    walkspec_gait::WalkParams::from_ron_str(t)
+        .and_then(|w| w.validate(&walkspec_model::Biped::huang1999()))
+        .map_err(|e| e.to_string())
+}
+
+fn sim(t: &str) -> Result<(), String> {
+    walkspec_dynamics::SimParams::from_ron_str(t)
+        .map(drop)
+        .map_err(|e| e.to_string())
+}
+
+fn sweep(t: &str) -> Result<(), String> {
+    walkspec_pipeline::SweepSpec::from_ron_str(t)
+        .map(drop)
+        .map_err(|e| e.to_string())
+}
+
+/// Every loader of the command line, by kind, with a valid file to mutate (built once).
+fn loaders() -> &'static [(&'static str, String, Loader)] {
+    static ALL: std::sync::OnceLock<Vec<(&'static str, String, Loader)>> =
+        std::sync::OnceLock::new();
+    ALL.get_or_init(|| {
+        vec![
+            ("robot", fixture("robots/huang1999.ron"), robot),
+            ("ground", fixture("ground/huang1999.ron"), ground),
+            ("ground", fixture("ground/spring_damper.ron"), ground),
+            ("motors", fixture("motors/catalogue.ron"), motors),
+            ("walk", fixture("walks/huang1999.ron"), walk),
+            ("sim", init_sim_ron(), sim),
+            ("sweep", MINI_SWEEP.to_string(), sweep),
+            ("sweep", fixture("sweeps/fig9.ron"), sweep),
+        ]
+    })
 }
 
 /// The `sim.ron` that `walkspec init` writes.
@@ -65,7 +100,7 @@ fn init_sim_ron() -> String {
 #[test]
 fn bundled_files_load() {
     for (kind, text, load) in loaders() {
-        assert_eq!(load(&text), Ok(()), "{kind}");
+        assert_eq!(load(text), Ok(()), "{kind}");
     }
 }
 
@@ -129,6 +164,7 @@ fn cli_case(kind: &str, bytes: &[u8]) -> Result<(), TestCaseError> {
         "walk" => vec!["plan", "--walk", &file, "--out", out],
         "ground" => vec!["simulate", "--ground", &file, "--out", out],
         "sim" => vec!["simulate", "--sim", &file, "--out", out],
+        "sweep" => vec!["sweep", "--sweep", &file, "--out", out],
         _ => vec!["gears", "--motors", &file, "--out", out],
     };
     let o = run(&args);
@@ -144,8 +180,12 @@ proptest! {
 
     #[test]
     fn cli_in_process_survives_mutated_files(which in 0usize..60, m in mutations()) {
-        let all = loaders();
-        let (kind, text, _) = &all[which % all.len()];
+        // Multi-point sweeps would run many simulations per case: only the one-point sweep.
+        let all: Vec<_> = loaders()
+            .iter()
+            .filter(|(k, t, _)| *k != "sweep" || t == MINI_SWEEP)
+            .collect();
+        let (kind, text, _) = all[which % all.len()];
         cli_case(kind, &mutate(text, &m))?;
     }
 }

@@ -104,7 +104,7 @@ fn with(field: &str, value: &str) -> String {
 
 #[test]
 fn bad_walk_files_exit_2_naming_the_field() {
-    check_bad_walk(&with("T_d", "0.6"), "T_d < T_o < T_c");
+    check_bad_walk(&with("T_d", "0.89"), "T_d < T_o < T_c");
     check_bad_walk(&with("T_o", "0.95"), "T_o");
     check_bad_walk(&with("H_hmin", "0.85"), "H_hmin <= H_hmax");
     check_bad_walk(&with("H_hmax", "0.95"), "H_hmax");
@@ -122,7 +122,7 @@ fn bad_walk_files_exit_2_naming_the_field() {
 #[test]
 fn hip_out_of_reach_is_bad_input() {
     // A long step with the hip held high: the legs cannot reach at double support.
-    let text = with(&"D_s", "1.2");
+    let text = with("D_s", "1.2");
     let d = tmp();
     let walk = put(d.path(), "walk.ron", &text);
     let o = exec(d.path(), &["plan", "--walk", &walk]);

@@ -3,6 +3,8 @@
 
 mod init;
 mod plan;
+mod simulate;
+mod sweep;
 
 use std::io::Write;
 use std::path::Path;
@@ -25,33 +27,11 @@ pub(crate) fn dispatch(
     match command {
         Command::Init(a) => init::run(&a, stdout),
         Command::Plan(a) => plan::run(&a, stdout),
-        Command::Simulate(a) | Command::Specs(a) => {
-            let robot = robot(a.files.robot.as_deref())?;
-            let _walk = walk(a.files.walk.as_deref(), &robot)?;
-            let _ground = ground(a.ground.as_deref())?;
-            let _sim = sim_params(a.sim.as_deref())?;
-            Err(not_available("simulate/specs", "walkspec-pipeline"))
-        }
-        Command::Gears(a) => {
-            let robot = robot(a.sim.files.robot.as_deref())?;
-            let _walk = walk(a.sim.files.walk.as_deref(), &robot)?;
-            let _ground = ground(a.sim.ground.as_deref())?;
-            let _sim = sim_params(a.sim.sim.as_deref())?;
-            let _motors = motors(a.motors.as_deref())?;
-            Err(not_available("gears", "walkspec-pipeline"))
-        }
-        Command::Sweep(a) => {
-            let _robot = robot(a.robot.as_deref())?;
-            Err(not_available("sweep", "walkspec-pipeline"))
-        }
+        Command::Simulate(a) => simulate::run(&a, simulate::Stage::Simulate, stdout),
+        Command::Specs(a) => simulate::run(&a, simulate::Stage::Specs, stdout),
+        Command::Gears(a) => simulate::gears(&a, stdout),
+        Command::Sweep(a) => sweep::run(&a, stdout),
     }
-}
-
-/// The error of a command whose library is not in this build.
-fn not_available(command: &str, krate: &str) -> CliError {
-    CliError::failed(format!(
-        "`walkspec {command}` is not available yet in this build: it needs {krate}, which has not landed"
-    ))
 }
 
 /// The robot: the file if given, else the bundled Huang 1999 robot.

@@ -33,15 +33,7 @@ fn result_columns() -> Vec<String> {
             h.push(format!("{kind}_{what}"));
         }
     }
-    h.extend(
-        [
-            "base_dev_x",
-            "base_dev_z",
-            "base_dev_pitch",
-            "base_final_x",
-        ]
-        .map(String::from),
-    );
+    h.extend(["base_dev_x", "base_dev_z", "base_dev_pitch", "base_final_x"].map(String::from));
     h
 }
 
@@ -57,7 +49,9 @@ pub(crate) fn sweep_csv(outcomes: &[PointOutcome]) -> Vec<u8> {
     }
     params.sort();
     let results = result_columns();
-    let mut header: Vec<String> = ["index", "series", "point", "hip"].map(String::from).to_vec();
+    let mut header: Vec<String> = ["index", "series", "point", "hip"]
+        .map(String::from)
+        .to_vec();
     header.extend(params.iter().cloned());
     header.extend(["status", "error"].map(String::from));
     header.extend(results.iter().cloned());
@@ -151,22 +145,17 @@ pub(crate) fn run(args: &SweepArgs, stdout: &mut dyn Write) -> CliResult<()> {
         walk: points[0].walk.clone(),
         sim,
     };
-    let bar = ProgressBar::with_draw_target(
-        Some(points.len() as u64),
-        ProgressDrawTarget::stderr(),
-    );
+    let bar =
+        ProgressBar::with_draw_target(Some(points.len() as u64), ProgressDrawTarget::stderr());
     if let Ok(style) = ProgressStyle::with_template(
         "{spinner} sweep {msg} [{bar:30}] {pos}/{len} points, {elapsed} (eta {eta})",
     ) {
         bar.set_style(style.progress_chars("=> "));
     }
     bar.set_message(spec.name.clone());
-    let outcomes = run_sweep(
-        &points,
-        &base,
-        args.jobs.map(usize::from),
-        &|done| bar.set_position(done as u64),
-    );
+    let outcomes = run_sweep(&points, &base, args.jobs.map(usize::from), &|done| {
+        bar.set_position(done as u64)
+    });
     bar.finish_and_clear();
 
     let failed: Vec<&PointOutcome> = outcomes.iter().filter(|o| o.result.is_err()).collect();
