@@ -233,12 +233,19 @@ fn rnea_core(
         }
     }
     let mut tau = [0.0; 9];
-    for i in (1..NB).rev() {
+    // Leaves to root, spelled out so every index is a constant.
+    let back = |i: usize, f: &mut [[f64; 3]; NB], tau: &mut [f64; 9]| {
         let fi = f[i];
         tau[i + 2] = s_dot(&pos.origin[i], &fi);
         let p = PARENT[i];
         f[p] = add3(&f[p], &fi);
-    }
+    };
+    back(6, &mut f, &mut tau);
+    back(5, &mut f, &mut tau);
+    back(4, &mut f, &mut tau);
+    back(3, &mut f, &mut tau);
+    back(2, &mut f, &mut tau);
+    back(1, &mut f, &mut tau);
     tau[0] = f[0][0];
     tau[1] = f[0][1];
     tau[2] = f[0][2];
@@ -355,6 +362,54 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a SMatrix<f64
     &data.m
 }
 
+/// Articulated-body state of the backward pass.
+struct Articulated {
+    ia: [[f64; 6]; NB],
+    pa: [[f64; 3]; NB],
+    u: [[f64; 3]; NB],
+    dinv: [f64; NB],
+    uu: [f64; NB],
+}
+
+/// One body of the ABA's backward pass: project body `i`'s articulated inertia and bias force
+/// across its joint and add them to its parent.
+#[inline(always)]
+fn aba_backward_step(
+    art: &mut Articulated,
+    pos: &Pos,
+    c: &[[f64; 3]; NB],
+    tau: &[f64; 9],
+    i: usize,
+) {
+    let o = pos.origin[i];
+    let s = [-o[1], o[0], 1.0];
+    let iai = art.ia[i];
+    let pai = art.pa[i];
+    let u = sym_mul(&iai, &s);
+    let di = 1.0 / s_dot(&o, &u);
+    let ui = tau[i + 2] - s_dot(&o, &pai);
+    art.u[i] = u;
+    art.dinv[i] = di;
+    art.uu[i] = ui;
+    let ud = [u[0] * di, u[1] * di, u[2] * di];
+    let iaa = [
+        iai[0] - u[0] * ud[0],
+        iai[1] - u[0] * ud[1],
+        iai[2] - u[0] * ud[2],
+        iai[3] - u[1] * ud[1],
+        iai[4] - u[1] * ud[2],
+        iai[5] - u[2] * ud[2],
+    ];
+    let ic = sym_mul(&iaa, &c[i]);
+    let p = PARENT[i];
+    for k in 0..6 {
+        art.ia[p][k] += iaa[k];
+    }
+    for k in 0..3 {
+        art.pa[p][k] += pai[k] + ic[k] + ud[k] * ui;
+    }
+}
+
 /// The articulated-body core; `forces` are world-frame contact forces.
 #[inline(always)]
 fn aba_core(
@@ -383,38 +438,28 @@ fn aba_core(
             pb[2] -= r[1] * fk[0] - r[0] * fk[1];
         }
     }
-    let mut uvec = [[0.0; 3]; NB];
-    let mut dinv = [0.0; NB];
-    let mut uu = [0.0; NB];
-    for i in (1..NB).rev() {
-        let o = pos.origin[i];
-        let s = [-o[1], o[0], 1.0];
-        let iai = ia[i];
-        let pai = pa[i];
-        let u = sym_mul(&iai, &s);
-        let di = 1.0 / s_dot(&o, &u);
-        let ui = tau[i + 2] - s_dot(&o, &pai);
-        uvec[i] = u;
-        dinv[i] = di;
-        uu[i] = ui;
-        let ud = [u[0] * di, u[1] * di, u[2] * di];
-        let iaa = [
-            iai[0] - u[0] * ud[0],
-            iai[1] - u[0] * ud[1],
-            iai[2] - u[0] * ud[2],
-            iai[3] - u[1] * ud[1],
-            iai[4] - u[1] * ud[2],
-            iai[5] - u[2] * ud[2],
-        ];
-        let ic = sym_mul(&iaa, &c[i]);
-        let p = PARENT[i];
-        for k in 0..6 {
-            ia[p][k] += iaa[k];
-        }
-        for k in 0..3 {
-            pa[p][k] += pai[k] + ic[k] + ud[k] * ui;
-        }
-    }
+    let mut art = Articulated {
+        ia,
+        pa,
+        u: [[0.0; 3]; NB],
+        dinv: [0.0; NB],
+        uu: [0.0; NB],
+    };
+    // Leaf to root, spelled out so every index is a constant and the state stays in
+    // registers.
+    aba_backward_step(&mut art, &pos, &c, tau, 6);
+    aba_backward_step(&mut art, &pos, &c, tau, 5);
+    aba_backward_step(&mut art, &pos, &c, tau, 4);
+    aba_backward_step(&mut art, &pos, &c, tau, 3);
+    aba_backward_step(&mut art, &pos, &c, tau, 2);
+    aba_backward_step(&mut art, &pos, &c, tau, 1);
+    let Articulated {
+        ia,
+        pa,
+        u: uvec,
+        dinv,
+        uu,
+    } = art;
     let rhs = [tau[0] - pa[0][0], tau[1] - pa[0][1], tau[2] - pa[0][2]];
     let mut acc = [[0.0; 3]; NB];
     acc[0] = sym_solve(&ia[0], &rhs);
@@ -422,15 +467,21 @@ fn aba_core(
     ddq[0] = acc[0][0] - c[0][0];
     ddq[1] = acc[0][1] - model.gravity - c[0][1];
     ddq[2] = acc[0][2];
-    for i in 1..NB {
-        let p = PARENT[i];
+    // Root to leaves, spelled out like the backward pass.
+    let fwd = |i: usize, acc: &mut [[f64; 3]; NB], ddq: &mut [f64; 9]| {
         let o = pos.origin[i];
-        let ap = add3(&acc[p], &c[i]);
+        let ap = add3(&acc[PARENT[i]], &c[i]);
         let u = uvec[i];
         let qdd = (uu[i] - (u[0] * ap[0] + u[1] * ap[1] + u[2] * ap[2])) * dinv[i];
         acc[i] = [ap[0] - o[1] * qdd, ap[1] + o[0] * qdd, ap[2] + qdd];
         ddq[i + 2] = qdd;
-    }
+    };
+    fwd(1, &mut acc, &mut ddq);
+    fwd(2, &mut acc, &mut ddq);
+    fwd(3, &mut acc, &mut ddq);
+    fwd(4, &mut acc, &mut ddq);
+    fwd(5, &mut acc, &mut ddq);
+    fwd(6, &mut acc, &mut ddq);
     ddq
 }
 
