@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Regenerates docs/cli.md from crates/cli/scripts/cli.md.in by running the real binary.
 
-Each line `<<RUN args...>>` of the template becomes a fenced block with `$ walkspec args...`
+A block `<<FILE name>>` ... `<<END>>` writes the file into the working directory and shows
+it. Each line `<<RUN args...>>` of the template becomes a fenced block with `$ walkspec args...`
 and the command's real stdout and stderr (and its exit status when not 0). Commands run in a
 fresh temporary directory shared by the whole document, so later commands see earlier
 results. Usage (from the workspace root, after `cargo build -p walkspec --release`):
@@ -19,8 +20,22 @@ binary = os.path.abspath(sys.argv[1])
 template = open(os.path.join(root, "crates/cli/scripts/cli.md.in")).read()
 out = []
 with tempfile.TemporaryDirectory() as work:
-    for line in template.split("\n"):
-        if line.startswith("<<RUN ") and line.endswith(">>"):
+    lines = iter(template.split("\n"))
+    for line in lines:
+        if line.startswith("<<FILE ") and line.endswith(">>"):
+            name = line[len("<<FILE "):-2]
+            body = []
+            for l in lines:
+                if l == "<<END>>":
+                    break
+                body.append(l)
+            open(os.path.join(work, name), "w").write("\n".join(body) + "\n")
+            out.append(f"`{name}`:")
+            out.append("")
+            out.append("```ron")
+            out.extend(body)
+            out.append("```")
+        elif line.startswith("<<RUN ") and line.endswith(">>"):
             args = line[len("<<RUN "):-2]
             env = dict(os.environ, FIXTURES=os.path.join(root, "fixtures"))
             cmd = [binary] + [os.path.expandvars(a) for a in shlex.split(args)]

@@ -188,7 +188,7 @@ pub(crate) fn run(args: &SweepArgs, stdout: &mut dyn Write) -> CliResult<()> {
     for o in failed.iter().take(10) {
         let reason = o.result.as_ref().err().map_or("", String::as_str);
         msg.push_str(&format!(
-            "\n  point {} (series `{}`, point {}, hip {}): {reason}",
+            "\n  row {} (series `{}`, point {}, hip {}): {reason}",
             o.point.index, o.point.series, o.point.point, o.point.hip
         ));
     }
