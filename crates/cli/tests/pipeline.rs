@@ -149,7 +149,10 @@ fn gears_prints_ranges_and_explains_empty_ones() {
         h,
         "motor,joint,feasible,min_ratio,max_ratio,best_ratio,min_set_by,max_set_by,failing_limit,fail_time,fail_ratio,fail_factor,fail_excess"
     );
-    assert_eq!(rows.len(), 4 * 6);
+    let bundled = walkspec_actuator::load_motors_ron(&fixture("motors/catalogue.ron"))
+        .expect("catalogue")
+        .len();
+    assert_eq!(rows.len(), (bundled + 1) * 6);
     let tiny: Vec<_> = rows.iter().filter(|r| r[0] == "tiny").collect();
     assert_eq!(tiny.len(), 6);
     for r in tiny {

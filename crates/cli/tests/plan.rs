@@ -134,3 +134,19 @@ fn hip_out_of_reach_is_bad_input() {
         o.stderr
     );
 }
+
+#[test]
+fn a_robot_too_short_for_the_bundled_walk_is_bad_input() {
+    let d = tmp();
+    let robot = common::fixture("robots/huang1999.ron").replace("length: 0.40", "length: 0.30");
+    let r = put(d.path(), "short.ron", robot);
+    let o = exec(d.path(), &["plan", "--robot", &r]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert_clean_error(&o.stderr);
+    assert!(
+        o.stderr.contains(&format!("the bundled walk (with robot file `{r}`)")),
+        "{}",
+        o.stderr
+    );
+    assert!(o.stderr.contains("H_hmax"), "{}", o.stderr);
+}

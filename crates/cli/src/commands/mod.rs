@@ -11,7 +11,7 @@ use std::path::Path;
 
 use walkspec_actuator::{Motor, load_motors_ron};
 use walkspec_dynamics::{Ground, SimParams};
-use walkspec_gait::WalkParams;
+use walkspec_gait::{GaitError, WalkParams};
 use walkspec_model::Biped;
 
 use crate::args::Command;
@@ -80,8 +80,13 @@ pub(crate) fn sim_params(path: Option<&Path>) -> CliResult<SimParams> {
 }
 
 /// The walk: the file if given, else the bundled Huang 1999 walk; validated against the
-/// robot (orderings, ranges, the hip within the legs' reach), errors naming the file.
-pub(crate) fn walk(path: Option<&Path>, robot: &Biped) -> CliResult<WalkParams> {
+/// robot (orderings, ranges, the hip within the legs' reach), errors naming the file (and,
+/// when the legs cannot reach, the robot).
+pub(crate) fn walk(
+    path: Option<&Path>,
+    robot: &Biped,
+    robot_path: Option<&Path>,
+) -> CliResult<WalkParams> {
     let (walk, shown) = match path {
         Some(p) => (
             load("walk", p, WalkParams::from_ron_str)?,
@@ -89,8 +94,17 @@ pub(crate) fn walk(path: Option<&Path>, robot: &Biped) -> CliResult<WalkParams> 
         ),
         None => (WalkParams::huang1999(), "the bundled walk".to_string()),
     };
-    walk.validate(robot)
-        .map_err(|e| CliError::input(format!("{shown}: {e}")))?;
+    walk.validate(robot).map_err(|e| {
+        let for_robot = if path.is_none() || matches!(e, GaitError::Unreachable { .. }) {
+            match robot_path {
+                Some(r) => format!(" (with robot file `{}`)", r.display()),
+                None => " (with the bundled Huang 1999 robot)".to_string(),
+            }
+        } else {
+            String::new()
+        };
+        CliError::input(format!("{shown}{for_robot}: {e}"))
+    })?;
     Ok(walk)
 }
 

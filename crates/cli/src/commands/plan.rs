@@ -97,7 +97,11 @@ pub(crate) fn print_plan(out: &mut dyn Write, pattern: &Pattern) {
 /// Runs the command.
 pub(crate) fn run(args: &PlanArgs, out: &mut dyn Write) -> CliResult<()> {
     let robot = super::robot(args.files.robot.as_deref())?;
-    let walk = super::walk(args.files.walk.as_deref(), &robot)?;
+    let walk = super::walk(
+        args.files.walk.as_deref(),
+        &robot,
+        args.files.robot.as_deref(),
+    )?;
     let pattern = plan(&robot, &walk)
         .map_err(|e| CliError::failed(format!("planning the walk failed: {e}")))?;
     let traj = pattern.sample(&robot);

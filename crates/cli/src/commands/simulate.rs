@@ -25,7 +25,11 @@ pub(crate) enum Stage {
 /// Loads the inputs of `simulate`/`specs`/`gears` and checks the walk against the robot.
 fn inputs(args: &SimulateArgs) -> CliResult<Inputs> {
     let robot = super::robot(args.files.robot.as_deref())?;
-    let walk = super::walk(args.files.walk.as_deref(), &robot)?;
+    let walk = super::walk(
+        args.files.walk.as_deref(),
+        &robot,
+        args.files.robot.as_deref(),
+    )?;
     let ground = super::ground(args.ground.as_deref())?;
     let sim = super::sim_params(args.sim.as_deref())?;
     Ok(Inputs {
