@@ -144,7 +144,8 @@ fn a_robot_too_short_for_the_bundled_walk_is_bad_input() {
     assert_eq!(o.code, 2, "{}", o.stderr);
     assert_clean_error(&o.stderr);
     assert!(
-        o.stderr.contains(&format!("the bundled walk (with robot file `{r}`)")),
+        o.stderr
+            .contains(&format!("the bundled walk (with robot file `{r}`)")),
         "{}",
         o.stderr
     );
