@@ -144,6 +144,16 @@ proptest! {
     }
 
     #[test]
+    fn arbitrary_bytes_fail_cleanly_in_process(which in 0usize..60, bytes in proptest::collection::vec(any::<u8>(), 0..300)) {
+        let all = loaders();
+        let (kind, _, load) = &all[which % all.len()];
+        if let Err(e) = load(&String::from_utf8_lossy(&bytes)) {
+            check_message(kind, &e);
+        }
+        cli_case(kind, &bytes)?;
+    }
+
+    #[test]
     fn arbitrary_text_fails_cleanly(which in 0usize..60, text in "\\PC{0,200}") {
         let all = loaders();
         let (kind, _, load) = &all[which % all.len()];
@@ -154,25 +164,37 @@ proptest! {
 }
 
 /// Runs one command in-process on a mutated `kind` file; the outcome is 0 or a clean 1/2.
+/// The command that reads a `kind` file, with its option: robot and walk files go to
+/// `plan`, ground and simulation settings to `simulate`, motors to `gears`, sweeps to `sweep`.
+fn command_for(kind: &str) -> [&'static str; 2] {
+    match kind {
+        "robot" => ["plan", "--robot"],
+        "walk" => ["plan", "--walk"],
+        "ground" => ["simulate", "--ground"],
+        "sim" => ["simulate", "--sim"],
+        "sweep" => ["sweep", "--sweep"],
+        _ => ["gears", "--motors"],
+    }
+}
+
+/// The outcome of a run is success or a clean error with exit status 1 or 2.
+fn check_outcome(code: i32, stderr: &str) -> Result<(), TestCaseError> {
+    prop_assert!([0, 1, 2].contains(&code), "exit {}", code);
+    if code != 0 {
+        assert_clean_error(stderr);
+    }
+    Ok(())
+}
+
+/// Runs the command reading a `kind` file in-process on `bytes`.
 fn cli_case(kind: &str, bytes: &[u8]) -> Result<(), TestCaseError> {
     let d = tempfile::tempdir().expect("temp dir");
     let file = put(d.path(), "input.ron", bytes);
     let out = d.path().join("out");
     let out = out.to_str().expect("UTF-8");
-    let args: Vec<&str> = match kind {
-        "robot" => vec!["plan", "--robot", &file, "--out", out],
-        "walk" => vec!["plan", "--walk", &file, "--out", out],
-        "ground" => vec!["simulate", "--ground", &file, "--out", out],
-        "sim" => vec!["simulate", "--sim", &file, "--out", out],
-        "sweep" => vec!["sweep", "--sweep", &file, "--out", out],
-        _ => vec!["gears", "--motors", &file, "--out", out],
-    };
-    let o = run(&args);
-    prop_assert!([0, 1, 2].contains(&o.code), "exit {}", o.code);
-    if o.code != 0 {
-        assert_clean_error(&o.stderr);
-    }
-    Ok(())
+    let [cmd, flag] = command_for(kind);
+    let o = run(&[cmd, flag, &file, "--out", out]);
+    check_outcome(o.code, &o.stderr)
 }
 
 proptest! {
@@ -199,12 +221,10 @@ proptest! {
         let (kind, _, _) = &all[which % all.len()];
         let d = tempfile::tempdir().expect("temp dir");
         let file = put(d.path(), "input.ron", &bytes);
-        let flag = format!("--{kind}");
-        let o = common::exec(d.path(), &["plan", &flag, &file]);
-        // `plan` takes no --ground or --motors: a usage error (2) is a clean outcome too.
-        prop_assert!([0, 1, 2].contains(&o.code), "exit {}", o.code);
-        if o.code != 0 {
-            assert_clean_error(&o.stderr);
-        }
+        let [cmd, flag] = command_for(kind);
+        let o = common::exec(d.path(), &[cmd, flag, &file]);
+        check_outcome(o.code, &o.stderr)?;
+        // Arbitrary bytes are never a valid input file.
+        prop_assert_eq!(o.code, 2, "{}", o.stderr);
     }
 }
