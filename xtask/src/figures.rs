@@ -518,3 +518,153 @@ pub(crate) fn command(root: &Path, flags: &crate::flags::ReproduceFigures) -> an
     );
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fresh folder under the system temp dir, unique to this process and `tag`.
+    fn scratch(tag: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("xtask-{tag}-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        dir
+    }
+
+    fn root() -> PathBuf {
+        crate::project_root()
+    }
+
+    fn options(out: PathBuf, jobs: usize) -> Options {
+        Options {
+            only: None,
+            out,
+            jobs: Some(jobs),
+            dense: true,
+            limit: Some(2),
+            progress: false,
+        }
+    }
+
+    fn starts_with(path: &Path, magic: &[u8]) -> bool {
+        fs::read(path).is_ok_and(|b| b.starts_with(magic))
+    }
+
+    /// Two points of every sweep (and of every dense sweep), end to end through the command's
+    /// own code path, with 1 and then 2 worker threads.
+    #[test]
+    fn reduced_reproduction_writes_everything_and_is_thread_count_independent() {
+        let one = scratch("figures-1");
+        let two = scratch("figures-2");
+        let s1 = reproduce(&root(), &options(one.clone(), 1)).unwrap();
+        let s2 = reproduce(&root(), &options(two.clone(), 2)).unwrap();
+        assert_eq!(s1.points, 12, "2 points x (sweep + dense) x 3 figures");
+        assert_eq!(s1.files.len(), s2.files.len());
+        for name in FIGURES {
+            for stem in [name.to_string(), format!("{name}_dense")] {
+                let csv = one.join(format!("{stem}.csv"));
+                let text = fs::read_to_string(&csv).unwrap();
+                let mut reader = csv::Reader::from_reader(text.as_bytes());
+                let head: Vec<String> =
+                    reader.headers().unwrap().iter().map(String::from).collect();
+                assert_eq!(head, rows::header(name == "fig9"), "{stem}");
+                let records: Vec<csv::StringRecord> =
+                    reader.records().collect::<Result<_, _>>().unwrap();
+                assert_eq!(records.len(), 2, "{stem}: one row per point");
+                let status = head.len() - 1;
+                for r in &records {
+                    assert_eq!(r.len(), head.len());
+                    if &r[status] == "ok" {
+                        // Every number of a successful row parses and is finite.
+                        for field in r
+                            .iter()
+                            .skip(if name == "fig9" { 2 } else { 1 })
+                            .take(status - 2)
+                        {
+                            assert!(field.parse::<f64>().unwrap().is_finite(), "{stem}: {field}");
+                        }
+                    }
+                }
+                // Byte-identical data whatever the thread count.
+                let other = fs::read(two.join(format!("{stem}.csv"))).unwrap();
+                assert_eq!(
+                    text.as_bytes(),
+                    &other[..],
+                    "{stem}.csv differs between 1 and 2 jobs"
+                );
+                assert!(starts_with(
+                    &one.join(format!("{stem}.png")),
+                    b"\x89PNG\r\n\x1a\n"
+                ));
+                assert!(starts_with(&one.join(format!("{stem}.svg")), b"<svg"));
+            }
+        }
+        for stem in ["torques_cycle", "zmp_cycle"] {
+            assert!(starts_with(
+                &one.join(format!("{stem}.png")),
+                b"\x89PNG\r\n\x1a\n"
+            ));
+            assert!(starts_with(&one.join(format!("{stem}.svg")), b"<svg"));
+        }
+        assert!(starts_with(&one.join("walk.gif"), b"GIF89a"));
+        assert!(starts_with(&one.join("walk_still.png"), b"\x89PNG"));
+        let report = fs::read_to_string(one.join("report.md")).unwrap();
+        assert_eq!(
+            report.as_bytes(),
+            &fs::read(two.join("report.md")).unwrap()[..]
+        );
+        assert!(report.contains("| figure | claim | rule | measured | verdict |"));
+        for f in &s1.files {
+            assert!(f.is_file(), "{} listed but missing", f.display());
+        }
+        let _ = fs::remove_dir_all(&one);
+        let _ = fs::remove_dir_all(&two);
+    }
+
+    #[test]
+    fn bad_sweep_files_are_clear_errors() {
+        let path = Path::new("fixtures/sweeps/bad.ron");
+        let err = parse_sweep(path, "(\n  name: \"x\",\n  title: 3,\n)").unwrap_err();
+        let msg = format!("{err:#}");
+        assert!(msg.starts_with("fixtures/sweeps/bad.ron:3:"), "{msg}");
+        let err = parse_sweep(
+            path,
+            "(name: \"x\", title: \"t\", series: [(label: \"a\", points: [{\"H_zz\": 1.0}])])",
+        )
+        .unwrap_err();
+        let msg = format!("{err:#}");
+        assert!(msg.contains("bad.ron") && msg.contains("H_zz"), "{msg}");
+        // A missing file names the path.
+        let missing = scratch("no-root");
+        let opts = options(scratch("unused"), 1);
+        let err = load_sweep(&missing, "fig7", &opts).unwrap_err();
+        let msg = format!("{err:#}");
+        assert!(
+            msg.contains("fixtures/sweeps/fig7.ron") && msg.contains("cannot read"),
+            "{msg}"
+        );
+        let mut opts = options(scratch("unused"), 1);
+        opts.only = Some("fig6".into());
+        assert!(format!("{:#}", reproduce(&root(), &opts).unwrap_err()).contains("fig6"));
+        opts.only = None;
+        opts.jobs = Some(0);
+        assert!(format!("{:#}", reproduce(&root(), &opts).unwrap_err()).contains("--jobs 0"));
+    }
+
+    #[test]
+    fn walk_params_read_by_paper_name() {
+        let w = WalkParams::huang1999();
+        let p = walk_params(&w).unwrap();
+        assert_eq!(p[0], w.apex_height);
+        assert_eq!(p[1], w.hip_height_max);
+        assert_eq!(p[2], w.hip_height_min);
+        assert_eq!(p[3], w.lift_off_slope);
+        assert_eq!(p[4], w.landing_slope);
+    }
+
+    #[test]
+    fn error_type_of_the_pipeline_crosses_threads() {
+        fn check<T: Send + Sync + 'static>() {}
+        check::<PipelineError>();
+        check::<anyhow::Error>();
+    }
+}

@@ -155,7 +155,7 @@ pub(crate) fn bar_grid(stem: &Path, title: &str, rows: &[Row]) -> anyhow::Result
                 let mut chart = ChartBuilder::on(panel)
                     .caption(panel_title(k), ("sans-serif", 20))
                     .margin(8)
-                    .x_label_area_size(55)
+                    .x_label_area_size(if slots.len() > 10 { 70 } else { 55 })
                     .y_label_area_size(60)
                     .build_cartesian_2d((0..n_slots as i32 - 1).into_segmented(), 0.0..ymax)
                     .map_err(draw_err)?;
@@ -183,13 +183,13 @@ pub(crate) fn bar_grid(stem: &Path, title: &str, rows: &[Row]) -> anyhow::Result
                     .disable_x_mesh()
                     .x_labels(n_slots + 1)
                     .x_label_formatter(&label_of)
-                    .x_label_style(xfont)
                     .x_desc(xaxis.as_str())
                     .y_desc(format!(
                         "peak {} [{}]",
                         QUANTITIES[quantity], UNITS[quantity]
                     ))
                     .label_style(("sans-serif", 12))
+                    .x_label_style(xfont)
                     .axis_desc_style(("sans-serif", 14))
                     .draw()
                     .map_err(draw_err)?;

@@ -4,8 +4,6 @@
 //! what is written. Floats are written with Rust's shortest round-trip formatting (`{}`), which
 //! depends on the value alone: the files are byte-identical for identical results.
 
-use std::fmt::Write as _;
-
 /// The walk parameters written on every row, by their paper names, in column order.
 pub(crate) const PARAMS: [&str; 5] = ["H_ao", "H_hmax", "H_hmin", "q_b", "q_f"];
 /// The joint kinds, in panel order.
@@ -139,27 +137,27 @@ pub(crate) fn short(x: f64) -> String {
     if s == "-0" { "0".to_string() } else { s }
 }
 
-/// The label of a row on a bar chart: its swept values that vary within its series.
+/// The label of a row on a bar chart: its swept values that vary within its series
+/// (`/`-separated; one value when they are all equal, as for q_b = q_f).
 pub(crate) fn point_label(row: &Row, varying: &[String]) -> String {
-    let mut out = String::new();
-    for (name, value) in &row.swept {
-        if varying.iter().any(|v| v == name) {
-            if !out.is_empty() {
-                out.push('/');
-            }
-            let _ = write!(out, "{}", short(*value));
-        }
-    }
-    if out.is_empty() {
+    let mut values: Vec<f64> = row
+        .swept
+        .iter()
+        .filter(|(name, _)| varying.iter().any(|v| v == name))
+        .map(|(_, v)| *v)
+        .collect();
+    if values.is_empty() {
         // Nothing varies (a one-point series): show every swept value.
-        for (i, (_, value)) in row.swept.iter().enumerate() {
-            if i > 0 {
-                out.push('/');
-            }
-            out.push_str(&short(*value));
-        }
+        values = row.swept.iter().map(|(_, v)| *v).collect();
     }
-    out
+    if values.windows(2).all(|w| w[0] == w[1]) {
+        values.truncate(1);
+    }
+    values
+        .iter()
+        .map(|&v| short(v))
+        .collect::<Vec<_>>()
+        .join("/")
 }
 
 /// The swept names whose value differs between the rows (in order of first appearance).
@@ -239,5 +237,11 @@ mod tests {
         assert_eq!(point_label(&b, &names), "0.2");
         assert!(varying_names(&[&a, &a]).is_empty());
         assert_eq!(point_label(&a, &[]), "0.12");
+        let mut c = row("a", 0.2, true);
+        c.swept = vec![("q_b".into(), 0.1), ("q_f".into(), 0.1)];
+        let both = ["q_b".to_string(), "q_f".to_string()];
+        assert_eq!(point_label(&c, &both), "0.1");
+        c.swept[1].1 = 0.3;
+        assert_eq!(point_label(&c, &both), "0.1/0.3");
     }
 }
