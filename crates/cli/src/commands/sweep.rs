@@ -9,6 +9,7 @@ use crate::args::SweepArgs;
 use crate::error::{CliError, CliResult};
 use crate::input::load;
 use crate::output::{Csv, OutFile, num, write_all};
+use crate::tables::{aligned_table, sig};
 
 /// The result columns of `sweep.csv` after the parameters, `status` and `error`.
 fn result_columns() -> Vec<String> {
@@ -112,6 +113,56 @@ pub(crate) fn sweep_csv(outcomes: &[PointOutcome]) -> Vec<u8> {
     csv.finish()
 }
 
+/// The console summary: one line per point with its parameters, status, whole-walk margin
+/// and the peak torques over the steady steps.
+fn sweep_table(outcomes: &[PointOutcome]) -> String {
+    let rows: Vec<Vec<String>> = outcomes
+        .iter()
+        .map(|o| {
+            let p = &o.point;
+            let params = p
+                .overrides
+                .iter()
+                .map(|(n, v)| format!("{n} = {v}"))
+                .collect::<Vec<_>>()
+                .join(", ");
+            let mut row = vec![
+                p.index.to_string(),
+                p.series.clone(),
+                p.hip.to_string(),
+                params,
+            ];
+            match &o.result {
+                Ok(s) => {
+                    row.push("ok".to_string());
+                    row.push(sig(s.margin_whole));
+                    row.extend(s.steady.iter().map(|k| sig(k.peak_torque)));
+                }
+                Err(_) => {
+                    row.push("failed".to_string());
+                    row.extend(std::iter::repeat_n("-".to_string(), 4));
+                }
+            }
+            row
+        })
+        .collect();
+    aligned_table(
+        &[
+            "row",
+            "series",
+            "hip",
+            "parameters",
+            "status",
+            "margin [m]",
+            "hip [N m]",
+            "knee [N m]",
+            "ankle [N m]",
+        ],
+        &rows,
+        &[1, 2, 3, 4],
+    )
+}
+
 /// Runs the command.
 pub(crate) fn run(args: &SweepArgs, stdout: &mut dyn Write) -> CliResult<()> {
     let spec = load("sweep", &args.sweep, SweepSpec::from_ron_str)?;
@@ -174,6 +225,7 @@ pub(crate) fn run(args: &SweepArgs, stdout: &mut dyn Write) -> CliResult<()> {
         outcomes.len() - failed.len(),
         failed.len()
     );
+    let _ = write!(stdout, "{}", sweep_table(&outcomes));
     for path in &written {
         let _ = writeln!(stdout, "wrote {}", path.display());
     }
