@@ -10,11 +10,10 @@
 //! halving its step when no neighbour improves, until the step is below the tolerance.
 //! Branch and bound: a candidate is abandoned as soon as one sample's margin falls below
 //! the best margin known, and the samples that limited the best candidate are tried first.
-//! The result does not depend on the thread count: a candidate is only abandoned when
-//! strictly worse than some evaluated candidate, so the best one is always evaluated in full,
-//! and ties go to the lowest index.
-
-use std::sync::atomic::{AtomicU64, Ordering};
+//! The result does not depend on the thread count: each batch of candidates is evaluated
+//! against a threshold fixed before the batch (a candidate is only abandoned when strictly
+//! worse than an evaluated one, so the best is always evaluated in full), and ties go to
+//! the lowest index.
 
 use rayon::prelude::*;
 use walkspec_zmp::{MarginReport, SupportRule, signed_margin};
@@ -63,8 +62,57 @@ pub(crate) struct Evaluator<'a> {
     frames: Vec<Frame>,
     /// Sole-hull support intervals, one per frame.
     support: Vec<(f64, f64)>,
-    /// Frames to try first (the best candidate's critical samples).
-    first: Vec<usize>,
+    /// Frames to try first: the best candidate's smallest margins...
+    first_margin: Vec<usize>,
+    /// ... and its most stretched knees.
+    first_stretch: Vec<usize>,
+}
+
+/// The `CRITICAL` smallest margins of a candidate, kept without allocation.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Critical {
+    idx: [usize; CRITICAL],
+    m: [f64; CRITICAL],
+    len: usize,
+}
+
+impl Critical {
+    fn new() -> Self {
+        Critical {
+            idx: [0; CRITICAL],
+            m: [f64::INFINITY; CRITICAL],
+            len: 0,
+        }
+    }
+
+    /// Keeps `(i, m)` if it is among the smallest margins seen.
+    #[inline]
+    fn insert(&mut self, i: usize, m: f64) {
+        if self.len < CRITICAL {
+            self.idx[self.len] = i;
+            self.m[self.len] = m;
+            self.len += 1;
+            return;
+        }
+        // Replace the largest kept margin if m is smaller.
+        let (mut w, mut wm) = (0, self.m[0]);
+        for k in 1..CRITICAL {
+            if self.m[k] > wm {
+                w = k;
+                wm = self.m[k];
+            }
+        }
+        if m < wm {
+            self.idx[w] = i;
+            self.m[w] = m;
+        }
+    }
+
+    fn indices(&self) -> Vec<usize> {
+        let mut v: Vec<(f64, usize)> = (0..self.len).map(|k| (self.m[k], self.idx[k])).collect();
+        v.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        v.into_iter().map(|x| x.1).collect()
+    }
 }
 
 /// How many critical samples are tried first.
@@ -93,12 +141,14 @@ impl<'a> Evaluator<'a> {
             plan,
             frames,
             support,
-            first: Vec::new(),
+            first_margin: Vec::new(),
+            first_stretch: Vec::new(),
         }
     }
 
-    /// Margin of `(x_sd, x_ed)`, abandoned below `threshold` [m].
-    pub(crate) fn eval(&self, x_sd: f64, x_ed: f64, threshold: f64) -> Outcome {
+    /// Margin of `(x_sd, x_ed)`, abandoned below `threshold` [m], with its critical samples
+    /// when evaluated in full.
+    pub(crate) fn eval(&self, x_sd: f64, x_ed: f64, threshold: f64) -> (Outcome, Critical) {
         let b = &self.plan.biped;
         let one = |i: usize| -> Result<f64, (f64, String)> {
             let f = &self.frames[i];
@@ -108,19 +158,26 @@ impl<'a> Evaluator<'a> {
             let x = zmp_of(b, &k).map_err(|e| (f.t, zmp_reason(e)))?;
             Ok(signed_margin(x, self.support[i]))
         };
+        let mut crit = Critical::new();
         let mut min = f64::INFINITY;
-        for i in self.first.iter().copied().chain(0..self.frames.len()) {
+        let head = self
+            .first_margin
+            .iter()
+            .chain(self.first_stretch.iter())
+            .copied();
+        for i in head.chain(0..self.frames.len()) {
             match one(i) {
                 Ok(m) => {
                     if m < threshold {
-                        return Outcome::Below;
+                        return (Outcome::Below, crit);
                     }
                     min = min.min(m);
+                    crit.insert(i, m);
                 }
-                Err((t, r)) => return Outcome::Infeasible(t, r),
+                Err((t, r)) => return (Outcome::Infeasible(t, r), crit),
             }
         }
-        Outcome::Margin(min)
+        (Outcome::Margin(min), crit)
     }
 
     /// Sets the samples tried first: the `CRITICAL` smallest margins of `(x_sd, x_ed)` and
@@ -138,12 +195,8 @@ impl<'a> Evaluator<'a> {
         }
         margins.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         stretch.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        self.first = margins
-            .iter()
-            .take(CRITICAL)
-            .chain(stretch.iter().take(CRITICAL))
-            .map(|m| m.1)
-            .collect();
+        self.first_margin = margins.iter().take(CRITICAL).map(|m| m.1).collect();
+        self.first_stretch = stretch.iter().take(CRITICAL).map(|m| m.1).collect();
     }
 
     /// Full margin reports of `(x_sd, x_ed)`: whole walk and steady window, sole hull and
@@ -209,51 +262,21 @@ fn zmp_reason(e: GaitError) -> String {
     }
 }
 
-/// A shared best margin, raised monotonically.
-struct Best(AtomicU64);
-
-impl Best {
-    fn new(v: f64) -> Self {
-        Best(AtomicU64::new(v.to_bits()))
-    }
-    fn get(&self) -> f64 {
-        f64::from_bits(self.0.load(Ordering::Relaxed))
-    }
-    fn raise(&self, v: f64) {
-        let mut cur = self.0.load(Ordering::Relaxed);
-        while v > f64::from_bits(cur) {
-            match self.0.compare_exchange_weak(
-                cur,
-                v.to_bits(),
-                Ordering::Relaxed,
-                Ordering::Relaxed,
-            ) {
-                Ok(_) => break,
-                Err(c) => cur = c,
-            }
-        }
-    }
-}
-
-/// Evaluates candidates in parallel against a shared threshold; outcomes in input order.
-fn batch(ev: &Evaluator<'_>, cands: &[(f64, f64)], best: &Best) -> Vec<Outcome> {
+/// Evaluates candidates in parallel against a fixed threshold [m]; outcomes in input
+/// order. The threshold is fixed for the batch so that every candidate's outcome (margin,
+/// abandoned, or infeasible) is the same whatever the thread count.
+fn batch(ev: &Evaluator<'_>, cands: &[(f64, f64)], threshold: f64) -> Vec<(Outcome, Critical)> {
     cands
         .par_iter()
-        .map(|&(s, e)| {
-            let o = ev.eval(s, e, best.get());
-            if let Outcome::Margin(m) = o {
-                best.raise(m);
-            }
-            o
-        })
+        .map(|&(s, e)| ev.eval(s, e, threshold))
         .collect()
 }
 
 /// Index and margin of the best evaluated outcome (lowest index on ties).
-fn best_of(outcomes: &[Outcome]) -> Option<(usize, f64)> {
+fn best_of(outcomes: &[(Outcome, Critical)]) -> Option<(usize, f64)> {
     let mut best: Option<(usize, f64)> = None;
     for (i, o) in outcomes.iter().enumerate() {
-        if let Outcome::Margin(m) = *o
+        if let Outcome::Margin(m) = o.0
             && best.is_none_or(|b| m > b.1)
         {
             best = Some((i, m));
@@ -277,22 +300,22 @@ pub(crate) fn search(plan: &WalkPlan, params: &WalkParams) -> Result<SearchRepor
     // The centre first, in full: it seeds the threshold and the critical samples.
     let centre = (n / 2) * n + n / 2;
     let c0 = ev.eval(grid[centre].0, grid[centre].1, f64::NEG_INFINITY);
-    if let Outcome::Margin(_) = c0 {
+    if let Outcome::Margin(_) = c0.0 {
         ev.focus(grid[centre].0, grid[centre].1);
     }
-    let best = Best::new(match c0 {
+    let threshold = match c0.0 {
         Outcome::Margin(m) => m,
         _ => f64::NEG_INFINITY,
-    });
-    let mut outcomes = batch(&ev, &grid, &best);
+    };
+    let mut outcomes = batch(&ev, &grid, threshold);
     outcomes[centre] = c0.clone();
     let mut tried = grid.len();
     let mut infeasible = outcomes
         .iter()
-        .filter(|o| matches!(o, Outcome::Infeasible(..)))
+        .filter(|o| matches!(o.0, Outcome::Infeasible(..)))
         .count();
     let Some((bi, mut cur_m)) = best_of(&outcomes) else {
-        let reason = match &c0 {
+        let reason = match &c0.0 {
             Outcome::Infeasible(t, r) => format!(
                 "the central candidate (x_sd = {:.4} m, x_ed = {:.4} m) fails at t = {t:.4} s: {r}",
                 grid[centre].0, grid[centre].1
@@ -337,17 +360,17 @@ pub(crate) fn search(plan: &WalkPlan, params: &WalkParams) -> Result<SearchRepor
             })
             .filter(|c| *c != cur)
             .collect();
-        let th = Best::new(cur_m);
-        let out = batch(&ev, &cands, &th);
+        let out = batch(&ev, &cands, cur_m);
         tried += cands.len();
         infeasible += out
             .iter()
-            .filter(|o| matches!(o, Outcome::Infeasible(..)))
+            .filter(|o| matches!(o.0, Outcome::Infeasible(..)))
             .count();
         match best_of(&out) {
             Some((i, m)) if m > cur_m => {
                 cur = cands[i];
                 cur_m = m;
+                ev.first_margin = out[i].1.indices();
             }
             _ => {
                 step = (0.5 * step.0, 0.5 * step.1);
