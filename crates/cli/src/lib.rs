@@ -34,16 +34,11 @@ where
             use clap::error::ErrorKind;
             let text = e.render().to_string();
             return match e.kind() {
-                ErrorKind::DisplayHelp
-                | ErrorKind::DisplayVersion
-                | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+                ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
                     let _ = stdout.write_all(text.as_bytes());
-                    if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-                        EXIT_BAD_INPUT
-                    } else {
-                        EXIT_OK
-                    }
+                    EXIT_OK
                 }
+                // A missing command or argument, an unknown option, a bad value: usage errors.
                 _ => {
                     let _ = stderr.write_all(text.as_bytes());
                     EXIT_BAD_INPUT
