@@ -52,6 +52,10 @@ pub(crate) enum FootPhase {
     Swing { tau: f64, x0: f64 },
 }
 
+/// [s] Tolerance for classifying a time at an event (1e-9 s: far below any sample step,
+/// far above the rounding of sums of a few times of order 10 s).
+const SNAP: f64 = 1e-9;
+
 /// Length of the hip's start and stop ramps, in step periods.
 pub(crate) const RAMP: f64 = 1.0;
 
@@ -150,8 +154,11 @@ impl Timeline {
         }
     }
 
-    /// Contacts `[right, left]` and the phase at time `t` [s].
+    /// Contacts `[right, left]` and the phase at time `t` [s]. The time is advanced by
+    /// `SNAP` so that a sample computed as `i / rate` and an event computed as
+    /// `t0 + k T_c + T_d` that agree to rounding fall in the same (the later) phase.
     pub(crate) fn contacts(&self, t: f64) -> ([FootContact; 2], Phase) {
+        let t = t + SNAP;
         let c = |side| match self.foot(side, t) {
             FootPhase::Still(_) => FootContact::Flat,
             FootPhase::Swing { tau, .. } => self.swing_contact(tau),
