@@ -242,6 +242,33 @@ fn failed_sweep_points_are_marked_and_exit_1() {
 }
 
 #[test]
+fn an_unreachable_point_fails_alone_and_the_others_finish() {
+    let d = tmp();
+    let text = "(name: \"mix\", title: \"t\", series: [(label: \"D_s\", points: [{\"D_s\": 0.4}, {\"D_s\": 1.0}, {\"D_s\": 0.5}])])";
+    let s = put(d.path(), "s.ron", text);
+    let o = exec(d.path(), &["sweep", "--sweep", &s, "--out", "res"]);
+    assert_eq!(o.code, 1, "{}", o.stderr);
+    assert_clean_error(&o.stderr);
+    assert!(
+        o.stderr
+            .starts_with("walkspec: error: 1 of 3 sweep points failed"),
+        "{}",
+        o.stderr
+    );
+    assert!(
+        o.stderr.contains("row 1 (series `D_s`, point 1"),
+        "{}",
+        o.stderr
+    );
+    assert!(o.stderr.contains("unreachable"), "{}", o.stderr);
+    let (_, rows) = read_csv(&d.path().join("res/sweep.csv"));
+    let status: Vec<&str> = rows.iter().map(|r| r[5].as_str()).collect();
+    assert_eq!(status, ["ok", "failed", "ok"]);
+    assert!(rows[1][6].contains("unreachable"), "{:?}", rows[1]);
+    assert!(parse(&rows[0][12]).is_finite() && parse(&rows[2][12]).is_finite());
+}
+
+#[test]
 fn bad_sweeps_exit_2_before_running() {
     let d = tmp();
     for (text, expect) in [

@@ -3,6 +3,7 @@
 use std::io::Write;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use walkspec_gait::GaitError;
 use walkspec_pipeline::{Inputs, PointOutcome, SweepSpec, expand, run_sweep};
 
 use crate::args::SweepArgs;
@@ -182,13 +183,18 @@ pub(crate) fn run(args: &SweepArgs, stdout: &mut dyn Write) -> CliResult<()> {
             "sweep file `{shown}` has no points: give at least one series with one point"
         )));
     }
+    // A walk the legs cannot reach is that point's failure (the others still run); any other
+    // invalid walk (a value out of range, an ordering broken) is a mistake in the file.
     for p in &points {
-        p.walk.validate(&robot).map_err(|e| {
-            CliError::input(format!(
-                "sweep file `{shown}`, series `{}`, point {}: the walk is invalid for this robot: {e}",
-                p.series, p.point
-            ))
-        })?;
+        match p.walk.validate(&robot) {
+            Ok(()) | Err(GaitError::Unreachable { .. }) => {}
+            Err(e) => {
+                return Err(CliError::input(format!(
+                    "sweep file `{shown}`, series `{}`, point {}: the walk is invalid: {e}",
+                    p.series, p.point
+                )));
+            }
+        }
     }
     let base = Inputs {
         robot,
