@@ -140,6 +140,18 @@ pub enum PipelineError {
         /// Why it is rejected (non-finite, not an integer, or the walk's validation message).
         reason: String,
     },
+    /// The motion-driven simulation fell: the free trunk pitched away from the plan.
+    #[error(
+        "the simulated robot fell: trunk pitch {pitch:.3} rad off the plan at t = {time:.3} s (limit {limit} rad)"
+    )]
+    Fell {
+        /// [rad] Largest |phi_b - phi_h|.
+        pitch: f64,
+        /// [s] When it occurred.
+        time: f64,
+        /// [rad] The limit.
+        limit: f64,
+    },
     /// A densified series needs the same parameters in its first and last point.
     #[error(
         "sweep `{sweep}`, series `{series}`: dense interpolation needs the same parameters in the first and last point, found [{first}] and [{last}]"

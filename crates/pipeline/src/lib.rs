@@ -39,6 +39,6 @@ pub use run::{
     BaseDeviation, Inputs, KindSummary, PointSummary, Results, Workspace, run, run_with,
 };
 pub use sweep::{
-    HipMode, PointOutcome, SweepPoint, SweepSeries, SweepSpec, expand, expand_for, run_point,
-    run_sweep, sweep_parameters,
+    FALL_PITCH, HipMode, PointOutcome, SweepPoint, SweepSeries, SweepSpec, expand, expand_for,
+    run_point, run_sweep, sweep_parameters,
 };

@@ -1,7 +1,7 @@
 //! The one-call pipeline: plan the walk, drive the joints along it in the motion-driven
 //! simulation, extract the actuator specifications; and the reusable [`Workspace`].
 
-use walkspec_actuator::{JointKind, Specs, specs_from_series};
+use walkspec_actuator::{JointKind, JointName, JointSpec, Specs, specs_from_series};
 use walkspec_dynamics::{Data, Ground, Model, SimOutput, SimParams, Simulator};
 use walkspec_gait::{Pattern, Trajectory, WalkParams};
 use walkspec_model::Biped;
@@ -52,6 +52,8 @@ pub struct BaseDeviation {
     pub pitch: f64,
     /// [m] x_b - x_h at the end of the walk (the distance gained or lost).
     pub final_x: f64,
+    /// [s] When the largest |phi_b - phi_h| occurred.
+    pub pitch_time: f64,
 }
 
 /// Every intermediate and result of one pipeline run.
@@ -303,6 +305,7 @@ fn base_deviation(pattern: &Pattern, sim: &SimOutput) -> BaseDeviation {
         z: 0.0,
         pitch: 0.0,
         final_x: 0.0,
+        pitch_time: 0.0,
     };
     for (k, &t) in sim.t.iter().enumerate() {
         let plan = pattern.eval(t).q;
@@ -310,7 +313,11 @@ fn base_deviation(pattern: &Pattern, sim: &SimOutput) -> BaseDeviation {
         let dx = q[0] - plan[0];
         d.x = d.x.max(dx.abs());
         d.z = d.z.max((q[1] - plan[1]).abs());
-        d.pitch = d.pitch.max((q[2] - plan[2]).abs());
+        let dp = (q[2] - plan[2]).abs();
+        if dp > d.pitch {
+            d.pitch = dp;
+            d.pitch_time = t;
+        }
         d.final_x = dx;
     }
     d
@@ -323,8 +330,14 @@ pub struct KindSummary {
     pub kind: JointKind,
     /// [N m] Peak |torque|, max over the two legs.
     pub peak_torque: f64,
+    /// [s] When that peak torque occurs.
+    pub peak_torque_time: f64,
+    /// The joint (right or left) that sets the peak torque.
+    pub peak_torque_joint: JointName,
     /// [rad/s] Peak |speed|, max over the two legs.
     pub peak_speed: f64,
+    /// [s] When that peak speed occurs.
+    pub peak_speed_time: f64,
     /// [W] Peak |power|, max over the two legs.
     pub peak_power: f64,
     /// [N m] RMS torque, max over the two legs.
@@ -333,56 +346,87 @@ pub struct KindSummary {
     pub energy_per_step: f64,
 }
 
-/// What a sweep keeps of one run: the swept values, the planner's choices and the
-/// per-kind specifications over the steady steps.
+impl KindSummary {
+    /// Hip, knee and ankle of six joint specifications (larger of the two legs each).
+    pub fn of(specs: &[JointSpec; 6]) -> [KindSummary; 3] {
+        JointKind::ALL.map(|kind| {
+            let [jr, jl] = kind.joints();
+            let (r, l) = (&specs[jr.index()], &specs[jl.index()]);
+            let (tq, tq_joint) = if l.peak_torque.value > r.peak_torque.value {
+                (l.peak_torque, jl)
+            } else {
+                (r.peak_torque, jr)
+            };
+            let sp = if l.peak_speed.value > r.peak_speed.value {
+                l.peak_speed
+            } else {
+                r.peak_speed
+            };
+            KindSummary {
+                kind,
+                peak_torque: tq.value,
+                peak_torque_time: tq.time,
+                peak_torque_joint: tq_joint,
+                peak_speed: sp.value,
+                peak_speed_time: sp.time,
+                peak_power: r.peak_power.value.max(l.peak_power.value),
+                rms_torque: r.rms_torque.max(l.rms_torque),
+                energy_per_step: r.energy_per_step.max(l.energy_per_step),
+            }
+        })
+    }
+}
+
+/// What a sweep keeps of one run: the walk used, the planner's choices and the per-kind
+/// specifications over the steady steps, from the simulation and from the estimate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PointSummary {
     /// The swept parameter values, sorted by name (units of each parameter).
     pub parameters: Vec<(String, f64)>,
+    /// The walk actually run (after a `Highest` adjustment): read `H_ao`, `q_b`, ... here.
+    pub walk: WalkParams,
     /// [m] The hip heights used, `(H_hmax, H_hmin)` (after a `Highest` adjustment).
     pub hip_height: (f64, f64),
     /// [m] The searched x_sd (hip behind the stance ankle at the start of single support).
     pub x_sd: f64,
     /// [m] The searched x_ed (hip ahead of the stance ankle at its end).
     pub x_ed: f64,
-    /// [m] ZMP stability margin over the steady steps.
+    /// [m] ZMP stability margin (sole hull) over the steady steps.
     pub margin_steady: f64,
-    /// [m] ZMP stability margin over the whole walk.
+    /// [m] ZMP stability margin (sole hull) over the whole walk.
     pub margin_whole: f64,
-    /// Hip, knee, ankle over the steady window (simulated torques).
+    /// Hip, knee, ankle over the steady window, from the simulated torques.
     pub steady: [KindSummary; 3],
+    /// Hip, knee, ankle over the steady window, from the inverse-dynamics estimate.
+    pub estimate_steady: [KindSummary; 3],
     /// How far the simulated base strayed from the planned hip.
     pub base_deviation: BaseDeviation,
 }
 
 impl PointSummary {
-    /// Summarizes a run of `inputs` with the swept `parameters`.
+    /// Summarizes a run of `inputs` with the swept `parameters`. The estimate figures are
+    /// those of `results.estimate`, or computed here when it is `None`.
     pub fn new(
+        ws: &mut Workspace,
         inputs: &Inputs,
         results: &Results,
         parameters: &[(String, f64)],
     ) -> Result<PointSummary, PipelineError> {
-        let specs = &results.specs.steady;
-        let steady = JointKind::ALL.map(|kind| {
-            let [r, l] = kind.joints().map(|j| &specs[j.index()]);
-            KindSummary {
-                kind,
-                peak_torque: r.peak_torque.value.max(l.peak_torque.value),
-                peak_speed: r.peak_speed.value.max(l.peak_speed.value),
-                peak_power: r.peak_power.value.max(l.peak_power.value),
-                rms_torque: r.rms_torque.max(l.rms_torque),
-                energy_per_step: r.energy_per_step.max(l.energy_per_step),
-            }
-        });
+        let estimate_steady = match &results.estimate {
+            Some(e) => KindSummary::of(&e.specs.steady),
+            None => KindSummary::of(&estimate_into(ws, inputs, &results.pattern)?.specs.steady),
+        };
         let report = results.pattern.search();
         Ok(PointSummary {
             parameters: parameters.to_vec(),
+            walk: inputs.walk.clone(),
             hip_height: (inputs.walk.hip_height_max, inputs.walk.hip_height_min),
             x_sd: report.x_sd,
             x_ed: report.x_ed,
             margin_steady: report.steady.overall,
             margin_whole: report.margin.overall,
-            steady,
+            steady: KindSummary::of(&results.specs.steady),
+            estimate_steady,
             base_deviation: results.base_deviation,
         })
     }

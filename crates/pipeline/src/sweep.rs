@@ -384,7 +384,9 @@ pub fn run_sweep(
     }
 }
 
-/// Runs one sweep point through the whole pipeline and summarizes it.
+/// Runs one sweep point through the whole pipeline and summarizes it. A simulated robot
+/// whose trunk pitch deviates from the plan by more than [`FALL_PITCH`] is an error
+/// ([`PipelineError::Fell`]).
 pub fn run_point(
     ws: &mut Workspace,
     base: &Inputs,
@@ -404,5 +406,19 @@ pub fn run_point(
         sim: base.sim,
     };
     let results = run_with(ws, &inputs)?;
-    PointSummary::new(&inputs, &results, &point.overrides)
+    let d = results.base_deviation;
+    if d.pitch > FALL_PITCH {
+        return Err(PipelineError::Fell {
+            pitch: d.pitch,
+            time: d.pitch_time,
+            limit: FALL_PITCH,
+        });
+    }
+    PointSummary::new(ws, &inputs, &results, &point.overrides)
 }
+
+/// [rad] A sweep point whose simulated trunk pitches away from the plan by more than this
+/// has fallen: its torques are those of a falling robot, not of the walk. 0.5 rad (29 deg)
+/// is far beyond the few hundredths of a radian of a walk that stays up, and well short of
+/// the pi/2 of a trunk lying on the ground.
+pub const FALL_PITCH: f64 = 0.5;
