@@ -113,7 +113,7 @@ impl Pattern {
     /// checked; between them only for a leg within ~1e-5 rad of straight), the hip-ankle
     /// vector is shortened to just within reach for that leg.
     pub fn eval(&self, t: f64) -> PatternState {
-        let f = self.plan.frame(t);
+        let f = self.plan.frame_without_points(t);
         let (x_sd, x_ed) = (self.report.x_sd, self.report.x_ed);
         let k = match f.kin(&self.plan.biped, x_sd, x_ed) {
             Ok(k) => k,

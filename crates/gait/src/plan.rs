@@ -158,6 +158,17 @@ impl WalkPlan {
     /// position with zero rate and acceleration.
     #[inline]
     pub(crate) fn frame(&self, t: f64) -> Frame {
+        let mut f = self.frame_without_points(t);
+        let r = self.swing.heel_toe_x(&f.right);
+        let l = self.swing.heel_toe_x(&f.left);
+        f.points_x = [r[0], r[1], l[0], l[1]];
+        f
+    }
+
+    /// As [`WalkPlan::frame`] but without the heel and toe points (`points_x` NaN): what
+    /// `Pattern::eval` needs.
+    #[inline]
+    pub(crate) fn frame_without_points(&self, t: f64) -> Frame {
         let tl = &self.timeline;
         let rest = t <= tl.t_a || t >= tl.t_b;
         let th = t.clamp(tl.t_a, tl.t_b);
@@ -168,8 +179,6 @@ impl WalkPlan {
         let right = self.ankle(Side::Right, t);
         let left = self.ankle(Side::Left, t);
         let (contacts, phase) = tl.contacts(t);
-        let r = self.swing.heel_toe_x(&right);
-        let l = self.swing.heel_toe_x(&left);
         Frame {
             t,
             hip_z: at(&self.hip_z),
@@ -178,7 +187,7 @@ impl WalkPlan {
             left,
             contacts,
             phase,
-            points_x: [r[0], r[1], l[0], l[1]],
+            points_x: [f64::NAN; 4],
         }
     }
 }

@@ -115,6 +115,9 @@ impl Critical {
     }
 }
 
+/// Candidates evaluated in parallel against one threshold.
+const CHUNK: usize = 8;
+
 /// How many critical samples are tried first.
 const CRITICAL: usize = 24;
 
@@ -303,12 +306,34 @@ pub(crate) fn search(plan: &WalkPlan, params: &WalkParams) -> Result<SearchRepor
     if let Outcome::Margin(_) = c0.0 {
         ev.focus(grid[centre].0, grid[centre].1);
     }
-    let threshold = match c0.0 {
+    let mut threshold = match c0.0 {
         Outcome::Margin(m) => m,
         _ => f64::NEG_INFINITY,
     };
-    let mut outcomes = batch(&ev, &grid, threshold);
+    // The rest from the centre outward, in chunks evaluated in parallel; the threshold
+    // rises between chunks (chunk boundaries are fixed, so outcomes stay deterministic).
+    let mut order: Vec<usize> = (0..grid.len()).filter(|&i| i != centre).collect();
+    let dist = |i: usize| {
+        let (a, b) = (
+            (i / n) as i64 - (n / 2) as i64,
+            (i % n) as i64 - (n / 2) as i64,
+        );
+        a * a + b * b
+    };
+    order.sort_by_key(|&i| (dist(i), i));
+    let mut outcomes: Vec<(Outcome, Critical)> =
+        vec![(Outcome::Below, Critical::new()); grid.len()];
     outcomes[centre] = c0.clone();
+    for chunk in order.chunks(CHUNK) {
+        let cands: Vec<(f64, f64)> = chunk.iter().map(|&i| grid[i]).collect();
+        let out = batch(&ev, &cands, threshold);
+        for (&i, o) in chunk.iter().zip(out) {
+            if let Outcome::Margin(m) = o.0 {
+                threshold = threshold.max(m);
+            }
+            outcomes[i] = o;
+        }
+    }
     let mut tried = grid.len();
     let mut infeasible = outcomes
         .iter()
