@@ -118,7 +118,9 @@ pub(crate) fn run(root: &Path, cmd: &BenchPeers) -> Result<()> {
     }
     let venv = cmd.venv.clone().unwrap_or_else(|| cache.join("venv"));
     let venv = absolute(&venv)?;
-    let root_abs = root.canonicalize().context("cannot resolve the project root")?;
+    let root_abs = root
+        .canonicalize()
+        .context("cannot resolve the project root")?;
     if venv.starts_with(&root_abs) {
         bail!(
             "--venv {} is inside the repository: put the virtualenv outside it",
@@ -153,12 +155,7 @@ pub(crate) fn run(root: &Path, cmd: &BenchPeers) -> Result<()> {
 
     let mut rows = Rows::default();
     for r in 0..sizes.rounds {
-        println!(
-            "round {}/{} (load {})",
-            r + 1,
-            sizes.rounds,
-            load_average()
-        );
+        println!("round {}/{} (load {})", r + 1, sizes.rounds, load_average());
         run_pinocchio(&paths, &sizes, &mut rows)?;
         run_walkspec_multibody(&paths, &sizes, &mut rows)?;
         run_mujoco(&paths, &sizes, &mut rows)?;
@@ -289,7 +286,10 @@ fn ensure_venv(venv: &Path) -> Result<()> {
 
 /// Compiles the peers' benchmarks through their scripts (each run for a trivial size).
 fn build_peers(p: &Paths) -> Result<()> {
-    for (tool, what) in [("g++", "Pinocchio's benchmark"), ("gcc", "MuJoCo's benchmark")] {
+    for (tool, what) in [
+        ("g++", "Pinocchio's benchmark"),
+        ("gcc", "MuJoCo's benchmark"),
+    ] {
         output(
             Command::new(tool).arg("--version"),
             &format!("{tool} (needed to compile {what})"),
@@ -364,7 +364,11 @@ fn parse_pinocchio(text: &str, rows: &mut Rows) -> Result<()> {
         let Some((name, rest)) = line.split_once(" median ") else {
             continue;
         };
-        let Some(ns) = rest.split_whitespace().next().and_then(|x| x.parse::<f64>().ok()) else {
+        let Some(ns) = rest
+            .split_whitespace()
+            .next()
+            .and_then(|x| x.parse::<f64>().ok())
+        else {
             continue;
         };
         rows.push(&format!("pin:{}", name.trim()), ns);
@@ -392,15 +396,27 @@ fn parse_mujoco(text: &str, rows: &mut Rows) -> Result<()> {
                 .with_context(|| format!("bad steps/s in MuJoCo's line {line:?}"))?;
             let dt = t[2].trim_start_matches("dt=");
             rows.push(&format!("mj:{} {} dt={dt}", t[0], t[1]), sps);
-            if let Some(bad) = line.split("BADQACC=").nth(1) {
-                if bad.trim() != "0" {
-                    rows.note(format!("MuJoCo {} {} dt={dt} was unstable (BADQACC={})", t[0], t[1], bad.trim()));
-                }
+            if let Some(bad) = line.split("BADQACC=").nth(1)
+                && bad.trim() != "0"
+            {
+                rows.note(format!(
+                    "MuJoCo {} {} dt={dt} was unstable (BADQACC={})",
+                    t[0],
+                    t[1],
+                    bad.trim()
+                ));
             }
             found += 1;
         } else if let Some((head, rest)) = line.split_once(": mj_forward median ") {
-            let contact = if head.contains("contacts on") { "contact" } else { "free" };
-            let fwd = rest.split_whitespace().next().and_then(|x| x.parse::<f64>().ok());
+            let contact = if head.contains("contacts on") {
+                "contact"
+            } else {
+                "free"
+            };
+            let fwd = rest
+                .split_whitespace()
+                .next()
+                .and_then(|x| x.parse::<f64>().ok());
             let inv = rest
                 .split_once("mj_inverse median ")
                 .and_then(|(_, r)| r.split_whitespace().next())
@@ -482,11 +498,15 @@ fn run_walkspec_multibody(p: &Paths, s: &Sizes, rows: &mut Rows) -> Result<()> {
         "cargo bench -p walkspec-dynamics --bench multibody",
     )?;
     for name in MULTIBODY {
-        let file = p.criterion.join("multibody").join(name).join("new/estimates.json");
+        let file = p
+            .criterion
+            .join("multibody")
+            .join(name)
+            .join("new/estimates.json");
         let text = std::fs::read_to_string(&file)
             .with_context(|| format!("criterion wrote no {}", file.display()))?;
-        let ns = criterion_median(&text)
-            .with_context(|| format!("no median in {}", file.display()))?;
+        let ns =
+            criterion_median(&text).with_context(|| format!("no median in {}", file.display()))?;
         rows.push(&format!("ws:{name}"), ns);
     }
     Ok(())
@@ -708,10 +728,25 @@ fn table(rows: &Rows) -> String {
     let ns_pairs = [
         ("rnea", "ws:rnea", "pin:rnea", Some(8.0)),
         ("aba", "ws:aba", "pin:aba (default LOCAL)", Some(8.0)),
-        ("nonlinear_effects", "ws:nonlinear_effects", "pin:nonLinearEffects", Some(8.0)),
+        (
+            "nonlinear_effects",
+            "ws:nonlinear_effects",
+            "pin:nonLinearEffects",
+            Some(8.0),
+        ),
         ("crba", "ws:crba", "pin:crba (default LOCAL)", Some(3.0)),
-        ("center_of_mass", "ws:center_of_mass", "pin:centerOfMass(q)", None),
-        ("contact_points (fk q, v)", "ws:contact_points", "pin:forwardKinematics(q,v,a)", None),
+        (
+            "center_of_mass",
+            "ws:center_of_mass",
+            "pin:centerOfMass(q)",
+            None,
+        ),
+        (
+            "contact_points (fk q, v)",
+            "ws:contact_points",
+            "pin:forwardKinematics(q,v,a)",
+            None,
+        ),
     ];
     for (op, w, p, target) in ns_pairs {
         let (Some(wv), Some(pv)) = (rows.median(w), rows.median(p)) else {

@@ -21,6 +21,30 @@ pub(crate) enum Command {
     /// Check house rules over the source tree: every .rs file opens with `//!`, no
     /// `#[ignore]` or `#[should_panic]`, no trailing whitespace, no tabs in Rust sources.
     Tidy,
+    /// Time walkspec side by side with Pinocchio and MuJoCo on the same robot (interleaved
+    /// rounds, medians) and print one table; not part of CI.
+    BenchPeers(BenchPeers),
+}
+
+/// Options of `bench-peers`.
+#[derive(Debug, Args)]
+pub(crate) struct BenchPeers {
+    /// Virtualenv with pin, cmeel-eigen and mujoco, made if missing; must be outside the
+    /// repository (default: $HOME/.cache/walkspec-peers/venv).
+    #[arg(long)]
+    pub(crate) venv: Option<PathBuf>,
+    /// Do not set up the virtualenv or compile the peers: run the binaries of a previous run.
+    #[arg(long)]
+    pub(crate) skip_build: bool,
+    /// Short runs (fewer calls, steps and rounds): a first look, noisier.
+    #[arg(long)]
+    pub(crate) quick: bool,
+    /// Interleaved rounds whose median is reported (default 3, or 1 with --quick).
+    #[arg(long)]
+    pub(crate) rounds: Option<usize>,
+    /// Folder of the peers' scripts (default: ../shared/peers from the project root).
+    #[arg(long)]
+    pub(crate) peers: Option<PathBuf>,
 }
 
 /// Options of `reproduce-figures`.

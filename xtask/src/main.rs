@@ -5,6 +5,7 @@
 //! - `tidy`: house-rule checks over the source tree (also run as a test by `cargo test`).
 
 mod anim;
+mod bench_peers;
 mod figures;
 mod flags;
 mod plots;
@@ -23,6 +24,7 @@ fn main() -> ExitCode {
     let result = match flags.command {
         flags::Command::ReproduceFigures(cmd) => figures::command(&root, &cmd),
         flags::Command::Tidy => tidy::run(&root),
+        flags::Command::BenchPeers(cmd) => bench_peers::run(&root, &cmd),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
