@@ -127,3 +127,33 @@ pub(crate) fn contact_points_of(feet: [FootContact; 2]) -> [bool; 4] {
     }
     out
 }
+
+/// The estimate at one state: the distributed ground forces and the joint torques.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StateEstimate {
+    /// [N m] Joint torques `[hip_R, knee_R, ankle_R, hip_L, knee_L, ankle_L]`.
+    pub tau: [f64; 6],
+    /// [N] Ground force `(f_x, f_z)` on `[heel_R, toe_R, heel_L, toe_L]`.
+    pub forces: [[f64; 2]; 4],
+    /// [N, N, N m] What the distributed forces fail to supply at the hip point.
+    pub residual: [f64; 3],
+}
+
+/// The estimate's inverse dynamics at one state `q`, `v`, `a` (nine each: [m, m, rad x7]
+/// and their rates) with the contact points `contact` (`[heel_R, toe_R, heel_L, toe_L]`)
+/// able to carry load: the distribution rule of [`estimate`], then `rnea_with_contacts`.
+pub fn estimate_state(
+    ws: &mut Workspace,
+    q: &[f64; 9],
+    v: &[f64; 9],
+    a: &[f64; 9],
+    contact: [bool; 4],
+) -> StateEstimate {
+    let r = distribute(&ws.model, &mut ws.data, q, v, a, contact);
+    let tau = *rnea_with_contacts(&ws.model, &mut ws.data, q, v, a, &r.forces);
+    StateEstimate {
+        tau: joints(&tau),
+        forces: r.forces,
+        residual: [tau[0], tau[1], tau[2]],
+    }
+}

@@ -34,7 +34,7 @@ pub use check::{
     ActuatorCheck, ActuatorLimit, CheckParams, FeedForward, check_actuators, check_actuators_with,
 };
 pub use error::{PipelineError, Stage};
-pub use estimate::{Estimate, estimate};
+pub use estimate::{Estimate, StateEstimate, estimate, estimate_state};
 pub use run::{
     BaseDeviation, Inputs, KindSummary, PointSummary, Results, Workspace, run, run_with,
 };

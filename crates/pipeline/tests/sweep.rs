@@ -255,3 +255,26 @@ fn run_sweep_is_bitwise_identical_for_one_and_two_threads() {
     assert!(one[2].result.is_err(), "unreachable hip must fail");
     assert_eq!(bits(&one), bits(&two));
 }
+
+#[test]
+fn every_bundled_figure_point_plans_and_simulates_upright() {
+    // The figure sweeps' plain points (40) on two threads: each must plan, simulate without
+    // falling (trunk within FALL_PITCH of the plan) and give finite specifications.
+    let base = Inputs::huang1999();
+    for text in [
+        include_str!("../../../fixtures/sweeps/fig7.ron"),
+        include_str!("../../../fixtures/sweeps/fig8.ron"),
+        include_str!("../../../fixtures/sweeps/fig9.ron"),
+    ] {
+        let s = spec(text).unwrap();
+        let pts = expand_for(&s, false, &base.robot).unwrap();
+        for o in run_sweep(&pts, &base, Some(2), &|_| {}) {
+            let r = o
+                .result
+                .unwrap_or_else(|e| panic!("{} {:?}: {e}", s.name, o.point.overrides));
+            for k in r.steady.iter().chain(&r.estimate_steady) {
+                assert!(k.peak_torque.is_finite() && k.peak_speed.is_finite());
+            }
+        }
+    }
+}

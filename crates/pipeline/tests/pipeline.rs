@@ -1,0 +1,344 @@
+//! The full default pipeline: specs finite and plausible, the two legs alike, the energy
+//! balance of a steady step, the estimate against the simulation in single support, the
+//! base deviation, determinism of a reused workspace, and error context.
+
+use std::sync::OnceLock;
+
+use walkspec_actuator::JointKind;
+use walkspec_dynamics::{Data, Model, contact_points, kinetic_energy, potential_energy};
+use walkspec_gait::Phase;
+use walkspec_pipeline::{
+    Inputs, PipelineError, Results, Stage, Workspace, estimate_state, run, run_with,
+};
+
+fn default_run() -> &'static (Inputs, Results) {
+    static RUN: OnceLock<(Inputs, Results)> = OnceLock::new();
+    RUN.get_or_init(|| {
+        let inputs = Inputs::huang1999();
+        let results = run(&inputs).expect("the default walk runs");
+        (inputs, results)
+    })
+}
+
+/// Indices of the simulation samples inside `window` [s].
+fn samples_in(results: &Results, window: (f64, f64)) -> Vec<usize> {
+    let t = &results.simulation.t;
+    (0..t.len())
+        .filter(|&k| t[k] >= window.0 - 1e-9 && t[k] <= window.1 + 1e-9)
+        .collect()
+}
+
+#[test]
+fn default_specs_are_finite_and_plausible() {
+    let (inputs, r) = default_run();
+    let w = inputs.robot.total_mass() * inputs.robot.gravity;
+    let e = r.estimate.as_ref().expect("filled by run");
+    for spec in r
+        .specs
+        .steady
+        .iter()
+        .chain(&r.specs.whole)
+        .chain(&e.specs.steady)
+    {
+        for x in [
+            spec.peak_torque.value,
+            spec.peak_speed.value,
+            spec.peak_power.value,
+            spec.rms_torque,
+            spec.positive_work,
+            spec.negative_work,
+        ] {
+            assert!(x.is_finite());
+        }
+    }
+    let sim = r.specs.max_over_legs().steady;
+    let est = e.specs.max_over_legs().steady;
+    for (s, e) in sim.iter().zip(&est) {
+        println!(
+            "{:?}: simulated peak {:.1} N m, {:.3} rad/s, {:.1} W; estimate peak {:.1} N m, {:.3} rad/s",
+            s.kind, s.peak_torque, s.peak_speed, s.peak_power, e.peak_torque, e.peak_speed
+        );
+    }
+    // The stance ankle carries the weight through the sole: the estimate's ankle torque is
+    // the ground reaction's moment about the ankle, at most the weight (times up to 1.3 for
+    // the vertical accelerations of a walk) on the longer sole arm (toe, 0.13 m), and at
+    // least a quarter of it (the centre of pressure travels along the sole).
+    let arm = inputs
+        .robot
+        .foot
+        .toe_length
+        .max(inputs.robot.foot.heel_length);
+    assert!(est[2].peak_torque < 1.3 * w * arm, "{:?}", est[2]);
+    assert!(est[2].peak_torque > 0.25 * w * arm, "{:?}", est[2]);
+    // Knee: the weight above it on a lever of a few cm to a couple of decimetres (the
+    // default hip at 0.74-0.78 m bends the 0.8 m leg a lot): tens to a few hundred N m.
+    assert!(
+        est[1].peak_torque > 20.0 && est[1].peak_torque < 0.5 * w,
+        "{:?}",
+        est[1]
+    );
+    // Hip: balances the upright trunk and swings the leg: tens of N m.
+    assert!(
+        est[0].peak_torque > 10.0 && est[0].peak_torque < 0.25 * w,
+        "{:?}",
+        est[0]
+    );
+    // The simulation carries the same body weight: the knees' and ankles' RMS torques (set
+    // by the weight they hold) within 50 % of the estimate's. Its peaks are set by impacts
+    // and the hips by the free trunk's pitching (printed, not asserted).
+    for j in 0..6 {
+        let (a, b) = (r.specs.steady[j].rms_torque, e.specs.steady[j].rms_torque);
+        println!("joint {j}: RMS torque simulated {a:.2} N m, estimate {b:.2} N m");
+        if j % 3 != 0 {
+            assert!((a - b).abs() < 0.5 * b, "joint {j}: {a} vs {b}");
+        }
+    }
+    // Speeds are prescribed: simulation and estimate agree to the sampling (1 ms vs 5 ms).
+    for (s, e) in sim.iter().zip(&est) {
+        assert!(
+            (s.peak_speed - e.peak_speed).abs() < 0.02 * e.peak_speed,
+            "{s:?} {e:?}"
+        );
+    }
+}
+
+#[test]
+fn simulated_base_stays_near_the_planned_hip() {
+    let (_, r) = default_run();
+    let d = r.base_deviation;
+    println!("base deviation: {d:?}");
+    // Not driven: the base is free. The walk stays up (trunk within 0.1 rad, hip height
+    // within 2 cm of the plan); along x it drifts back by centimetres over the 2.3 m walk,
+    // the cost of double-support phases whose ZMP lies outside the pivot-aware support
+    // (the gait's pivot-aware margin is negative): the rear foot rolls on its toe early.
+    assert!(d.x < 0.15 && d.z < 0.02 && d.pitch < 0.1, "{d:?}");
+    // The settled start: the planned pose, only z changed.
+    let q0 = r.pattern.eval(0.0).q;
+    assert_eq!(r.initial_q[0], q0[0]);
+    assert!((r.initial_q[1] - q0[1]).abs() < 0.01);
+}
+
+fn leg_differences(specs: &[walkspec_actuator::JointSpec; 6], what: &str) -> [f64; 3] {
+    let mut worst = [0.0_f64; 3]; // peak torque, peak speed, RMS torque
+    for kind in JointKind::ALL {
+        let [a, b] = kind.joints().map(|j| &specs[j.index()]);
+        for (i, (x, y)) in [
+            (a.peak_torque.value, b.peak_torque.value),
+            (a.peak_speed.value, b.peak_speed.value),
+            (a.rms_torque, b.rms_torque),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let rel = (x - y).abs() / x.abs().max(y.abs());
+            println!("{what} {kind:?} [{i}]: right {x:.4}, left {y:.4}, rel diff {rel:.2e}");
+            worst[i] = worst[i].max(rel);
+        }
+    }
+    worst
+}
+
+#[test]
+fn the_two_legs_give_the_same_steady_specs() {
+    let (_, r) = default_run();
+    // The planned motion is periodic with 2 T_c and the steady window holds whole cycles:
+    // the estimate's legs agree but for the 5 ms sampling of the peaks.
+    let est = leg_differences(&r.estimate.as_ref().unwrap().specs.steady, "estimate");
+    assert!(est.iter().all(|&d| d < 0.01), "estimate {est:?}");
+    // The simulation: speeds are prescribed (same to the sampling); the torques are not
+    // periodic, the free base drifting from step to step and each heel strike hitting at
+    // its own speed: RMS torques within 25 %, peaks only reported.
+    let sim = leg_differences(&r.specs.steady, "simulation");
+    println!(
+        "worst relative differences [peak torque, peak speed, RMS torque]: estimate {est:?}, simulation {sim:?}"
+    );
+    assert!(sim[1] < 0.01, "simulation speeds {sim:?}");
+    assert!(sim[2] < 0.25, "simulation RMS torques {sim:?}");
+}
+
+#[test]
+fn energy_balance_closes_over_a_steady_step() {
+    let (inputs, r) = default_run();
+    let model = Model::new(&inputs.robot);
+    let mut data = Data::new(&model);
+    let (s0, _) = r.steady_window;
+    let window = (s0, s0 + inputs.walk.step_period);
+    let idx = samples_in(r, window);
+    let sim = &r.simulation;
+    let mut p_joint = Vec::with_capacity(idx.len());
+    let mut p_contact = Vec::with_capacity(idx.len());
+    for &k in &idx {
+        let (q, v) = (&sim.q[k], &sim.v[k]);
+        p_joint.push((0..6).map(|j| sim.tau[k][j] * v[3 + j]).sum::<f64>());
+        let pts = contact_points(&model, &mut data, q, v);
+        p_contact.push(
+            (0..4)
+                .map(|c| {
+                    let f = sim.contact_force[k][c];
+                    f[0] * pts[c].vel[0] + f[1] * pts[c].vel[1]
+                })
+                .sum::<f64>(),
+        );
+    }
+    let trapz = |p: &[f64]| {
+        (1..idx.len())
+            .map(|i| 0.5 * (p[i] + p[i - 1]) * (sim.t[idx[i]] - sim.t[idx[i - 1]]))
+            .sum::<f64>()
+    };
+    let energy = |k: usize, data: &mut Data| {
+        kinetic_energy(&model, data, &sim.q[k], &sim.v[k])
+            + potential_energy(&model, data, &sim.q[k])
+    };
+    let (first, last) = (idx[0], idx[idx.len() - 1]);
+    let de = energy(last, &mut data) - energy(first, &mut data);
+    let w_joint = trapz(&p_joint);
+    let w_contact = trapz(&p_contact);
+    let abs_work = trapz(&p_joint.iter().map(|p| p.abs()).collect::<Vec<_>>());
+    let residual = w_joint + w_contact - de;
+    println!(
+        "step {window:?}: joint work {w_joint:.4} J, contact work {w_contact:.4} J, dE {de:.4} J, residual {residual:.3e} J ({:.2e} of the absolute joint work {abs_work:.3} J)",
+        residual.abs() / abs_work
+    );
+    // Trapezoidal integration of 1 ms samples of a power with heel-strike transients of a
+    // few ms: about 1 % of the absolute work.
+    assert!(residual.abs() < 0.02 * abs_work, "residual {residual}");
+}
+
+/// Single-support samples of the steady window: (simulation index, stance offset 0 or 3),
+/// where the simulation too has only the stance foot loaded.
+fn single_support(r: &Results) -> Vec<(usize, usize)> {
+    let (s0, s1) = r.steady_window;
+    let mut out = Vec::new();
+    for (k, &t) in r.simulation.t.iter().enumerate() {
+        if t < s0 || t > s1 {
+            continue;
+        }
+        let stance = match r.pattern.eval(t).phase {
+            Phase::SingleRight => 0,
+            Phase::SingleLeft => 3,
+            _ => continue,
+        };
+        // The compliant ground keeps a lifting foot loaded for a while after the plan
+        // lifts it, and a free base lands the swing heel early: skip those samples.
+        let swing = if stance == 0 { [2, 3] } else { [0, 1] };
+        if swing
+            .iter()
+            .all(|&c| r.simulation.contact_force[k][c][1] == 0.0)
+        {
+            out.push((k, stance));
+        }
+    }
+    out
+}
+
+#[test]
+fn estimate_inverse_dynamics_reproduces_the_simulated_torques() {
+    // The estimate's method (distribute the wrench the base rows require, then
+    // rnea_with_contacts) applied to the simulated states gives the simulated drive
+    // torques: in single support the foot's resultant wrench is fixed by the motion, and
+    // the joint torques depend on nothing else. Round-off only: the simulation solves the
+    // same equations in another order (base block solve, then rnea_with_contacts).
+    const TOL_SAME_EQUATIONS: f64 = 1e-6;
+    let (inputs, r) = default_run();
+    let mut ws = Workspace::new(inputs);
+    let sim = &r.simulation;
+    let samples = single_support(r);
+    assert!(samples.len() > 100, "{} samples", samples.len());
+    let mut worst = 0.0_f64;
+    for &(k, _) in &samples {
+        let loaded = std::array::from_fn(|c| sim.contact_force[k][c][1] > 0.0);
+        let e = estimate_state(&mut ws, &sim.q[k], &sim.v[k], &sim.a[k], loaded);
+        let scale = sim.tau[k].iter().fold(1.0_f64, |m, x| m.max(x.abs()));
+        for j in 0..6 {
+            worst = worst.max((e.tau[j] - sim.tau[k][j]).abs() / scale);
+        }
+    }
+    println!(
+        "{} samples: worst |tau_est - tau_sim| / max|tau_sim| = {worst:.2e}",
+        samples.len()
+    );
+    assert!(worst < TOL_SAME_EQUATIONS, "{worst}");
+}
+
+#[test]
+fn estimate_of_the_plan_against_the_simulation_in_single_support() {
+    // Along the *planned* motion the estimate differs from the simulation by what the free
+    // base and the compliant ground do differently: the simulated stance foot rocks onto its
+    // heel or toe instead of staying flat, which moves the centre of pressure by
+    // decimetres (ankle) and pitches the trunk by up to ~0.04 rad (hip). Reported; asserted
+    // only on the knee, which carries the weight in both (a stance/swing or sign mix-up
+    // would differ by about 100 %).
+    let (_, r) = default_run();
+    let e = r.estimate.as_ref().expect("filled by run");
+    let dt = e.t[1] - e.t[0];
+    let mut sq = [0.0_f64; 3];
+    let mut mag = [0.0_f64; 3];
+    let mut worst = [0.0_f64; 3];
+    let mut n = 0usize;
+    for (k, stance) in single_support(r) {
+        let t = r.simulation.t[k];
+        let i = (t / dt).round() as usize;
+        if (e.t[i] - t).abs() > 1e-9 {
+            continue;
+        }
+        for j in 0..3 {
+            let (sim, est) = (r.simulation.tau[k][stance + j], e.tau[i][stance + j]);
+            sq[j] += (sim - est).powi(2);
+            mag[j] += est.powi(2);
+            worst[j] = worst[j].max((sim - est).abs());
+        }
+        n += 1;
+    }
+    assert!(n > 20, "{n} samples");
+    let mut rel = [0.0; 3];
+    for (j, name) in ["hip", "knee", "ankle"].iter().enumerate() {
+        rel[j] = (sq[j] / mag[j]).sqrt();
+        println!(
+            "stance {name}: RMS diff {:.2} N m ({:.1} % of the estimate's RMS), max diff {:.2} N m, {n} samples",
+            (sq[j] / n as f64).sqrt(),
+            100.0 * rel[j],
+            worst[j]
+        );
+    }
+    assert!(rel[1] < 0.5, "{rel:?}");
+}
+
+#[test]
+fn a_reused_workspace_gives_the_same_bits() {
+    let (inputs, r) = default_run();
+    let mut ws = Workspace::new(inputs);
+    let a = run_with(&mut ws, inputs).unwrap();
+    let b = run_with(&mut ws, inputs).unwrap();
+    let bits = |r: &Results| -> Vec<u64> {
+        r.simulation
+            .tau
+            .iter()
+            .flatten()
+            .chain(r.simulation.q.iter().flatten())
+            .map(|x| x.to_bits())
+            .collect()
+    };
+    assert_eq!(bits(&a), bits(&b));
+    assert_eq!(bits(&a), bits(r));
+}
+
+#[test]
+fn a_failing_stage_is_named() {
+    let mut inputs = Inputs::huang1999();
+    inputs.walk.hip_height_max = 2.0;
+    inputs.walk.hip_height_min = 1.9;
+    match run(&inputs) {
+        Err(e @ PipelineError::Gait { .. }) => {
+            assert!(matches!(
+                e,
+                PipelineError::Gait {
+                    stage: Stage::Plan,
+                    ..
+                }
+            ));
+            assert!(e.to_string().starts_with("planning the walk: "), "{e}");
+        }
+        Err(e) => panic!("wrong error: {e}"),
+        Ok(_) => panic!("a hip 2 m high cannot be planned"),
+    }
+}
