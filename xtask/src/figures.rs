@@ -7,13 +7,13 @@
 //! counts): the data files are byte-identical whatever `--jobs` is. Timing goes to stdout.
 
 use std::cell::RefCell;
-use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, anyhow, bail};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
 use walkspec_actuator::JointKind;
 use walkspec_gait::{Phase, WalkParams};
 use walkspec_pipeline::{
@@ -72,6 +72,8 @@ pub(crate) struct Summary {
     pub(crate) total_seconds: f64,
     /// Worker threads used.
     pub(crate) threads: usize,
+    /// [s] Wall time per stage.
+    pub(crate) stages: Vec<(&'static str, f64)>,
 }
 
 /// Reads and expands `fixtures/sweeps/<name>.ron`; errors name the file, line and column.
@@ -363,105 +365,175 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
     let sweep_seconds = sweep_start.elapsed().as_secs_f64();
     bar.finish_and_clear();
 
-    let mut files = Vec::new();
-    let mut figures = Vec::new();
-    let mut claims = Vec::new();
-    let mut figure_rows: Vec<(String, Vec<Row>)> = Vec::new();
+    let mut stages = vec![("sweep points", sweep_seconds)];
+    let mut clock = Instant::now();
+    let mut lap = |name: &'static str, stages: &mut Vec<(&'static str, f64)>| {
+        stages.push((name, clock.elapsed().as_secs_f64()));
+        clock = Instant::now();
+    };
+
+    // Rows per figure.
+    let mut figs: Vec<Fig<'_>> = Vec::new();
     let mut offset = 0;
     for sw in &sweeps {
-        let n = sw.points.len();
-        let m = sw.dense.len();
-        let mine = &outcomes[offset..offset + n];
-        let dense = &outcomes[offset + n..offset + n + m];
+        let (n, m) = (sw.points.len(), sw.dense.len());
+        let outcomes_of = &outcomes[offset..offset + n];
+        let rows = outcomes_of
+            .iter()
+            .map(to_row)
+            .collect::<anyhow::Result<Vec<_>>>()?;
+        let dense = outcomes[offset + n..offset + n + m]
+            .iter()
+            .map(to_row)
+            .collect::<anyhow::Result<Vec<_>>>()?;
         offset += n + m;
-        let rows = mine
-            .iter()
-            .map(to_row)
-            .collect::<anyhow::Result<Vec<_>>>()?;
-        let dense_rows = dense
-            .iter()
-            .map(to_row)
-            .collect::<anyhow::Result<Vec<_>>>()?;
-        let with_hip = sw.name == "fig9";
-        let stem = opts.out.join(&sw.name);
-        write(
-            &stem.with_extension("csv"),
-            &rows::to_csv(&rows, with_hip)?,
-            &mut files,
-        )?;
-        plots::bar_grid(&stem, &sw.title, &rows)?;
-        files.extend([stem.with_extension("png"), stem.with_extension("svg")]);
-        if !dense_rows.is_empty() {
-            let dstem = opts.out.join(format!("{}_dense", sw.name));
-            write(
-                &dstem.with_extension("csv"),
-                &rows::to_csv(&dense_rows, with_hip)?,
-                &mut files,
-            )?;
-            plots::curve_grid(&dstem, &format!("{} (dense)", sw.title), &dense_rows)?;
-            files.extend([dstem.with_extension("png"), dstem.with_extension("svg")]);
-        }
-        let failed = rows
-            .iter()
-            .chain(&dense_rows)
-            .filter(|r| r.outcome.is_err())
-            .count();
-        figures.push((sw.name.clone(), n + m, failed));
-        // Locating a peak reruns that point in full (only for claims that do not hold).
-        // Each point is rerun at most once (cached).
-        let cache: RefCell<BTreeMap<usize, Option<(Results, f64)>>> = RefCell::default();
-        let locate = |row: &Row, quantity: usize, joint: usize| -> Option<String> {
-            let k = rows.iter().position(|r| std::ptr::eq(r, row))?;
-            let mut cache = cache.borrow_mut();
-            let entry = cache.entry(k).or_insert_with(|| {
-                let inputs = point_inputs(&base, &mine[k].point).ok()?;
-                let results = run(&inputs).ok()?;
-                Some((results, inputs.walk.step_period))
-            });
-            let (results, step) = entry.as_ref()?;
-            Some(locate_peak(results, *step, quantity, joint))
-        };
-        claims.extend(report::claims(
-            &[FigureRows {
-                name: &sw.name,
-                rows: &rows,
-            }],
-            &locate,
-        ));
-        figure_rows.push((sw.name.clone(), rows));
+        figs.push(Fig {
+            sweep: sw,
+            outcomes: outcomes_of,
+            rows,
+            dense,
+        });
     }
 
-    // The default walk: time series and the animation.
-    let default = run(&base).map_err(|e| anyhow!("the default walk failed: {e}"))?;
-    let cycle = cycle_of(&default, step);
+    // Pass 1: which points the claims need rerun in full to say where a peak sits.
+    let wanted: RefCell<Vec<(usize, usize)>> = RefCell::default();
+    for (f, fig) in figs.iter().enumerate() {
+        let record = |row: &Row, _: usize, _: usize| -> Option<String> {
+            let k = fig.rows.iter().position(|r| std::ptr::eq(r, row))?;
+            let mut w = wanted.borrow_mut();
+            if !w.contains(&(f, k)) {
+                w.push((f, k));
+            }
+            None
+        };
+        report::claims(&[fig.figure_rows()], &record);
+    }
+    let wanted = wanted.into_inner();
+
+    // The default walk and those reruns, in parallel (input order, deterministic).
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| anyhow!("cannot start {threads} worker threads: {e}"))?;
+    let reruns: Vec<Option<(Results, f64)>> = pool.install(|| {
+        let mut jobs: Vec<Option<&SweepPoint>> = vec![None];
+        jobs.extend(
+            wanted
+                .iter()
+                .map(|&(f, k)| Some(&figs[f].outcomes[k].point)),
+        );
+        jobs.par_iter()
+            .map(|job| {
+                let inputs = match job {
+                    None => base.clone(),
+                    Some(p) => point_inputs(&base, p).ok()?,
+                };
+                let results = run(&inputs).ok()?;
+                Some((results, inputs.walk.step_period))
+            })
+            .collect()
+    });
+    let Some((default, _)) = &reruns[0] else {
+        let err = run(&base).err().map_or_else(String::new, |e| e.to_string());
+        bail!("the default walk failed: {err}");
+    };
+    lap("default walk and peak reruns", &mut stages);
+
+    // Pass 2: the claims, with the peaks located.
+    let mut claims = Vec::new();
+    for (f, fig) in figs.iter().enumerate() {
+        let locate = |row: &Row, quantity: usize, joint: usize| -> Option<String> {
+            let k = fig.rows.iter().position(|r| std::ptr::eq(r, row))?;
+            let i = wanted.iter().position(|&w| w == (f, k))?;
+            let (results, step) = reruns[i + 1].as_ref()?;
+            Some(locate_peak(results, *step, quantity, joint))
+        };
+        claims.extend(report::claims(&[fig.figure_rows()], &locate));
+    }
+
+    // Data files and the report (cheap, serial).
+    let mut files = Vec::new();
+    let mut figures = Vec::new();
+    for fig in &figs {
+        let name = &fig.sweep.name;
+        let with_hip = name == "fig9";
+        let stem = opts.out.join(name);
+        write(
+            &stem.with_extension("csv"),
+            &rows::to_csv(&fig.rows, with_hip)?,
+            &mut files,
+        )?;
+        files.extend([stem.with_extension("png"), stem.with_extension("svg")]);
+        if !fig.dense.is_empty() {
+            let dstem = opts.out.join(format!("{name}_dense"));
+            write(
+                &dstem.with_extension("csv"),
+                &rows::to_csv(&fig.dense, with_hip)?,
+                &mut files,
+            )?;
+            files.extend([dstem.with_extension("png"), dstem.with_extension("svg")]);
+        }
+        let failed = fig
+            .rows
+            .iter()
+            .chain(&fig.dense)
+            .filter(|r| r.outcome.is_err())
+            .count();
+        figures.push((name.clone(), fig.rows.len() + fig.dense.len(), failed));
+    }
+    let report_rows: Vec<FigureRows<'_>> = figs.iter().map(Fig::figure_rows).collect();
+    let md = report::markdown(&report_rows, &claims, &settings_text(&base, &sweeps)?);
+    write(&opts.out.join("report.md"), &md, &mut files)?;
+
+    // The drawings, in parallel: one task per file group.
+    let cycle = cycle_of(default, step);
     let torque_stem = opts.out.join("torques_cycle");
-    plots::torque_series(&torque_stem, &cycle)?;
     let zmp_stem = opts.out.join("zmp_cycle");
-    plots::zmp_series(&zmp_stem, &cycle)?;
+    let gif = opts.out.join("walk.gif");
+    let still = opts.out.join("walk_still.png");
+    // The still: mid single support of the first steady step.
+    let still_at = default.steady_window.0 + 0.5 * (step + base.walk.double_support);
+    plots::register_font()?;
+    let mut tasks: Vec<Box<dyn Fn() -> anyhow::Result<()> + Sync + '_>> = Vec::new();
+    tasks.push(Box::new(|| {
+        let motion = Motion {
+            t: default.simulation.t.clone(),
+            q: default.simulation.q.clone(),
+            force: default.simulation.contact_force.clone(),
+        };
+        anim::write_gif(&gif, &still, still_at, &base.robot, &motion).map(|_| ())
+    }));
+    tasks.push(Box::new(|| plots::torque_series(&torque_stem, &cycle)));
+    tasks.push(Box::new(|| plots::zmp_series(&zmp_stem, &cycle)));
+    for fig in &figs {
+        let stem = opts.out.join(&fig.sweep.name);
+        tasks.push(Box::new(move || {
+            plots::bar_grid(&stem, &fig.sweep.title, &fig.rows)
+        }));
+        if !fig.dense.is_empty() {
+            let dstem = opts.out.join(format!("{}_dense", fig.sweep.name));
+            let title = format!("{} (dense)", fig.sweep.title);
+            tasks.push(Box::new(move || {
+                plots::curve_grid(&dstem, &title, &fig.dense)
+            }));
+        }
+    }
+    pool.install(|| {
+        tasks
+            .par_iter()
+            .map(|t| t())
+            .collect::<anyhow::Result<Vec<()>>>()
+    })?;
+    drop(tasks);
     files.extend([
         torque_stem.with_extension("png"),
         torque_stem.with_extension("svg"),
         zmp_stem.with_extension("png"),
         zmp_stem.with_extension("svg"),
+        gif,
+        still,
     ]);
-    let gif = opts.out.join("walk.gif");
-    let motion = Motion {
-        t: default.simulation.t.clone(),
-        q: default.simulation.q.clone(),
-        force: default.simulation.contact_force.clone(),
-    };
-    let still = opts.out.join("walk_still.png");
-    // The still: mid single support of the first steady step.
-    let still_at = default.steady_window.0 + 0.5 * (step + base.walk.double_support);
-    anim::write_gif(&gif, &still, still_at, &base.robot, &motion)?;
-    files.extend([gif, still]);
-
-    let report_rows: Vec<FigureRows<'_>> = figure_rows
-        .iter()
-        .map(|(name, rows)| FigureRows { name, rows })
-        .collect();
-    let md = report::markdown(&report_rows, &claims, &settings_text(&base, &sweeps)?);
-    write(&opts.out.join("report.md"), &md, &mut files)?;
+    lap("plots and animation", &mut stages);
     Ok(Summary {
         files,
         figures,
@@ -470,7 +542,25 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
         sweep_seconds,
         total_seconds: started.elapsed().as_secs_f64(),
         threads,
+        stages,
     })
+}
+
+/// One figure's sweep, outcomes and rows.
+struct Fig<'a> {
+    sweep: &'a Sweep,
+    outcomes: &'a [PointOutcome],
+    rows: Vec<Row>,
+    dense: Vec<Row>,
+}
+
+impl Fig<'_> {
+    fn figure_rows(&self) -> FigureRows<'_> {
+        FigureRows {
+            name: &self.sweep.name,
+            rows: &self.rows,
+        }
+    }
 }
 
 /// The command: runs [`reproduce`] and prints the summary table and where everything went.
@@ -516,6 +606,12 @@ pub(crate) fn command(root: &Path, flags: &crate::flags::ReproduceFigures) -> an
         s.points as f64 / s.sweep_seconds.max(1e-9),
         s.total_seconds
     );
+    let stages: Vec<String> = s
+        .stages
+        .iter()
+        .map(|(name, secs)| format!("{name} {secs:.2} s"))
+        .collect();
+    println!("stages: {}", stages.join(", "));
     Ok(())
 }
 
