@@ -203,7 +203,10 @@ fn unknown_fields_and_syntax_errors_have_line_and_column() {
             column,
             message,
         }) => {
-            assert_eq!(line, 9);
+            assert_eq!(
+                line,
+                text.lines().position(|l| l.contains("T_oo")).unwrap() + 1
+            );
             assert!(column > 0);
             assert!(message.contains("T_oo"), "{message}");
         }
