@@ -2,6 +2,10 @@
 //! fast inverse-dynamics estimate of the same walk, and a 6-step walk.
 //!
 //! Run: `cargo bench -p walkspec-pipeline -- --warm-up-time 1 --measurement-time 2`.
+//!
+//! Timing notes (2-core machine shared with other builds, 2026-12-13, default walk of
+//! walkspec-gait at that date): full default (4 steps) 163 ms, estimate 2.3 ms, plan 34 ms,
+//! full 6 steps 199 ms (target < 250 ms on one core).
 
 use std::hint::black_box;
 
