@@ -298,28 +298,34 @@ pub(crate) fn check_reach(biped: &Biped, p: &WalkParams) -> Result<(), GaitError
 }
 
 /// `min over x of max(|hip - right|, |hip - left|)` [m] for a hip at height `z`, and the
-/// ankle that is farther at that x.
-fn min_max_distance(z: f64, r: &Motion2, l: &Motion2) -> (f64, &'static str) {
-    let d = |x: f64, a: &Motion2| (x - a.pos.x).hypot(z - a.pos.z);
-    let (mut lo, mut hi) = (r.pos.x.min(l.pos.x), r.pos.x.max(l.pos.x));
-    // The larger of two convex functions is convex: golden-section search.
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    for _ in 0..80 {
-        let a = hi - g * (hi - lo);
-        let b = lo + g * (hi - lo);
-        if d(a, r).max(d(a, l)) <= d(b, r).max(d(b, l)) {
-            hi = b;
+/// ankle that is farther at that x. The larger of two convex functions of x is minimal at
+/// the minimiser of one of them (x = that ankle's x) or where they cross (equal distances,
+/// linear in x): the smallest of these three candidates.
+pub(crate) fn min_max_distance(z: f64, r: &Motion2, l: &Motion2) -> (f64, &'static str) {
+    let (a1, h1) = (r.pos.x, z - r.pos.z);
+    let (a2, h2) = (l.pos.x, z - l.pos.z);
+    let d2 = |x: f64, a: f64, h: f64| (x - a) * (x - a) + h * h;
+    let eval = |x: f64| {
+        let (dr, dl) = (d2(x, a1, h1), d2(x, a2, h2));
+        if dr >= dl {
+            (dr, "right")
         } else {
-            lo = a;
+            (dl, "left")
+        }
+    };
+    let mut best = eval(a1);
+    for x in [
+        a2,
+        0.5 * (a1 + a2) + (h2 * h2 - h1 * h1) / (2.0 * (a2 - a1)),
+    ] {
+        if x.is_finite() {
+            let c = eval(x);
+            if c.0 < best.0 {
+                best = c;
+            }
         }
     }
-    let x = 0.5 * (lo + hi);
-    let (dr, dl) = (d(x, r), d(x, l));
-    if dr >= dl {
-        (dr, "right")
-    } else {
-        (dl, "left")
-    }
+    (best.0.sqrt(), best.1)
 }
 
 impl WalkPlan {

@@ -316,3 +316,29 @@ fn phases_and_contacts() {
     assert_eq!(Phase::Double.name(), "double");
     assert_eq!(Phase::Stand.name(), "stand");
 }
+
+#[test]
+fn reach_check_distance_matches_a_dense_scan() {
+    use crate::foot::still;
+    use crate::plan::min_max_distance;
+    // Dense scan at 1e-5 m steps: the scan's minimum is within (1e-5)^2 / (2 h) of the true
+    // one for a crossing, or exactly at an ankle x (which the scan hits).
+    for (r, l, z) in [
+        ((0.0, 0.1), (0.5, 0.1), 0.8),
+        ((0.0, 0.13), (0.5, 0.1), 0.75),
+        ((0.2, 0.2), (0.25, 0.1), 0.8),
+        ((0.3, 0.1), (0.3, 0.15), 0.7),
+    ] {
+        let (ra, la) = (still(r.0, r.1, 0.0), still(l.0, l.1, 0.0));
+        let (d, _) = min_max_distance(z, &ra, &la);
+        let mut scan = f64::INFINITY;
+        let mut x = -0.5;
+        while x <= 1.0 {
+            let dr = (x - r.0).hypot(z - r.1);
+            let dl = (x - l.0).hypot(z - l.1);
+            scan = scan.min(dr.max(dl));
+            x += 1e-5;
+        }
+        assert!(d <= scan + 1e-12 && scan - d < 1e-8, "{d} vs scan {scan}");
+    }
+}
