@@ -3,7 +3,7 @@
 
 use walkspec_actuator::{JointKind, JointName, JointSpec, Specs, specs_from_series};
 use walkspec_dynamics::{Data, Ground, Model, SimOutput, SimParams, Simulator};
-use walkspec_gait::{Pattern, Trajectory, WalkParams};
+use walkspec_gait::{Pattern, Phase, Trajectory, WalkParams};
 use walkspec_model::Biped;
 
 use crate::error::{PipelineError, Stage};
@@ -78,7 +78,7 @@ pub struct Results {
     /// How far the simulated base strayed from the planned hip.
     pub base_deviation: BaseDeviation,
     /// The inverse-dynamics estimate of the same walk (always `Some` from [`run`] and
-    /// [`run_with`]; `None` where a caller asked to skip it, as the sweeps do).
+    /// [`run_with`]; an `Option` so callers may drop it to save memory).
     pub estimate: Option<Estimate>,
 }
 
@@ -209,14 +209,6 @@ pub fn run(inputs: &Inputs) -> Result<Results, PipelineError> {
 /// simulate with the joints driven along the pattern, extract the specifications from the
 /// simulated torques, compare the base with the planned hip, and compute the estimate.
 pub fn run_with(ws: &mut Workspace, inputs: &Inputs) -> Result<Results, PipelineError> {
-    run_inner(ws, inputs, true)
-}
-
-pub(crate) fn run_inner(
-    ws: &mut Workspace,
-    inputs: &Inputs,
-    with_estimate: bool,
-) -> Result<Results, PipelineError> {
     ws.ensure(inputs);
     let pattern = walkspec_gait::plan(&inputs.robot, &inputs.walk)
         .map_err(PipelineError::gait(Stage::Plan))?;
@@ -237,11 +229,7 @@ pub(crate) fn run_inner(
     }
     let specs = ws.specs(steady_window, whole_window, step_period, Stage::Specs)?;
     let base_deviation = base_deviation(&pattern, &simulation);
-    let estimate = if with_estimate {
-        Some(estimate_into(ws, inputs, &pattern)?)
-    } else {
-        None
-    };
+    let estimate = Some(estimate_into(ws, inputs, &pattern)?);
     Ok(Results {
         pattern,
         trajectory,
@@ -334,6 +322,9 @@ pub struct KindSummary {
     pub peak_torque_time: f64,
     /// The joint (right or left) that sets the peak torque.
     pub peak_torque_joint: JointName,
+    /// The planned phase at the peak torque (a simulated heel strike can come before the
+    /// planned landing, so a single-support phase here may hold an impact).
+    pub peak_torque_phase: Phase,
     /// [rad/s] Peak |speed|, max over the two legs.
     pub peak_speed: f64,
     /// [s] When that peak speed occurs.
@@ -347,8 +338,9 @@ pub struct KindSummary {
 }
 
 impl KindSummary {
-    /// Hip, knee and ankle of six joint specifications (larger of the two legs each).
-    pub fn of(specs: &[JointSpec; 6]) -> [KindSummary; 3] {
+    /// Hip, knee and ankle of six joint specifications (larger of the two legs each), with
+    /// the phases of the peaks from `pattern`.
+    pub fn of(specs: &[JointSpec; 6], pattern: &Pattern) -> [KindSummary; 3] {
         JointKind::ALL.map(|kind| {
             let [jr, jl] = kind.joints();
             let (r, l) = (&specs[jr.index()], &specs[jl.index()]);
@@ -367,6 +359,7 @@ impl KindSummary {
                 peak_torque: tq.value,
                 peak_torque_time: tq.time,
                 peak_torque_joint: tq_joint,
+                peak_torque_phase: pattern.eval(tq.time).phase,
                 peak_speed: sp.value,
                 peak_speed_time: sp.time,
                 peak_power: r.peak_power.value.max(l.peak_power.value),
@@ -413,8 +406,11 @@ impl PointSummary {
         parameters: &[(String, f64)],
     ) -> Result<PointSummary, PipelineError> {
         let estimate_steady = match &results.estimate {
-            Some(e) => KindSummary::of(&e.specs.steady),
-            None => KindSummary::of(&estimate_into(ws, inputs, &results.pattern)?.specs.steady),
+            Some(e) => KindSummary::of(&e.specs.steady, &results.pattern),
+            None => KindSummary::of(
+                &estimate_into(ws, inputs, &results.pattern)?.specs.steady,
+                &results.pattern,
+            ),
         };
         let report = results.pattern.search();
         Ok(PointSummary {
@@ -425,7 +421,7 @@ impl PointSummary {
             x_ed: report.x_ed,
             margin_steady: report.steady.overall,
             margin_whole: report.margin.overall,
-            steady: KindSummary::of(&results.specs.steady),
+            steady: KindSummary::of(&results.specs.steady, &results.pattern),
             estimate_steady,
             base_deviation: results.base_deviation,
         })
