@@ -14,7 +14,7 @@ use crate::rows::{JOINTS, QUANTITIES, Row, UNITS, short};
 pub(crate) const CHANGE_PCT: f64 = 5.0;
 /// [%] A specification "stays almost the same" when it changes by at most this.
 pub(crate) const SAME_PCT: f64 = 10.0;
-/// [m] The hip "cannot be held high" when the highest reachable H_hmax at q_b = q_f = 0 is
+/// [m] The hip "cannot be held high" when the highest reachable H_hmax at the smallest slope is
 /// lower than at the largest slope by more than this.
 pub(crate) const HIP_DROP: f64 = 0.01;
 /// How many of the six torque and speed specifications must increase for "almost all".
@@ -352,41 +352,49 @@ fn equal_slopes<'a>(rows: &'a [Row], hip: &str) -> Vec<&'a Row> {
 fn fig9_claims(rows: &[Row], locate: &Locate<'_>) -> Vec<Claim> {
     let mut claims = Vec::new();
     let high = equal_slopes(rows, "highest");
-    let flat_first = high.first().is_some_and(|r| r.param("q_b") == 0.0);
-    let ends = (high.len() >= 2).then(|| [high[0], high[high.len() - 1]]);
+    let smallest = high.first().map_or(f64::NAN, |r| r.param("q_b"));
+    let flat_note = if smallest == 0.0 {
+        String::new()
+    } else {
+        format!(
+            " (q_b = q_f = 0 is not in the sweep: its smallest slope, {} rad, stands in for flat feet)",
+            short(smallest)
+        )
+    };
     // (a) the hip cannot be held high with flat feet.
     let hip = Trend::of(&high, |r| r.param("H_hmax"));
-    let (verdict, measured) = match (hip, flat_first) {
-        (Some(t), true) => (
+    let by_slope = high
+        .iter()
+        .filter(|r| r.outcome.is_ok())
+        .map(|r| format!("{}: {}", short(r.param("q_b")), short(r.param("H_hmax"))))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let (verdict, measured) = match hip {
+        Some(t) => (
             if t.last - t.first > HIP_DROP {
                 Verdict::Holds
             } else {
                 Verdict::Fails
             },
-            format!("highest reachable H_hmax [m]: {}", t.text()),
-        ),
-        (Some(t), false) => (
-            Verdict::Undetermined,
             format!(
-                "the sweep does not start at q_b = q_f = 0; H_hmax [m]: {}",
+                "highest reachable H_hmax [m]: {}; by slope [rad]: {by_slope}{flat_note}",
                 t.text()
             ),
         ),
-        (None, _) => (Verdict::Undetermined, "too few successful points".into()),
+        None => (Verdict::Undetermined, "too few successful points".into()),
     };
-    let why = if verdict == Verdict::Fails {
-        "the leg-reach limit (highest_hip with its minimum knee bend) does not depend on the \
-         foot slopes enough at this step length: the highest hip is set in single support, \
-         where the slopes play no part"
-            .to_string()
-    } else {
-        String::new()
+    let why = match (verdict, hip) {
+        (Verdict::Fails, Some(t)) => format!(
+            "the highest hip the legs reach rises by only {} cm from the smallest to the largest slope ({by_slope})",
+            short(100.0 * (t.last - t.first))
+        ),
+        _ => String::new(),
     };
     claims.push(Claim {
         figure: "Fig. 9".into(),
         claim: "with q_b = q_f = 0 the hip cannot be held high (large slopes let it stay high)".into(),
         rule: format!(
-            "with the highest hip the legs reach, H_hmax at q_b = q_f = 0 is more than {} cm below H_hmax at the largest slope",
+            "with the highest hip the legs reach, H_hmax at the smallest slope is more than {} cm below H_hmax at the largest slope",
             short(HIP_DROP * 100.0)
         ),
         measured,
@@ -427,7 +435,7 @@ fn fig9_claims(rows: &[Row], locate: &Locate<'_>) -> Vec<Claim> {
             figure: "Fig. 9".into(),
             claim: format!("{claim} ({hip_mode} hip)"),
             rule: format!(
-                "the knee's peak {} {} by more than {CHANGE_PCT} % from q_b = q_f = 0 to the largest slope",
+                "the knee's peak {} {} by more than {CHANGE_PCT} % from the smallest equal slope q_b = q_f to the largest",
                 QUANTITIES[quantity],
                 if rising { "rises" } else { "falls" }
             ),
@@ -463,7 +471,6 @@ fn fig9_claims(rows: &[Row], locate: &Locate<'_>) -> Vec<Claim> {
             set,
         ));
     }
-    let _ = ends;
     claims
 }
 
