@@ -82,12 +82,13 @@ fn starts_and_ends_standing_still() {
 fn joint_speeds_and_accelerations_match_finite_differences() {
     let b = robot();
     let pattern = plan(&b, &WalkParams::huang1999()).unwrap();
-    // Central differences with h = 1e-6 s: truncation ~h^2 |d3/dt3| < 1e-8; rounding
-    // ~1e-16 |q| / h ~ 1e-10 for speeds, ~1e-16 |v| / h ~ 1e-9 for accelerations; where a
-    // knot (a jump of the jerk, up to ~1e3 rad/s^3) falls inside [t - h, t + h] the
-    // acceleration difference errs by up to h |jump| / 2 ~ 5e-4.
+    // Central differences with h = 1e-6 s: truncation ~h^2 |d3/dt3| < 1e-9; rounding
+    // ~1e-16 |q| / h ~ 1e-10 for speeds, ~1e-16 |v| / h ~ 1e-9 for accelerations. A knot
+    // (a jump of the jerk, up to ~1e3 rad/s^3) inside [t - h, t + h] would add up to
+    // h |jump| / 2 ~ 5e-4 to the acceleration difference; the times 0.3 + 0.00731 k used
+    // here stay clear of the knots (measured worst: 1.8e-9 rad/s and 8.2e-9 rad/s^2).
     let h = 1e-6;
-    let (tol_v, tol_a) = (1e-6, 1e-3);
+    let (tol_v, tol_a) = (1e-8, 1e-7);
     let mut worst = (0.0f64, 0.0f64);
     let mut t = 0.3;
     while t < pattern.duration() {
@@ -100,6 +101,7 @@ fn joint_speeds_and_accelerations_match_finite_differences() {
         }
         t += 0.00731;
     }
+    eprintln!("worst speed / acceleration error vs finite differences: {worst:?}");
     assert!(
         worst.0 < tol_v && worst.1 < tol_a,
         "worst speed / acceleration error {worst:?}"
@@ -157,6 +159,7 @@ fn zmp_matches_momentum_rates_along_the_walk() {
         let _ = fx;
         worst = worst.max((x - s.zmp_x).abs());
     }
+    eprintln!("worst ZMP difference to momentum rates: {worst} m");
     assert!(worst < tol, "worst ZMP difference {worst} m");
 }
 
