@@ -1,6 +1,5 @@
 //! Errors of walkspec-gait.
 
-use walkspec_model::ModelError;
 use walkspec_spline::SplineError;
 
 /// Everything that can go wrong in walkspec-gait.
@@ -94,9 +93,6 @@ pub enum GaitError {
     /// are numerically extreme).
     #[error("trajectory spline: {0}")]
     Spline(#[from] SplineError),
-    /// A kinematics call failed.
-    #[error("kinematics: {0}")]
-    Model(#[from] ModelError),
 }
 
 impl GaitError {

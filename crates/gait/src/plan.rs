@@ -2,7 +2,9 @@
 //! hip x (eq. 5) as a linear function of `(x_sd, x_ed)`; and the per-time evaluation shared
 //! by the search, [`crate::Pattern::eval`] and [`crate::Pattern::sample`].
 
-use walkspec_model::{Biped, LinkState, Motion2, NLINKS, NQ, Pose2, Side, leg_ik, link_states};
+use walkspec_model::{
+    Biped, LinkState, ModelError, Motion2, NLINKS, NQ, Pose2, Side, leg_ik, link_states,
+};
 use walkspec_spline::CubicSpline;
 use walkspec_zmp::{FootContact, SupportRule, support_interval_from_points, zmp_x_from_states};
 
@@ -223,10 +225,10 @@ impl Frame {
         biped: &Biped,
         x_sd: f64,
         x_ed: f64,
-    ) -> Result<Kin, (Side, GaitError)> {
+    ) -> Result<Kin, (Side, ModelError)> {
         let hip = self.hip(x_sd, x_ed);
-        let r = leg_ik(biped, &hip, &self.right).map_err(|e| (Side::Right, e.into()))?;
-        let l = leg_ik(biped, &hip, &self.left).map_err(|e| (Side::Left, e.into()))?;
+        let r = leg_ik(biped, &hip, &self.right).map_err(|e| (Side::Right, e))?;
+        let l = leg_ik(biped, &hip, &self.left).map_err(|e| (Side::Left, e))?;
         Ok(Kin {
             q: [
                 hip.pos.x, hip.pos.z, 0.0, r.angle[0], r.angle[1], r.angle[2], l.angle[0],
@@ -353,5 +355,27 @@ impl WalkPlan {
             v: [0.0; NQ],
             a: [0.0; NQ],
         })
+    }
+}
+
+/// Why a leg's inverse kinematics failed, in words.
+pub(crate) fn leg_failure(side: Side, e: &ModelError) -> String {
+    let side = match side {
+        Side::Right => "right",
+        Side::Left => "left",
+    };
+    match e {
+        ModelError::Unreachable {
+            distance,
+            min_reach,
+            max_reach,
+            ..
+        } => format!(
+            "the {side} leg cannot reach its ankle: hip-ankle distance {distance:.6} m outside [{min_reach}, {max_reach}] m"
+        ),
+        ModelError::Singular { distance } => format!(
+            "the {side} leg is stretched straight (hip-ankle distance {distance:.6} m, knee bend below ~2e-5 rad)"
+        ),
+        other => format!("{side} leg: {other}"),
     }
 }

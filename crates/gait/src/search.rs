@@ -18,7 +18,7 @@
 use rayon::prelude::*;
 use walkspec_zmp::{MarginReport, SupportRule, signed_margin};
 
-use crate::plan::{Frame, WalkPlan, sample_times, zmp_of};
+use crate::plan::{Frame, WalkPlan, leg_failure, sample_times, zmp_of};
 use crate::{GaitError, WalkParams};
 
 /// What the search found (or, for [`crate::plan_with`], the margins of the given
@@ -157,7 +157,7 @@ impl<'a> Evaluator<'a> {
             let f = &self.frames[i];
             let k = f
                 .kin(b, x_sd, x_ed)
-                .map_err(|(side, e)| (f.t, format!("{side:?} leg: {e}")))?;
+                .map_err(|(side, e)| (f.t, leg_failure(side, &e)))?;
             let x = zmp_of(b, &k).map_err(|e| (f.t, zmp_reason(e)))?;
             Ok(signed_margin(x, self.support[i]))
         };
@@ -233,7 +233,7 @@ impl<'a> Evaluator<'a> {
             };
             let k = f
                 .kin(b, x_sd, x_ed)
-                .map_err(|(side, e)| infeasible(format!("{side:?} leg: {e}")))?;
+                .map_err(|(side, e)| infeasible(leg_failure(side, &e)))?;
             let x = zmp_of(b, &k).map_err(|e| infeasible(zmp_reason(e)))?;
             let m = signed_margin(x, self.support[j]);
             let mp = signed_margin(x, f.support(SupportRule::PivotAware));

@@ -342,3 +342,62 @@ fn reach_check_distance_matches_a_dense_scan() {
         assert!(d <= scan + 1e-12 && scan - d < 1e-8, "{d} vs scan {scan}");
     }
 }
+
+#[test]
+fn spline_conditions_are_met() {
+    use crate::curve::{
+        Condition, EndState, spline_with_conditions, spline_with_ends, third_derivative,
+    };
+    // Solved conditions hold to rounding of a 4x4 solve on unit responses: 1e-9.
+    let tol = 1e-9;
+    let s = spline_with_ends(
+        &[0.0, 0.4, 1.0],
+        &[0.0, 1.0, 0.5],
+        EndState {
+            slope: 0.3,
+            curvature: -2.0,
+        },
+        EndState {
+            slope: -0.1,
+            curvature: 4.0,
+        },
+    )
+    .unwrap();
+    assert!((s.derivative(0.0) - 0.3).abs() < tol && (s.second_derivative(0.0) + 2.0).abs() < tol);
+    assert!((s.derivative(1.0) + 0.1).abs() < tol && (s.second_derivative(1.0) - 4.0).abs() < tol);
+    assert!((s.value(0.4) - 1.0).abs() < 1e-12);
+    let c = |t: f64, t_ref: Option<f64>, order: u8, target: f64| Condition {
+        t,
+        t_ref,
+        order,
+        target,
+    };
+    let knots = [0.0, 0.3, 0.6, 1.0, 1.3, 1.6, 2.0, 2.3, 2.6, 3.0];
+    let values = [0.0, 0.0, 0.0, 1.0, 2.0, 2.0, 3.0, 0.0, 0.0, 4.0];
+    let s = spline_with_conditions(
+        &knots,
+        &values,
+        0.0,
+        0.0,
+        &[1, 2, 7, 8],
+        &[
+            c(0.0, None, 2, 0.0),
+            c(1.0, Some(2.0), 1, 0.0),
+            c(3.0, None, 3, 5.0),
+            c(3.0, None, 2, 1.0),
+        ],
+    )
+    .unwrap();
+    assert!(s.second_derivative(0.0).abs() < tol);
+    assert!((s.derivative(1.0) - s.derivative(2.0)).abs() < tol);
+    assert!((third_derivative(&s, 3.0, true) - 5.0).abs() < tol);
+    assert!((s.second_derivative(3.0) - 1.0).abs() < tol);
+    assert!(s.derivative(0.0).abs() < 1e-12 && s.derivative(3.0).abs() < 1e-12);
+    for (t, v) in knots
+        .iter()
+        .zip(values.iter())
+        .filter(|(t, _)| ![0.3, 0.6, 2.3, 2.6].contains(*t))
+    {
+        assert!((s.value(*t) - v).abs() < 1e-12);
+    }
+}
