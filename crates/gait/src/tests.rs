@@ -401,3 +401,23 @@ fn spline_conditions_are_met() {
         assert!((s.value(*t) - v).abs() < 1e-12);
     }
 }
+
+#[test]
+fn eval_fallback_pulls_an_unreachable_ankle_within_reach() {
+    let (b, _, plan) = setup();
+    let mut f = plan.frame(plan.timeline.t0 + 0.5);
+    // Move the right ankle 0.9 m below the hip: beyond the 0.8 m leg.
+    let hip = f.hip(0.18, 0.15);
+    f.right.pos.x = hip.pos.x;
+    f.right.pos.z = hip.pos.z - 0.9;
+    assert!(f.kin(&b, 0.18, 0.15).is_err());
+    let k = plan.kin_within_reach(&f, 0.18, 0.15);
+    assert!(
+        k.q.iter()
+            .chain(k.v.iter())
+            .chain(k.a.iter())
+            .all(|x| x.is_finite())
+    );
+    // The leg is then straight to within the 1e-6 m pull: knee bend ~ sqrt(8e-6 / 0.32).
+    assert!(k.q[4] > 0.0 && k.q[4] < 0.01, "knee {}", k.q[4]);
+}
