@@ -278,3 +278,21 @@ fn every_bundled_figure_point_plans_and_simulates_upright() {
         }
     }
 }
+
+#[test]
+fn an_inline_base_walk_replaces_the_default() {
+    let mut walk = WalkParams::huang1999();
+    walk.steps = 6;
+    walk.apex_height = 0.17;
+    let text = format!(
+        "(name: \"inline\", title: \"Inline walk\", walk: Some({}), series: [(label: \"q\", points: [{{\"q_b\": 0.2}}])])",
+        walk.to_ron_string()
+    );
+    let s = spec(&text).unwrap();
+    let pts = expand(&s, false).unwrap();
+    assert_eq!(pts.len(), 1);
+    assert_eq!(pts[0].walk.steps, 6);
+    assert_eq!(pts[0].walk.apex_height, 0.17);
+    assert_eq!(pts[0].walk.lift_off_slope, 0.2);
+    assert_eq!(pts[0].hip, HipMode::Fixed, "default hip mode");
+}
