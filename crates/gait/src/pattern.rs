@@ -144,6 +144,14 @@ impl Pattern {
         (self.plan.timeline.t0, self.plan.timeline.t_f)
     }
 
+    /// [s] Start of step `k` (0-based; `k = steps` gives the end of the last step): the
+    /// paper's `k T_c`, where step k's swing foot (the right for even k, the left for odd k,
+    /// ankle from `k D_s` to `(k+2) D_s`) starts its toe pivot. Step 0 starts after the
+    /// standing time and one step period of hip start-up: `stand + T_c`.
+    pub fn step_time(&self, k: usize) -> f64 {
+        self.plan.timeline.t0 + k as f64 * self.plan.timeline.tc
+    }
+
     /// The search's result (or the margins of the given `(x_sd, x_ed)` for [`plan_with`]).
     pub fn search(&self) -> &SearchReport {
         &self.report

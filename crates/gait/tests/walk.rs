@@ -41,6 +41,12 @@ fn default_walk_has_a_positive_sole_hull_margin() {
     assert_eq!(min, s.margin.overall);
     let (ws, we) = pattern.steady_window();
     assert!((we - ws - 2.0 * p.step_period).abs() < 1e-12);
+    assert_eq!(ws, pattern.step_time(1));
+    assert_eq!(pattern.walking_window().0, pattern.step_time(0));
+    assert!((pattern.step_time(0) - (p.stand + p.step_period)).abs() < 1e-12);
+    // At step 1's start the right foot lands (heel strike) and the left starts its toe pivot.
+    let s1 = pattern.eval(pattern.step_time(1) + 1e-6);
+    assert_eq!(s1.contacts, [FootContact::HeelPivot, FootContact::ToePivot]);
 }
 
 #[test]
