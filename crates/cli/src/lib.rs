@@ -46,7 +46,7 @@ where
             };
         }
     };
-    match commands::dispatch(cli.command, stdout, stderr) {
+    match commands::dispatch(cli.command, stdout) {
         Ok(()) => EXIT_OK,
         Err(e) => {
             let _ = writeln!(stderr, "walkspec: error: {e}");

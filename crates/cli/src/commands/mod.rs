@@ -18,12 +18,10 @@ use crate::args::Command;
 use crate::error::{CliError, CliResult};
 use crate::input::load;
 
-/// Runs one parsed command.
-pub(crate) fn dispatch(
-    command: Command,
-    stdout: &mut dyn Write,
-    _stderr: &mut dyn Write,
-) -> CliResult<()> {
+/// Runs one parsed command. Results and summaries go to `stdout`; the progress bar of
+/// `sweep` draws on the process's stderr (hidden when it is not a terminal); errors are
+/// returned to the caller.
+pub(crate) fn dispatch(command: Command, stdout: &mut dyn Write) -> CliResult<()> {
     match command {
         Command::Init(a) => init::run(&a, stdout),
         Command::Plan(a) => plan::run(&a, stdout),
