@@ -74,6 +74,8 @@ pub(crate) struct Summary {
     pub(crate) threads: usize,
     /// [s] Wall time per stage.
     pub(crate) stages: Vec<(&'static str, f64)>,
+    /// [s] Time of each drawing task.
+    pub(crate) drawn: Vec<(String, f64)>,
 }
 
 /// Reads and expands `fixtures/sweeps/<name>.ron`; errors name the file, line and column.
@@ -360,12 +362,57 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
     );
     bar.set_prefix("sweeps");
     let threads = opts.jobs.unwrap_or_else(rayon::current_num_threads);
+
+    // The default walk first: the animation needs it.
+    let default_start = Instant::now();
+    let default = run(&base).map_err(|e| anyhow!("the default walk failed: {e}"))?;
+    let default_seconds = default_start.elapsed().as_secs_f64();
+    let gif = opts.out.join("walk.gif");
+    let still = opts.out.join("walk_still.png");
+    // The still: mid single support of the first steady step.
+    let still_at = default.steady_window.0 + 0.5 * (step + base.walk.double_support);
+    plots::register_font()?;
+    let animate = || -> anyhow::Result<f64> {
+        let t0 = Instant::now();
+        let motion = Motion {
+            t: default.simulation.t.clone(),
+            q: default.simulation.q.clone(),
+            force: default.simulation.contact_force.clone(),
+        };
+        anim::write_gif(&gif, &still, still_at, &base.robot, &motion)?;
+        Ok(t0.elapsed().as_secs_f64())
+    };
+
+    // The sweeps; with two or more workers the (serial) GIF encoding runs beside them on its
+    // own thread, so it costs no wall time of its own.
     let sweep_start = Instant::now();
-    let outcomes = run_sweep(&all, &base, Some(threads), &|n| bar.set_position(n as u64));
+    let (outcomes, gif_seconds) = std::thread::scope(|scope| {
+        let side = (threads >= 2).then(|| scope.spawn(animate));
+        let outcomes = run_sweep(&all, &base, Some(threads), &|n| bar.set_position(n as u64));
+        let gif_seconds = match side {
+            Some(handle) => handle
+                .join()
+                .map_err(|_| anyhow!("the animation thread panicked"))
+                .and_then(|r| r),
+            None => Err(anyhow!("not run yet")),
+        };
+        (outcomes, gif_seconds)
+    });
     let sweep_seconds = sweep_start.elapsed().as_secs_f64();
     bar.finish_and_clear();
+    let gif_seconds = match gif_seconds {
+        Ok(secs) => secs,
+        Err(_) if threads < 2 => animate()?,
+        Err(e) => return Err(e),
+    };
 
-    let mut stages = vec![("sweep points", sweep_seconds)];
+    let mut stages = vec![
+        ("default walk", default_seconds),
+        ("sweep points", sweep_seconds),
+    ];
+    if threads < 2 {
+        stages.push(("animation", gif_seconds));
+    }
     let mut clock = Instant::now();
     let mut lap = |name: &'static str, stages: &mut Vec<(&'static str, f64)>| {
         stages.push((name, clock.elapsed().as_secs_f64()));
@@ -410,34 +457,22 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
     }
     let wanted = wanted.into_inner();
 
-    // The default walk and those reruns, in parallel (input order, deterministic).
+    // Those reruns, in parallel (input order, deterministic).
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .map_err(|e| anyhow!("cannot start {threads} worker threads: {e}"))?;
     let reruns: Vec<Option<(Results, f64)>> = pool.install(|| {
-        let mut jobs: Vec<Option<&SweepPoint>> = vec![None];
-        jobs.extend(
-            wanted
-                .iter()
-                .map(|&(f, k)| Some(&figs[f].outcomes[k].point)),
-        );
-        jobs.par_iter()
-            .map(|job| {
-                let inputs = match job {
-                    None => base.clone(),
-                    Some(p) => point_inputs(&base, p).ok()?,
-                };
+        wanted
+            .par_iter()
+            .map(|&(f, k)| {
+                let inputs = point_inputs(&base, &figs[f].outcomes[k].point).ok()?;
                 let results = run(&inputs).ok()?;
                 Some((results, inputs.walk.step_period))
             })
             .collect()
     });
-    let Some((default, _)) = &reruns[0] else {
-        let err = run(&base).err().map_or_else(String::new, |e| e.to_string());
-        bail!("the default walk failed: {err}");
-    };
-    lap("default walk and peak reruns", &mut stages);
+    lap("peak reruns", &mut stages);
 
     // Pass 2: the claims, with the peaks located.
     let mut claims = Vec::new();
@@ -445,7 +480,7 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
         let locate = |row: &Row, quantity: usize, joint: usize| -> Option<String> {
             let k = fig.rows.iter().position(|r| std::ptr::eq(r, row))?;
             let i = wanted.iter().position(|&w| w == (f, k))?;
-            let (results, step) = reruns[i + 1].as_ref()?;
+            let (results, step) = reruns[i].as_ref()?;
             Some(locate_peak(results, *step, quantity, joint))
         };
         claims.extend(report::claims(&[fig.figure_rows()], &locate));
@@ -486,44 +521,44 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
     write(&opts.out.join("report.md"), &md, &mut files)?;
 
     // The drawings, in parallel: one task per file group.
-    let cycle = cycle_of(default, step);
+    let cycle = cycle_of(&default, step);
     let torque_stem = opts.out.join("torques_cycle");
     let zmp_stem = opts.out.join("zmp_cycle");
-    let gif = opts.out.join("walk.gif");
-    let still = opts.out.join("walk_still.png");
-    // The still: mid single support of the first steady step.
-    let still_at = default.steady_window.0 + 0.5 * (step + base.walk.double_support);
-    plots::register_font()?;
-    let mut tasks: Vec<Box<dyn Fn() -> anyhow::Result<()> + Sync + '_>> = Vec::new();
-    tasks.push(Box::new(|| {
-        let motion = Motion {
-            t: default.simulation.t.clone(),
-            q: default.simulation.q.clone(),
-            force: default.simulation.contact_force.clone(),
-        };
-        anim::write_gif(&gif, &still, still_at, &base.robot, &motion).map(|_| ())
-    }));
-    tasks.push(Box::new(|| plots::torque_series(&torque_stem, &cycle)));
-    tasks.push(Box::new(|| plots::zmp_series(&zmp_stem, &cycle)));
+    type Task<'t> = (String, Box<dyn Fn() -> anyhow::Result<()> + Sync + 't>);
+    let mut tasks: Vec<Task<'_>> = Vec::new();
+    tasks.push((
+        "torques_cycle".into(),
+        Box::new(|| plots::torque_series(&torque_stem, &cycle)),
+    ));
+    tasks.push((
+        "zmp_cycle".into(),
+        Box::new(|| plots::zmp_series(&zmp_stem, &cycle)),
+    ));
     for fig in &figs {
         let stem = opts.out.join(&fig.sweep.name);
-        tasks.push(Box::new(move || {
-            plots::bar_grid(&stem, &fig.sweep.title, &fig.rows)
-        }));
+        tasks.push((
+            fig.sweep.name.clone(),
+            Box::new(move || plots::bar_grid(&stem, &fig.sweep.title, &fig.rows)),
+        ));
         if !fig.dense.is_empty() {
             let dstem = opts.out.join(format!("{}_dense", fig.sweep.name));
             let title = format!("{} (dense)", fig.sweep.title);
-            tasks.push(Box::new(move || {
-                plots::curve_grid(&dstem, &title, &fig.dense)
-            }));
+            tasks.push((
+                format!("{}_dense", fig.sweep.name),
+                Box::new(move || plots::curve_grid(&dstem, &title, &fig.dense)),
+            ));
         }
     }
-    pool.install(|| {
+    let mut drawn = vec![("walk.gif".to_string(), gif_seconds)];
+    drawn.extend(pool.install(|| {
         tasks
             .par_iter()
-            .map(|t| t())
-            .collect::<anyhow::Result<Vec<()>>>()
-    })?;
+            .map(|(name, task)| {
+                let t0 = Instant::now();
+                task().map(|()| (name.clone(), t0.elapsed().as_secs_f64()))
+            })
+            .collect::<anyhow::Result<Vec<(String, f64)>>>()
+    })?);
     drop(tasks);
     files.extend([
         torque_stem.with_extension("png"),
@@ -533,7 +568,7 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
         gif,
         still,
     ]);
-    lap("plots and animation", &mut stages);
+    lap("plots", &mut stages);
     Ok(Summary {
         files,
         figures,
@@ -543,6 +578,7 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
         total_seconds: started.elapsed().as_secs_f64(),
         threads,
         stages,
+        drawn,
     })
 }
 
@@ -612,6 +648,12 @@ pub(crate) fn command(root: &Path, flags: &crate::flags::ReproduceFigures) -> an
         .map(|(name, secs)| format!("{name} {secs:.2} s"))
         .collect();
     println!("stages: {}", stages.join(", "));
+    let drawn: Vec<String> = s
+        .drawn
+        .iter()
+        .map(|(name, secs)| format!("{name} {secs:.2} s"))
+        .collect();
+    println!("drawing: {}", drawn.join(", "));
     Ok(())
 }
 
