@@ -240,8 +240,21 @@ pub(crate) fn locate_peak(results: &Results, step: f64, quantity: usize, joint: 
         (Phase::Stand, _) => "standing",
     };
     let into = ((p.time - results.steady_window.0) / step).rem_euclid(1.0) * 100.0;
+    // The simulated ground force on each foot then (a swing foot touching the ground shows).
+    let sim = &results.simulation;
+    let k = sim
+        .t
+        .partition_point(|&t| t < p.time)
+        .min(sim.t.len().saturating_sub(1));
+    let feet = sim.contact_force.get(k).map_or(String::new(), |f| {
+        format!(
+            "; simulated ground force on the feet R {:.0} N, L {:.0} N",
+            f[0][1] + f[1][1],
+            f[2][1] + f[3][1]
+        )
+    });
     format!(
-        "{side} {} at t = {} s, {:.0} % into its step, {}, {role}; signed value {}",
+        "{side} {} at t = {} s, {:.0} % into its step, {}, {role}; signed value {}{feet}",
         JOINTS[joint],
         short(p.time),
         into,
