@@ -11,8 +11,8 @@
 //! walkspec's side: the criterion bench `walkspec-dynamics/multibody` (median of
 //! `estimates.json`), and, timed here in a release build (the command re-runs itself with
 //! `cargo run --release` when built without optimisations), simulation steps with four foot
-//! contacts in both simulation modes, mirroring MuJoCo's `stand` and `drop` scenarios, and the
-//! gait planner's default walk with its search.
+//! contacts in both simulation modes, mirroring MuJoCo's `stand` and `drop` scenarios, the
+//! gait planner's default walk with its search, and the whole pipeline on a 6-step walk.
 
 use std::ffi::OsString;
 use std::fmt::Write as _;
@@ -161,6 +161,7 @@ pub(crate) fn run(root: &Path, cmd: &BenchPeers) -> Result<()> {
         run_mujoco(&paths, &sizes, &mut rows)?;
         run_walkspec_sim(&sizes, &mut rows)?;
         run_walkspec_plan(&sizes, &mut rows)?;
+        run_walkspec_pipeline(&sizes, &mut rows)?;
     }
     println!("\n{}", table(&rows));
     println!("bench-peers: done ({})", machine_note());
@@ -664,6 +665,7 @@ fn run_walkspec_sim(s: &Sizes, rows: &mut Rows) -> Result<()> {
                         Ok(spent) => rows.push(&key, s.ws_steps as f64 / spent),
                         Err(e) => {
                             rows.note(format!("{}: {e:#}", &key[3..]));
+                            rows.push(&format!("div:{key}"), 1.0);
                             continue;
                         }
                     }
@@ -709,6 +711,30 @@ fn run_walkspec_plan(s: &Sizes, rows: &mut Rows) -> Result<()> {
     times.sort_by(f64::total_cmp);
     rows.push("ws:plan default", times[times.len() / 2]);
     rows.note(format!("default walk: {} steps", walk.steps));
+    Ok(())
+}
+
+/// The whole pipeline on the default walk lengthened to 6 steps (plan with search, settle,
+/// motion-driven simulation, specifications, estimate) [ns per run], one workspace reused.
+fn run_walkspec_pipeline(s: &Sizes, rows: &mut Rows) -> Result<()> {
+    let mut inputs = walkspec_pipeline::Inputs::huang1999();
+    inputs.walk.steps = 6;
+    let mut ws = walkspec_pipeline::Workspace::new(&inputs);
+    let reps = s.plan_reps.div_ceil(3);
+    let mut times = Vec::with_capacity(reps);
+    for _ in 0..reps {
+        let t0 = Instant::now();
+        let r = walkspec_pipeline::run_with(&mut ws, &inputs)
+            .context("the pipeline on the 6-step walk")?;
+        times.push(t0.elapsed().as_secs_f64() * 1e9);
+        std::hint::black_box(&r);
+    }
+    times.sort_by(f64::total_cmp);
+    rows.push("ws:pipeline 6 steps", times[times.len() / 2]);
+    rows.note(format!(
+        "pipeline: simulation with {:?}, dt {} s, output every {} s",
+        inputs.sim.integrator, inputs.sim.dt, inputs.sim.output_interval
+    ));
     Ok(())
 }
 
@@ -769,7 +795,21 @@ fn table(rows: &Rows) -> String {
                 for dt in ["0.0001", "0.001"] {
                     let w = format!("ws:sim {mode} {kind} {scenario} dt={dt}");
                     let p = format!("mj:{peer} {scenario} dt={dt}");
-                    let (Some(wv), Some(pv)) = (rows.median(&w), rows.median(&p)) else {
+                    let Some(pv) = rows.median(&p) else {
+                        continue;
+                    };
+                    let Some(wv) = rows.median(&w) else {
+                        if rows.median(&format!("div:{w}")).is_some() {
+                            lines.push(Line {
+                                op: format!(
+                                    "sim step, {mode}-driven, {kind}, {scenario}, dt {dt} s"
+                                ),
+                                walkspec: "diverged (see note)".to_string(),
+                                peer: format!("{:.0} k/s (MuJoCo {peer})", pv / 1e3),
+                                ratio: "-".to_string(),
+                                target: "unstable at this dt".to_string(),
+                            });
+                        }
                         continue;
                     };
                     let acc = rows.median(&format!("acc:{w}"));
@@ -787,6 +827,15 @@ fn table(rows: &Rows) -> String {
                 }
             }
         }
+    }
+    if let Some(v) = rows.median("ws:pipeline 6 steps") {
+        lines.push(Line {
+            op: "pipeline (plan, simulate, specs), 6-step walk".to_string(),
+            walkspec: format!("{:.0} ms", v / 1e6),
+            peer: "-".to_string(),
+            ratio: "-".to_string(),
+            target: format!("<= 250 ms: {}", if v <= 250e6 { "met" } else { "MISSED" }),
+        });
     }
     if let Some(v) = rows.median("ws:plan default") {
         lines.push(Line {
