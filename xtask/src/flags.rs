@@ -53,7 +53,7 @@ pub(crate) struct ReproduceFigures {
     /// Run only one figure's sweep.
     #[arg(long, value_parser = ["fig7", "fig8", "fig9"])]
     pub(crate) only: Option<String>,
-    /// Output folder (created if missing).
+    /// Output folder (created if missing); a relative path is taken from the workspace root.
     #[arg(long, default_value = "target/figures")]
     pub(crate) out: PathBuf,
     /// Worker threads (default: all cores). Results are identical for any value.

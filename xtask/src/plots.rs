@@ -157,7 +157,10 @@ pub(crate) fn bar_grid(stem: &Path, title: &str, rows: &[Row]) -> anyhow::Result
                     .margin(8)
                     .x_label_area_size(if slots.len() > 10 { 70 } else { 55 })
                     .y_label_area_size(60)
-                    .build_cartesian_2d((0..n_slots as i32 - 1).into_segmented(), 0.0..ymax)
+                    .build_cartesian_2d(
+                        (0..(n_slots as i32 - 1).max(1)).into_segmented(),
+                        0.0..ymax,
+                    )
                     .map_err(draw_err)?;
                 let label_of = |v: &SegmentValue<i32>| -> String {
                     match v {
@@ -538,4 +541,67 @@ pub(crate) fn zmp_series(stem: &Path, cycle: &Cycle) -> anyhow::Result<()> {
             Ok(())
         }
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rows::Measured;
+
+    fn row(series: &str, value: f64, ok: bool) -> Row {
+        Row {
+            series: series.into(),
+            hip: "fixed".into(),
+            point: 0,
+            swept: vec![("H_ao".into(), value)],
+            params: [value, 0.78, 0.74, 0.35, 0.35],
+            outcome: if ok {
+                Ok(Measured {
+                    x_sd: 0.1,
+                    x_ed: 0.1,
+                    margin: 0.02,
+                    peaks: [[100.0, 200.0, 50.0], [4.0, 5.0, 3.0], [300.0, 250.0, 100.0]],
+                })
+            } else {
+                Err("unreachable".into())
+            },
+        }
+    }
+
+    /// Degenerate inputs (one point, every point failed, an empty cycle) still draw.
+    #[test]
+    fn degenerate_inputs_draw_without_panicking() {
+        let dir = std::env::temp_dir().join(format!("xtask-plots-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let one = [row("a", 0.15, true)];
+        bar_grid(&dir.join("one"), "one", &one).unwrap();
+        curve_grid(&dir.join("one_dense"), "one", &one).unwrap();
+        let failed = [row("a", 0.1, false), row("b", 0.2, false)];
+        bar_grid(&dir.join("failed"), "failed", &failed).unwrap();
+        curve_grid(&dir.join("failed_dense"), "failed", &failed).unwrap();
+        let empty = Cycle {
+            start: 0.0,
+            t: vec![],
+            tau: vec![],
+            cop: vec![],
+            t_plan: vec![],
+            zmp: vec![],
+            support: vec![],
+        };
+        torque_series(&dir.join("torques"), &empty).unwrap();
+        zmp_series(&dir.join("zmp"), &empty).unwrap();
+        for stem in [
+            "one",
+            "one_dense",
+            "failed",
+            "failed_dense",
+            "torques",
+            "zmp",
+        ] {
+            let png = std::fs::read(dir.join(format!("{stem}.png"))).unwrap();
+            assert!(png.starts_with(b"\x89PNG"), "{stem}");
+        }
+        assert_eq!(swept_axis(&one), "H_ao [m]");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
