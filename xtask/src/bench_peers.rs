@@ -912,6 +912,17 @@ fn table(rows: &Rows) -> String {
     for n in &rows.notes {
         let _ = writeln!(out, "note: {n}");
     }
+    let _ = writeln!(
+        out,
+        "\nevery round ([ns] per call, [1/s] steps, [m] errors; pin: Pinocchio, mj: MuJoCo, ws: walkspec):"
+    );
+    for (key, values) in &rows.values {
+        if key.starts_with("div:") {
+            continue;
+        }
+        let v: Vec<String> = values.iter().map(|x| format!("{x:.4}")).collect();
+        let _ = writeln!(out, "  {key}: {}", v.join(" "));
+    }
     out
 }
 
