@@ -157,6 +157,30 @@ impl Biped {
         self.leg_length() + self.foot.ankle_height
     }
 
+    /// [kg] Link masses in the link order
+    /// `[trunk, thigh_R, shin_R, foot_R, thigh_L, shin_L, foot_L]` (see [`crate::NLINKS`]).
+    pub fn link_masses(&self) -> [f64; 7] {
+        let (t, th, sh, f) = (
+            self.trunk.mass,
+            self.thigh.mass,
+            self.shin.mass,
+            self.foot.mass,
+        );
+        [t, th, sh, f, th, sh, f]
+    }
+
+    /// [kg m^2] Link pitch inertias about their centres of mass, in the link order of
+    /// [`Biped::link_masses`].
+    pub fn link_inertias(&self) -> [f64; 7] {
+        let (t, th, sh, f) = (
+            self.trunk.inertia,
+            self.thigh.inertia,
+            self.shin.inertia,
+            self.foot.inertia,
+        );
+        [t, th, sh, f, th, sh, f]
+    }
+
     /// [m] Heel point `(x, z)` in the foot frame (relative to the ankle).
     pub fn heel_point(&self) -> [f64; 2] {
         [-self.foot.heel_length, -self.foot.ankle_height]

@@ -207,15 +207,7 @@ pub fn center_of_mass_state(
     a: &[f64; NQ],
 ) -> PointState {
     let links = link_states(biped, q, v, a);
-    let masses = [
-        biped.trunk.mass,
-        biped.thigh.mass,
-        biped.shin.mass,
-        biped.foot.mass,
-        biped.thigh.mass,
-        biped.shin.mass,
-        biped.foot.mass,
-    ];
+    let masses = biped.link_masses();
     let mut out = PointState::default();
     let mut total = 0.0;
     for (m, l) in masses.iter().zip(links.iter()) {

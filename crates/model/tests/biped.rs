@@ -219,3 +219,15 @@ fn error_type_is_send_sync_static() {
     fn check<T: Send + Sync + 'static + std::error::Error>() {}
     check::<ModelError>();
 }
+
+#[test]
+fn link_masses_and_inertias_follow_the_link_order() {
+    let b = Biped::huang1999();
+    let m = b.link_masses();
+    assert_eq!(m, [36.0, 7.0, 3.7, 1.3, 7.0, 3.7, 1.3]);
+    assert!((m.iter().sum::<f64>() - b.total_mass()).abs() < 1e-12);
+    assert_eq!(
+        b.link_inertias(),
+        [0.69, 0.16, 0.08, 0.01, 0.16, 0.08, 0.01]
+    );
+}

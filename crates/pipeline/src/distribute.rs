@@ -116,15 +116,7 @@ mod tests {
     /// Moment about `about_x` of the weights of `links` (link order of walkspec-model).
     fn weight_moment(biped: &Biped, q: &[f64; 9], links: &[usize], about_x: f64) -> f64 {
         let poses = link_poses(biped, q);
-        let m = [
-            biped.trunk.mass,
-            biped.thigh.mass,
-            biped.shin.mass,
-            biped.foot.mass,
-            biped.thigh.mass,
-            biped.shin.mass,
-            biped.foot.mass,
-        ];
+        let m = biped.link_masses();
         links
             .iter()
             .map(|&i| m[i] * biped.gravity * (poses[i].com[0] - about_x))

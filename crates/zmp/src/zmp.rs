@@ -18,28 +18,12 @@ use crate::ZmpError;
 
 /// [kg] Link masses in the link order `[trunk, thigh_R, shin_R, foot_R, thigh_L, shin_L, foot_L]`.
 pub fn link_masses(biped: &Biped) -> [f64; NLINKS] {
-    [
-        biped.trunk.mass,
-        biped.thigh.mass,
-        biped.shin.mass,
-        biped.foot.mass,
-        biped.thigh.mass,
-        biped.shin.mass,
-        biped.foot.mass,
-    ]
+    biped.link_masses()
 }
 
 /// [kg m^2] Link pitch inertias about their centres of mass, in link order.
 fn link_inertias(biped: &Biped) -> [f64; NLINKS] {
-    [
-        biped.trunk.inertia,
-        biped.thigh.inertia,
-        biped.shin.inertia,
-        biped.foot.inertia,
-        biped.thigh.inertia,
-        biped.shin.inertia,
-        biped.foot.inertia,
-    ]
+    biped.link_inertias()
 }
 
 /// [m] World x of the ZMP of the motion `(q, v, a)` on level ground at height
