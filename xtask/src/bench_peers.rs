@@ -751,31 +751,46 @@ struct Line {
 /// (walkspec / peer = speed-up).
 fn table(rows: &Rows) -> String {
     let mut lines = Vec::new();
-    let ns_pairs = [
-        ("rnea", "ws:rnea", "pin:rnea", Some(8.0)),
-        ("aba", "ws:aba", "pin:aba (default LOCAL)", Some(8.0)),
+    // Where Pinocchio has two variants (LOCAL and WORLD conventions), the faster one.
+    let ns_pairs: [(&str, &str, &[&str], Option<f64>); 6] = [
+        ("rnea", "ws:rnea", &["pin:rnea"], Some(8.0)),
+        (
+            "aba",
+            "ws:aba",
+            &["pin:aba (default LOCAL)", "pin:aba (WORLD)"],
+            Some(8.0),
+        ),
         (
             "nonlinear_effects",
             "ws:nonlinear_effects",
-            "pin:nonLinearEffects",
+            &["pin:nonLinearEffects"],
             Some(8.0),
         ),
-        ("crba", "ws:crba", "pin:crba (default LOCAL)", Some(3.0)),
+        (
+            "crba",
+            "ws:crba",
+            &["pin:crba (default LOCAL)", "pin:crba (WORLD)"],
+            Some(3.0),
+        ),
         (
             "center_of_mass",
             "ws:center_of_mass",
-            "pin:centerOfMass(q)",
+            &["pin:centerOfMass(q)"],
             None,
         ),
         (
             "contact_points (fk q, v)",
             "ws:contact_points",
-            "pin:forwardKinematics(q,v,a)",
+            &["pin:forwardKinematics(q,v,a)"],
             None,
         ),
     ];
-    for (op, w, p, target) in ns_pairs {
-        let (Some(wv), Some(pv)) = (rows.median(w), rows.median(p)) else {
+    for (op, w, peers, target) in ns_pairs {
+        let best = peers
+            .iter()
+            .filter_map(|p| rows.median(p).map(|v| (*p, v)))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        let (Some(wv), Some((p, pv))) = (rows.median(w), best) else {
             continue;
         };
         let ratio = pv / wv;
@@ -920,7 +935,16 @@ fn table(rows: &Rows) -> String {
         if key.starts_with("div:") {
             continue;
         }
-        let v: Vec<String> = values.iter().map(|x| format!("{x:.4}")).collect();
+        let v: Vec<String> = values
+            .iter()
+            .map(|x| {
+                if x.abs() < 1.0 {
+                    format!("{x:.3e}")
+                } else {
+                    format!("{x:.1}")
+                }
+            })
+            .collect();
         let _ = writeln!(out, "  {key}: {}", v.join(" "));
     }
     out
@@ -972,5 +996,17 @@ mod tests {
         let est = r#"{"mean":{"confidence_interval":{"confidence_level":0.95,"lower_bound":1.0,"upper_bound":2.0},"point_estimate":1.5,"standard_error":0.1},"median":{"confidence_interval":{"confidence_level":0.95,"lower_bound":100.0,"upper_bound":120.0},"point_estimate":110.25,"standard_error":0.1}}"#;
         assert_eq!(criterion_median(est), Some(110.25));
         assert_eq!(criterion_median("{}"), None);
+    }
+
+    #[test]
+    fn table_compares_with_the_faster_peer_variant() {
+        let mut rows = Rows::default();
+        rows.push("ws:aba", 100.0);
+        rows.push("pin:aba (default LOCAL)", 1000.0);
+        rows.push("pin:aba (WORLD)", 750.0);
+        let t = table(&rows);
+        let line = t.lines().find(|l| l.starts_with("| aba")).unwrap();
+        assert!(line.contains("750 ns (aba (WORLD))"), "{line}");
+        assert!(line.contains("7.50x") && line.contains("MISSED"), "{line}");
     }
 }
