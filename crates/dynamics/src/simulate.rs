@@ -682,7 +682,11 @@ impl Simulator {
                 };
                 self.motion
                     .advance(&mut sys, &mut t, &mut x, tk, motion_check)?;
-                motion_check(&mut sys, t, &x)?;
+                if k == 0 {
+                    // `advance` checks every state it steps to; only the initial state
+                    // (sample 0, no step taken) is checked here.
+                    motion_check(&mut sys, t, &x)?;
+                }
                 let s = sys.evaluate(t, &x, true);
                 extra += 1;
                 push_checked(out, &s)?;
@@ -754,7 +758,11 @@ impl Simulator {
                 };
                 self.torque
                     .advance(&mut sys, &mut t, &mut x, tk, torque_check)?;
-                torque_check(&mut sys, t, &x)?;
+                if k == 0 {
+                    // `advance` checks every state it steps to; only the initial state
+                    // (sample 0, no step taken) is checked here.
+                    torque_check(&mut sys, t, &x)?;
+                }
                 let s = sys.evaluate(t, &x);
                 extra += 1;
                 push_checked(out, &s)?;
