@@ -83,6 +83,20 @@ pub enum GaitError {
         /// Why the central candidate failed.
         reason: String,
     },
+    /// No candidate of the start's or the stop's knot search was feasible.
+    #[error(
+        "no feasible {which} of the walk: every hip knot in search.transition = ({:.4}, {:.4}) m fails after {tried} candidates: {reason}", range.0, range.1
+    )]
+    NoFeasibleTransition {
+        /// `start` or `stop`.
+        which: &'static str,
+        /// [m] The range searched for each of the two knots.
+        range: (f64, f64),
+        /// How many candidates were tried (all searches).
+        tried: usize,
+        /// Why the central candidate failed.
+        reason: String,
+    },
     /// [`crate::highest_hip`] found no hip height meeting its conditions.
     #[error("highest_hip: {reason}")]
     NoHipHeight {

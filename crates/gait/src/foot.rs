@@ -1,13 +1,15 @@
 //! Foot trajectories, eqs. (1)-(3): one swing's shape, shared by every step on level ground.
 //!
-//! Local time `tau` [s] runs from the start of the swing foot's toe pivot (`k T_c`) to the
-//! end of its heel pivot (`(k+1) T_c + T_d`); positions are relative to the swing's start
-//! ankle x (`k D_s`).
-//! - The foot pitch `theta(tau)` is one C2 cubic spline through `0` (flat, `tau = 0`),
-//!   `+q_b` (lift-off, `T_d`), `-q_f` (heel strike, `T_c`) and `0` (flat, `T_c + T_d`), with
-//!   zero rate and zero acceleration at both flat ends (two extra free knots).
-//! - During the toe pivot `[0, T_d]` the ankle is derived from the pitch so the toe stays
-//!   exactly at `(l_af, 0)`; during the heel pivot `[T_c, T_c + T_d]` so the heel stays at
+//! Local time `tau` [s] runs from the step's start (`k T_c`) to the end of the heel pivot;
+//! positions are relative to the swing's start ankle x (`k D_s`). The toe pivot starts at
+//! `T_s` and the heel pivot ends at `T_e` after heel strike: `(T_s, T_e) = (0, T_d)` for the
+//! paper's simultaneous pivots, `(T_f, T_f)` for the sequential heel-toe timing.
+//! - The foot pitch `theta(tau)` is one C2 cubic spline through `0` (flat, `tau = T_s`),
+//!   `+q_b` (lift-off, `T_d`), `-q_f` (heel strike, `T_c`) and `0` (flat, `T_c + T_e`), with
+//!   zero rate and zero acceleration at both flat ends (two extra free knots); in sequence
+//!   also through `0` at the apex `T_o` (level foot at the highest point).
+//! - During the toe pivot `[T_s, T_d]` the ankle is derived from the pitch so the toe stays
+//!   exactly at `(l_af, 0)`; during the heel pivot `[T_c, T_c + T_e]` so the heel stays at
 //!   `(2 D_s - l_ab, 0)`. At `T_d` and `T_c` this gives eqs. (2)-(3)'s breakpoints exactly.
 //! - In the air `[T_d, T_c]` the ankle x and z are C2 cubic splines through the lift-off
 //!   point, the apex `(L_ao, H_ao)` at `T_o` and the landing point, with the slope and the
@@ -20,13 +22,17 @@ use walkspec_spline::CubicSpline;
 use crate::curve::{
     Condition, EndState, spline_with_conditions, spline_with_ends, third_derivative,
 };
-use crate::{GaitError, WalkParams};
+use crate::{GaitError, HeelToe, WalkParams};
 
 /// One swing's trajectory shape (see the module docs).
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct SwingShape {
     tc: f64,
     td: f64,
+    /// [s] Start of the toe pivot (local time).
+    toe_start: f64,
+    /// [s] End of the heel pivot (local time).
+    heel_end: f64,
     /// [m] 2 D_s: the swing's length.
     stride: f64,
     pitch: CubicSpline,
@@ -77,12 +83,25 @@ impl SwingShape {
         let stride = 2.0 * params.step_length;
         let toe = biped.toe_point();
         let heel = biped.heel_point();
-        let pitch = spline_with_ends(
-            &[0.0, td, tc, tc + td],
-            &[0.0, params.lift_off_slope, -params.landing_slope, 0.0],
-            EndState::REST,
-            EndState::REST,
-        )?;
+        let heel_toe = params.heel_toe();
+        let (toe_start, heel_end) = heel_toe.pivot_times(tc, td);
+        // In sequence the pivots are shorter and turn the foot faster; the foot is then held
+        // level at the swing's apex (the paper sets no pitch there), else the heel of a low
+        // swing grazes the ground before landing.
+        let pitch = match heel_toe {
+            HeelToe::Simultaneous => spline_with_ends(
+                &[toe_start, td, tc, heel_end],
+                &[0.0, params.lift_off_slope, -params.landing_slope, 0.0],
+                EndState::REST,
+                EndState::REST,
+            )?,
+            HeelToe::Sequential { .. } => spline_with_ends(
+                &[toe_start, td, params.apex_time, tc, heel_end],
+                &[0.0, params.lift_off_slope, 0.0, -params.landing_slope, 0.0],
+                EndState::REST,
+                EndState::REST,
+            )?,
+        };
         let (th, thd, thdd) = pitch.eval(td);
         let lift = pivot_ankle(toe[0], toe, th, thd, thdd);
         let (th, thd, thdd) = pitch.eval(tc);
@@ -152,6 +171,8 @@ impl SwingShape {
         Ok(SwingShape {
             tc,
             td,
+            toe_start,
+            heel_end,
             stride,
             pitch,
             air_x,
@@ -161,14 +182,14 @@ impl SwingShape {
         })
     }
 
-    /// Ankle motion (position relative to the swing's start ankle x) at local time `tau` [s],
-    /// clamped to `[0, T_c + T_d]` (still before and after).
+    /// Ankle motion (position relative to the swing's start ankle x) at local time `tau` [s]:
+    /// still before the toe pivot starts and after the heel pivot ends.
     #[inline]
     pub(crate) fn ankle(&self, tau: f64) -> Motion2 {
-        if tau <= 0.0 {
+        if tau <= self.toe_start {
             return still(0.0, -self.toe[1], 0.0);
         }
-        if tau >= self.tc + self.td {
+        if tau >= self.heel_end {
             return still(self.stride, -self.toe[1], 0.0);
         }
         let (th, thd, thdd) = self.pitch.eval(tau);

@@ -24,14 +24,18 @@ mod pattern;
 mod plan;
 mod search;
 mod timeline;
+mod transition;
 
 pub use error::GaitError;
 pub use highest::highest_hip;
-pub use params::{SearchSettings, WalkParams};
-pub use pattern::{Pattern, PatternState, Trajectory, TrajectorySample, plan, plan_with};
+pub use params::{HeelToe, SearchSettings, WalkParams};
+pub use pattern::{
+    Pattern, PatternState, Trajectory, TrajectorySample, plan, plan_with, steady_margin,
+};
+pub use plan::{HipParams, TRANSITION_KNOTS, Transition};
 pub use search::SearchReport;
-pub use timeline::Phase;
-pub use walkspec_zmp::FootContact;
+pub use timeline::{ContactEvent, EventKind, Phase};
+pub use walkspec_zmp::{FootContact, MarginReport, SupportRule};
 
 #[cfg(test)]
 mod tests;

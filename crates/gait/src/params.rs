@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 use walkspec_model::Biped;
+use walkspec_zmp::SupportRule;
 
 use crate::GaitError;
 
@@ -27,6 +28,31 @@ pub struct SearchSettings {
     pub refine: usize,
     /// [m] The refinement stops when its step is below this, in `(0, 0.1]`. Default 1e-4 m.
     pub tolerance: f64,
+    /// The support rule whose margin is maximised: `PivotAware` (default: only the points
+    /// that touch support the robot, what the simulated contact really has) or `SoleHull`
+    /// (the paper's classic criterion). Both margins are reported whatever the choice.
+    pub rule: SupportRule,
+    /// [m] Range `(min, max)` searched for each of the start's and the stop's two hip knots
+    /// (hip x at rest and at the first step's start, measured from the rear ankle; at the
+    /// last foot flat and at rest, measured from the final rear ankle). Must satisfy
+    /// `0 < min < max < D_s`. `None` (the default): `(0.05 D_s, 0.95 D_s)`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub transition: Option<(f64, f64)>,
+    /// [rad] Every knee must stay bent at least this much at every sample, in `[0, 1]`
+    /// (default 0.1): a stretched leg is the singularity of the leg's inverse kinematics
+    /// (joint speeds and accelerations grow as `1 / sin(knee / 2)`), so candidates that come
+    /// near it are infeasible.
+    pub min_knee_bend: f64,
+    /// [m] The start and the stop may stand up to this much below `H_hmin` (their standing
+    /// height is searched in five levels from `H_hmin` down), in `[0, 0.3]` and below
+    /// `H_hmin - l_an` (default 0.1 m): standing lower widens the band of hip x both legs
+    /// reach, which the run-up to walking speed needs when the hip is high.
+    pub crouch: f64,
+    /// [m] Margin the start and the stop must reach (capped by the steady steps' margin),
+    /// in `[0, 0.2]` (default 0.03). Beyond it their knots prefer the middle of the range
+    /// and standing at `H_hmin`: larger transition margins ask for deep crouches and a hip
+    /// far over one foot, which only inflate the start's and stop's torques.
+    pub transition_margin: f64,
 }
 
 impl Default for SearchSettings {
@@ -37,6 +63,61 @@ impl Default for SearchSettings {
             grid: 7,
             refine: 40,
             tolerance: 1e-4,
+            rule: SupportRule::PivotAware,
+            transition: None,
+            min_knee_bend: 0.1,
+            crouch: 0.1,
+            transition_margin: 0.03,
+        }
+    }
+}
+
+impl SearchSettings {
+    /// [m] The search range of the start and stop knots for step length `ds` [m]: the
+    /// `transition` field, or `(0.05 ds, 0.95 ds)` when it is `None`.
+    pub fn transition_range(&self, ds: f64) -> (f64, f64) {
+        self.transition.unwrap_or((0.05 * ds, 0.95 * ds))
+    }
+}
+
+/// How the feet share the double support's pivots (eq. 1's slopes reached at the phase ends).
+///
+/// Written in RON as `heel_toe: Sequential(T_f: 0.1)` or `heel_toe: Simultaneous`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum HeelToe {
+    /// The paper's timing: over the whole double support `[kT_c, kT_c + T_d]` the rear foot
+    /// rotates about its toe and the front foot about its heel. The only points that touch
+    /// are then the rear toe and the front heel, and a continuous ZMP must sit exactly on the
+    /// stance toe at every single-to-double switch (see `docs/method/gait.md`).
+    Simultaneous,
+    /// Heel-toe in sequence, as in human gait: the landing foot rotates about its heel for
+    /// `T_f` after heel strike and is then flat; only then does the rear heel lift, and the
+    /// rear foot rotates about its toe until lift-off at `T_d`. The support is
+    /// `[rear heel, front heel]` and then `[rear toe, front toe]`, each holding a flat foot.
+    Sequential {
+        /// [s] T_f: time from heel strike to the landing foot flat (= the rear heel's lift),
+        /// in `(0, T_d)`.
+        #[serde(rename = "T_f")]
+        flat_time: f64,
+    },
+}
+
+impl HeelToe {
+    /// The sequential timing with `T_f = T_d / 2`, the default when a walk file omits
+    /// `heel_toe`.
+    pub fn default_for(double_support: f64) -> HeelToe {
+        HeelToe::Sequential {
+            flat_time: 0.5 * double_support,
+        }
+    }
+
+    /// [s] `(toe pivot start, heel pivot end)` in a swing's local time from its step's start
+    /// `kT_c`: `(0, T_c + T_d)` for the paper's timing, `(T_f, T_c + T_f)` in sequence.
+    pub fn pivot_times(&self, step_period: f64, double_support: f64) -> (f64, f64) {
+        match *self {
+            HeelToe::Simultaneous => (0.0, step_period + double_support),
+            HeelToe::Sequential { flat_time } => (flat_time, step_period + flat_time),
         }
     }
 }
@@ -105,6 +186,10 @@ pub struct WalkParams {
     /// implemented: a non-empty list must have one entry per step, each `(0.0, 0.0)`.
     #[serde(default)]
     pub ground_slopes: Vec<(f64, f64)>,
+    /// Heel-toe timing in double support. `None` (the default when omitted):
+    /// `Sequential` with `T_f = T_d / 2` (see [`WalkParams::heel_toe`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heel_toe: Option<HeelToe>,
     /// The `(x_sd, x_ed)` search settings.
     #[serde(default)]
     pub search: SearchSettings,
@@ -136,10 +221,28 @@ impl WalkParams {
             hip_height_min: 0.74,
             hip_height_max: 0.78,
             ground_slopes: Vec::new(),
+            heel_toe: None,
             search: SearchSettings::default(),
             sample_rate: 200.0,
             stand: 0.5,
         }
+    }
+
+    /// The heel-toe timing in effect: the `heel_toe` field, or `Sequential` with
+    /// `T_f = T_d / 2` when it is `None`.
+    pub fn heel_toe(&self) -> HeelToe {
+        self.heel_toe
+            .unwrap_or_else(|| HeelToe::default_for(self.double_support))
+    }
+
+    /// The paper's own reading of the walk: simultaneous pivots over the whole double
+    /// support, searched for the sole-hull margin (the classic criterion). Everything
+    /// else is unchanged.
+    pub fn paper_timing(&self) -> WalkParams {
+        let mut p = self.clone();
+        p.heel_toe = Some(HeelToe::Simultaneous);
+        p.search.rule = SupportRule::SoleHull;
+        p
     }
 
     /// Parses a RON document (unknown fields are errors, with line and column). Does not
@@ -199,6 +302,17 @@ impl WalkParams {
                     p.double_support, p.apex_time, p.step_period
                 ),
             });
+        }
+        if let Some(HeelToe::Sequential { flat_time }) = p.heel_toe {
+            in_range(
+                "heel_toe.T_f",
+                flat_time,
+                0.0,
+                false,
+                p.double_support,
+                false,
+                "s (T_d)",
+            )?;
         }
         in_range(
             "L_ao",
@@ -290,6 +404,34 @@ impl WalkParams {
                 });
             }
         }
+        if let Some((lo, hi)) = s.transition {
+            let allowed = format!("m in (0, D_s = {})", p.step_length);
+            in_range(
+                "search.transition.0",
+                lo,
+                0.0,
+                false,
+                p.step_length,
+                false,
+                &allowed,
+            )?;
+            in_range(
+                "search.transition.1",
+                hi,
+                0.0,
+                false,
+                p.step_length,
+                false,
+                &allowed,
+            )?;
+            if lo >= hi {
+                return Err(GaitError::Relation {
+                    fields: "search.transition".into(),
+                    relation: "min < max".into(),
+                    detail: format!("search.transition = ({lo}, {hi}) m"),
+                });
+            }
+        }
         if !(2..=101).contains(&s.grid) {
             return Err(GaitError::invalid(
                 "search.grid",
@@ -305,6 +447,34 @@ impl WalkParams {
             ));
         }
         in_range("search.tolerance", s.tolerance, 0.0, false, 0.1, true, "m")?;
+        in_range(
+            "search.min_knee_bend",
+            s.min_knee_bend,
+            0.0,
+            true,
+            1.0,
+            true,
+            "rad",
+        )?;
+        let lan = biped.foot.ankle_height;
+        in_range(
+            "search.crouch",
+            s.crouch,
+            0.0,
+            true,
+            0.3_f64.min(p.hip_height_min - lan),
+            false,
+            "m (the upper end is the smaller of 0.3 m and H_hmin - l_an)",
+        )?;
+        in_range(
+            "search.transition_margin",
+            s.transition_margin,
+            0.0,
+            true,
+            0.2,
+            true,
+            "m",
+        )?;
         in_range("sample_rate", p.sample_rate, 10.0, true, 1e5, true, "Hz")?;
         in_range("stand", p.stand, 0.0, true, 100.0, true, "s")?;
         Ok(())

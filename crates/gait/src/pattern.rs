@@ -1,12 +1,13 @@
 //! The planned walking pattern: joint trajectories of the whole walk, evaluated at any time.
 
 use walkspec_model::{Biped, NQ};
-use walkspec_zmp::{FootContact, SupportRule, signed_margin};
+use walkspec_zmp::{FootContact, MarginReport, SupportRule, signed_margin};
 
-use crate::plan::{WalkPlan, sample_times, zmp_of};
-use crate::search::{SearchReport, evaluate, search};
+use crate::plan::{HipParams, WalkPlan, sample_times, zmp_of};
+use crate::timeline::ContactEvent;
+use crate::search::{SearchReport, evaluate, search, steady_report};
 use crate::timeline::Phase;
-use crate::{GaitError, WalkParams};
+use crate::{GaitError, HeelToe, WalkParams};
 
 /// The pattern's state at one time.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -39,10 +40,16 @@ pub struct TrajectorySample {
     pub a: [f64; NQ],
     /// [m] World x of the multi-body ZMP (NaN if it does not exist).
     pub zmp_x: f64,
-    /// [m] Sole-hull support interval `(min, max)` along x.
+    /// How each foot touches the ground, `[right, left]`.
+    pub contacts: [FootContact; 2],
+    /// [m] Support interval `(min, max)` along x under the walk's rule (`search.rule`).
     pub support: (f64, f64),
-    /// [m] Signed sole-hull stability margin (negative outside).
+    /// [m] Signed stability margin under the walk's rule (negative outside).
     pub margin: f64,
+    /// [m] Signed margin under the sole-hull rule.
+    pub margin_sole_hull: f64,
+    /// [m] Signed margin under the pivot-aware rule.
+    pub margin_pivot_aware: f64,
 }
 
 /// The pattern sampled at the walk's sample rate.
@@ -61,8 +68,9 @@ pub struct Pattern {
     report: SearchReport,
 }
 
-/// Validates `params`, searches `(x_sd, x_ed)` for the largest sole-hull margin over the
-/// whole walk and builds the pattern.
+/// Validates `params`, searches the hip x for the largest margin under the walk's rule
+/// (`search.rule`): `(x_sd, x_ed)` over the steady steps, then the start's and the stop's
+/// knots over theirs, and builds the pattern.
 ///
 /// Errors: any validation failure ([`WalkParams::validate`]); no feasible candidate.
 pub fn plan(biped: &Biped, params: &WalkParams) -> Result<Pattern, GaitError> {
@@ -76,10 +84,12 @@ pub fn plan(biped: &Biped, params: &WalkParams) -> Result<Pattern, GaitError> {
     })
 }
 
-/// Validates `params` and builds the pattern with the given `x_sd`, `x_ed` [m] (no search).
+/// Validates `params` and builds the pattern with the given steady-step `x_sd`, `x_ed` [m]
+/// (no search of them; the start's and the stop's knots are still searched).
 ///
 /// Errors: validation; `x_sd` or `x_ed` outside `(0, D_s)`; a leg out of reach (or
-/// stretched) or no ZMP at some sample time ([`GaitError::Infeasible`]).
+/// stretched) or no ZMP at some sample time of the steady steps ([`GaitError::Infeasible`]);
+/// no feasible start or stop ([`GaitError::NoFeasibleTransition`]).
 pub fn plan_with(
     biped: &Biped,
     params: &WalkParams,
@@ -87,6 +97,36 @@ pub fn plan_with(
     x_ed: f64,
 ) -> Result<Pattern, GaitError> {
     params.validate(biped)?;
+    check_offsets(params, x_sd, x_ed)?;
+    let plan = WalkPlan::new(biped, params)?;
+    let report = evaluate(&plan, params, x_sd, x_ed)?;
+    Ok(Pattern {
+        plan,
+        params: params.clone(),
+        report,
+    })
+}
+
+/// [m] The margin of the steady steps under the walk's rule (`search.rule`) for the given
+/// `x_sd`, `x_ed` [m]: the objective the `(x_sd, x_ed)` search maximises (eq. 5), for
+/// mapping its surface or checking the search against a brute-force grid. The start and
+/// the stop do not enter (the hip is periodic over the steady window whatever they are).
+///
+/// Errors: validation; `x_sd` or `x_ed` outside `(0, D_s)`; a leg out of reach, a knee
+/// bent less than `search.min_knee_bend`, or no ZMP at a sample of the steady window.
+pub fn steady_margin(
+    biped: &Biped,
+    params: &WalkParams,
+    x_sd: f64,
+    x_ed: f64,
+) -> Result<MarginReport, GaitError> {
+    params.validate(biped)?;
+    check_offsets(params, x_sd, x_ed)?;
+    let plan = WalkPlan::new(biped, params)?;
+    steady_report(&plan, params, x_sd, x_ed)
+}
+
+fn check_offsets(params: &WalkParams, x_sd: f64, x_ed: f64) -> Result<(), GaitError> {
     for (name, v) in [("x_sd", x_sd), ("x_ed", x_ed)] {
         if !(v.is_finite() && v > 0.0 && v < params.step_length) {
             return Err(GaitError::invalid(
@@ -96,13 +136,7 @@ pub fn plan_with(
             ));
         }
     }
-    let plan = WalkPlan::new(biped, params)?;
-    let report = evaluate(&plan, params, x_sd, x_ed)?;
-    Ok(Pattern {
-        plan,
-        params: params.clone(),
-        report,
-    })
+    Ok(())
 }
 
 impl Pattern {
@@ -114,10 +148,10 @@ impl Pattern {
     /// vector is shortened to just within reach for that leg.
     pub fn eval(&self, t: f64) -> PatternState {
         let f = self.plan.frame_without_points(t);
-        let (x_sd, x_ed) = (self.report.x_sd, self.report.x_ed);
-        let k = match f.kin(&self.plan.biped, x_sd, x_ed) {
+        let c = self.report.hip.coefficients();
+        let k = match f.kin(&self.plan.biped, &c) {
             Ok(k) => k,
-            Err(_) => self.plan.kin_within_reach(&f, x_sd, x_ed),
+            Err(_) => self.plan.kin_within_reach(&f, &c),
         };
         PatternState {
             q: k.q,
@@ -172,30 +206,56 @@ impl Pattern {
         (self.report.x_sd, self.report.x_ed)
     }
 
+    /// [m] Every chosen hip-x parameter: `(x_sd, x_ed)` and the start's and stop's knots.
+    pub fn hip_params(&self) -> HipParams {
+        self.report.hip
+    }
+
+    /// The heel-toe timing of the walk (`WalkParams::heel_toe`, default resolved).
+    pub fn heel_toe(&self) -> HeelToe {
+        self.params.heel_toe()
+    }
+
+    /// [s] The planned contact events of both feet in time order: heel strikes, foot flats,
+    /// heel lifts and toe-offs of every step (with flat feet, `q_b = q_f = 0`, only the
+    /// touch-downs and lift-offs of the whole sole).
+    pub fn contact_events(&self) -> Vec<ContactEvent> {
+        self.plan.timeline.events()
+    }
+
     /// Samples at the walk's sample rate with the ZMP of `biped` (normally the planning
-    /// robot, [`Pattern::biped`]), the sole-hull support interval and the signed margin.
+    /// robot, [`Pattern::biped`]), the support interval under the walk's rule
+    /// (`search.rule`) and the signed margins under both rules.
     pub fn sample(&self, biped: &Biped) -> Trajectory {
-        let (x_sd, x_ed) = (self.report.x_sd, self.report.x_ed);
+        let c = self.report.hip.coefficients();
+        let rule = self.params.search.rule;
         let samples = sample_times(&self.plan.timeline, self.params.sample_rate)
             .map(|t| {
                 let f = self.plan.frame(t);
-                let k = match f.kin(&self.plan.biped, x_sd, x_ed) {
+                let k = match f.kin(&self.plan.biped, &c) {
                     Ok(k) => k,
-                    Err(_) => self.plan.kin_within_reach(&f, x_sd, x_ed),
+                    Err(_) => self.plan.kin_within_reach(&f, &c),
                 };
                 let zmp = zmp_of(biped, &k).unwrap_or(f64::NAN);
-                let support = f
+                let support = f.support(rule).expect("a foot always touches");
+                let sole = f
                     .support(SupportRule::SoleHull)
+                    .expect("a foot always touches");
+                let pivot = f
+                    .support(SupportRule::PivotAware)
                     .expect("a foot always touches");
                 TrajectorySample {
                     t,
                     phase: f.phase,
+                    contacts: f.contacts,
                     q: k.q,
                     v: k.v,
                     a: k.a,
                     zmp_x: zmp,
                     support,
                     margin: signed_margin(zmp, support),
+                    margin_sole_hull: signed_margin(zmp, sole),
+                    margin_pivot_aware: signed_margin(zmp, pivot),
                 }
             })
             .collect();

@@ -8,7 +8,7 @@ use walkspec_model::{
 use walkspec_spline::CubicSpline;
 use walkspec_zmp::{FootContact, SupportRule, support_interval_from_points, zmp_x_from_states};
 
-use crate::curve::{Condition, EndState, spline_with_conditions, spline_with_ends};
+use crate::curve::{Condition, spline_with_conditions};
 use crate::foot::{SwingShape, still};
 use crate::timeline::{FootPhase, Phase, Timeline};
 use crate::{GaitError, WalkParams};
@@ -19,20 +19,127 @@ pub(crate) struct WalkPlan {
     pub(crate) biped: Biped,
     pub(crate) timeline: Timeline,
     pub(crate) swing: SwingShape,
-    /// z_h(t), eq. (4), at rest at both ends.
-    pub(crate) hip_z: CubicSpline,
-    /// x_h(t) = base + x_sd * per_sd + x_ed * per_ed, eq. (5), at rest at both ends.
-    pub(crate) hip_x: [CubicSpline; 3],
+    /// z_h(t) = Z0 + z_start Z1 + z_stop Z2, eq. (4) with the standing heights of the start
+    /// and the stop, at rest at both ends.
+    pub(crate) hip_z: [CubicSpline; HIP_Z_BASIS],
+    /// x_h(t) = sum_j c_j B_j(t) with `c = HipParams::coefficients()`, eq. (5) and the start
+    /// and stop, at rest at both ends.
+    pub(crate) hip_x: [CubicSpline; HIP_BASIS],
+}
+
+/// Inner hip-x knots of each transition (the start's ramp and the stop's).
+pub const TRANSITION_KNOTS: usize = 4;
+
+/// [s] The hip-x knot times of a transition's ramp, in time order: for the start
+/// `[t_a, solved, inner..., solved, t1]` over the start window `[t_a, t1]`; for the stop
+/// `[t_n, solved, inner..., solved, t_b]` over `[t_n, t_b]`. They are denser toward the join
+/// with the periodic steps (`1 - (1 - u)^1.5` of the window for equally spaced `u`), where
+/// the run-up to walking speed (or the stop from it) happens.
+pub(crate) fn ramp_knots(tl: &Timeline, start: bool) -> [f64; TRANSITION_KNOTS + 4] {
+    let n = (TRANSITION_KNOTS + 3) as f64;
+    let (t1, tn) = (tl.t0 + tl.td, tl.t0 + tl.steps as f64 * tl.tc);
+    std::array::from_fn(|j| {
+        let u = j as f64 / n;
+        if start {
+            tl.t_a + (t1 - tl.t_a) * (1.0 - (1.0 - u).powf(1.5))
+        } else {
+            tn + (tl.t_b - tn) * u.powf(1.5)
+        }
+    })
+}
+
+/// Index of the start's first hip-x basis spline (its rest knot; then its inner knots).
+const START: usize = 3;
+/// Index of the stop's first hip-x basis spline.
+const STOP: usize = START + 1 + TRANSITION_KNOTS;
+
+/// Number of hip-x basis splines: the fixed knots, x_sd, x_ed, and each transition's rest
+/// knot and inner knots.
+pub(crate) const HIP_BASIS: usize = 3 + 2 * (1 + TRANSITION_KNOTS);
+
+/// Number of hip-z basis splines: the fixed knots and the start's and stop's standing heights.
+pub(crate) const HIP_Z_BASIS: usize = 3;
+
+/// Coefficients of the hip basis splines of one candidate: x and z.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct HipCoefficients {
+    pub(crate) x: [f64; HIP_BASIS],
+    pub(crate) z: [f64; HIP_Z_BASIS],
+}
+
+/// One transition of the walk (the start or the stop): its own hip knots.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Transition {
+    /// [m] Hip x at rest, measured from the rear ankle (the right ankle's standing place for
+    /// the start, the final rear ankle `N D_s` for the stop).
+    pub rest_x: f64,
+    /// [m] Hip x at the ramp's inner knots, from the same ankle, in time order. The start's
+    /// ramp runs from the start of the hip's motion to the first single support, the stop's
+    /// from the last heel strike to the hip at rest; its knots are denser toward the
+    /// periodic steps, with the rest knot at the far end and a knot solved for the
+    /// continuity conditions next to each end.
+    pub knots_x: [f64; TRANSITION_KNOTS],
+    /// [m] Hip height at rest, `<= H_hmin` (standing lower widens the legs' reach).
+    pub rest_z: f64,
+}
+
+/// The hip-x parameters of a walk [m]: the paper's `(x_sd, x_ed)` of the steady steps
+/// (eq. 5), and the start's and the stop's own knots.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct HipParams {
+    /// [m] x_sd: the hip behind the stance ankle at the start of single support.
+    pub x_sd: f64,
+    /// [m] x_ed: the hip ahead of the stance ankle at the end of single support.
+    pub x_ed: f64,
+    /// The start's knots.
+    pub start: Transition,
+    /// The stop's knots.
+    pub stop: Transition,
+}
+
+impl HipParams {
+    /// The parameters with start and stop knots at the middle between the feet and standing
+    /// at `H_hmin = z` [m], before the transitions are searched.
+    pub(crate) fn centred(x_sd: f64, x_ed: f64, ds: f64, z: f64) -> HipParams {
+        let t = Transition {
+            rest_x: 0.5 * ds,
+            knots_x: [0.5 * ds; TRANSITION_KNOTS],
+            rest_z: z,
+        };
+        HipParams {
+            x_sd,
+            x_ed,
+            start: t,
+            stop: t,
+        }
+    }
+
+    /// Coefficients of the hip basis splines.
+    #[inline]
+    pub(crate) fn coefficients(&self) -> HipCoefficients {
+        let mut x = [0.0; HIP_BASIS];
+        x[0] = 1.0;
+        x[1] = self.x_sd;
+        x[2] = self.x_ed;
+        for (base, t) in [(START, &self.start), (STOP, &self.stop)] {
+            x[base] = t.rest_x;
+            x[base + 1..base + 1 + TRANSITION_KNOTS].copy_from_slice(&t.knots_x);
+        }
+        HipCoefficients {
+            x,
+            z: [1.0, self.start.rest_z, self.stop.rest_z],
+        }
+    }
 }
 
 /// The IK-independent state at one time.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Frame {
     pub(crate) t: f64,
-    /// Hip height (x filled in per candidate), trunk upright.
-    pub(crate) hip_z: (f64, f64, f64),
-    /// The three hip-x basis functions' (value, rate, acceleration).
-    pub(crate) hip_x: [(f64, f64, f64); 3],
+    /// The hip-z basis functions' (value, rate, acceleration).
+    pub(crate) hip_z: [(f64, f64, f64); HIP_Z_BASIS],
+    /// The hip-x basis functions' (value, rate, acceleration).
+    pub(crate) hip_x: [(f64, f64, f64); HIP_BASIS],
     pub(crate) right: Motion2,
     pub(crate) left: Motion2,
     pub(crate) contacts: [FootContact; 2],
@@ -56,70 +163,117 @@ impl WalkPlan {
         let swing = SwingShape::new(biped, p)?;
         let n = p.steps;
         let (tc, td, ds) = (tl.tc, tl.td, tl.ds);
-        // Eq. (4): H_hmin at kT_c + T_d/2 (k = 0..=N), H_hmax at kT_c + (T_c + T_d)/2.
+        // Eq. (4): H_hmin at kT_c + T_d/2 (k = 0..=N), H_hmax at kT_c + (T_c + T_d)/2; the
+        // start and the stop stand at heights of their own (z_h = Z0 + z_start Z1 + z_stop Z2).
+        // Two free knots in each ramp make z at rest at both ends (zero acceleration) and
+        // exactly periodic from the first knot on (speed and acceleration there equal those
+        // one step later), so a standing height changes only its own ramp.
+        let z1 = tl.t0 + 0.5 * td;
+        let zn = tl.t0 + n as f64 * tc + 0.5 * td;
         let mut zk = vec![tl.t_a];
-        let mut zv = vec![p.hip_height_min];
+        let mut zrows = vec![[0.0, 1.0, 0.0]];
+        let mut zfree = vec![];
+        for f in [1.0 / 3.0, 2.0 / 3.0] {
+            zfree.push(zk.len());
+            zk.push(tl.t_a + f * (z1 - tl.t_a));
+            zrows.push([0.0; 3]);
+        }
         for k in 0..=n {
             let s = tl.t0 + k as f64 * tc;
             zk.push(s + 0.5 * td);
-            zv.push(p.hip_height_min);
+            zrows.push([p.hip_height_min, 0.0, 0.0]);
             if k < n {
                 zk.push(s + 0.5 * (tc + td));
-                zv.push(p.hip_height_max);
+                zrows.push([p.hip_height_max, 0.0, 0.0]);
             }
         }
+        for f in [1.0 / 3.0, 2.0 / 3.0] {
+            zfree.push(zk.len());
+            zk.push(zn + f * (tl.t_b - zn));
+            zrows.push([0.0; 3]);
+        }
         zk.push(tl.t_b);
-        zv.push(p.hip_height_min);
-        let hip_z = spline_with_ends(&zk, &zv, EndState::REST, EndState::REST)?;
-        // Eq. (5): (k+1)D_s - x_sd at kT_c + T_d, (k+1)D_s + x_ed at (k+1)T_c, k = 0..N;
-        // at rest at both ends, with two free knots in the start ramp and two in the stop
-        // ramp: zero acceleration at both ends, and the hip's speed and acceleration at the
-        // first single support's start equal to those at the same instant two steps later,
-        // so every step from the first single support on is the steady, periodic one (see
+        zrows.push([0.0, 0.0, 1.0]);
+        let zder = |t: f64, t_ref: Option<f64>, order: u8| Condition {
+            t,
+            t_ref,
+            order,
+            target: 0.0,
+        };
+        let zconds = [
+            zder(tl.t_a, None, 2),
+            zder(z1, Some(z1 + tc), 1),
+            zder(z1, Some(z1 + tc), 2),
+            zder(tl.t_b, None, 2),
+        ];
+        let zbasis = |j: usize| {
+            let v: Vec<f64> = zrows.iter().map(|r| r[j]).collect();
+            spline_with_conditions(&zk, &v, 0.0, 0.0, &zfree, &zconds)
+        };
+        let hip_z = [zbasis(0)?, zbasis(1)?, zbasis(2)?];
+        // Eq. (5): (k+1)D_s - x_sd at kT_c + T_d, (k+1)D_s + x_ed at (k+1)T_c, k = 0..N; the
+        // start and the stop each carry two knots of their own (see `HipParams`), and two
+        // free knots in each ramp carry the four conditions: zero acceleration at both ends,
+        // and the hip's speed and acceleration at the first single support's start equal to
+        // those at the same instant two steps later, so every step from the first single
+        // support on is the steady, periodic one whatever the start and stop knots (see
         // docs/method/gait.md).
         let t1 = tl.t0 + td;
-        let tn = tl.t0 + n as f64 * tc;
-        // The hip starts at rest `run` behind its first single-support knot and stops `run`
-        // beyond its last one: a cubic run-up x ~ t^3 over the start ramp and the first
-        // double support (T_c + T_d) reaches the mean walking speed D_s / T_c after
-        // (D_s / T_c)(T_c + T_d) / 3.
-        let run = ds / tc * (tl.t0 - tl.t_a + td) / 3.0;
-        let mut xk = vec![tl.t_a];
-        let mut base = vec![ds - run];
-        let mut per_sd = vec![-1.0];
-        let mut per_ed = vec![0.0];
+        // Knot rows: time, then the value's coefficients on [1, x_sd, x_ed, s0, s1, e0, e1].
+        let mut xk: Vec<f64> = Vec::new();
+        let mut rows: Vec<[f64; HIP_BASIS]> = Vec::new();
         let mut free = vec![];
-        let fr = [1.0 / 3.0, 2.0 / 3.0];
-        for f in fr {
-            free.push(xk.len());
-            xk.push(tl.t_a + f * (t1 - tl.t_a));
-            base.push(0.0);
-            per_sd.push(0.0);
-            per_ed.push(0.0);
+        let unit = |i: usize, c: f64| {
+            let mut r = [0.0; HIP_BASIS];
+            r[0] = c;
+            if i > 0 {
+                r[i] = 1.0;
+            }
+            r
+        };
+        // Start ramp [t_a, t1): the rest knot, a solved knot, the transition's inner knots,
+        // a solved knot next to the periodic join at t1 (see `ramp_knots`).
+        let ramp = ramp_knots(&tl, true);
+        xk.push(ramp[0]);
+        rows.push(unit(START, 0.0));
+        free.push(xk.len());
+        xk.push(ramp[1]);
+        rows.push([0.0; HIP_BASIS]);
+        for j in 0..TRANSITION_KNOTS {
+            xk.push(ramp[2 + j]);
+            rows.push(unit(START + 1 + j, 0.0));
         }
+        free.push(xk.len());
+        xk.push(ramp[TRANSITION_KNOTS + 2]);
+        rows.push([0.0; HIP_BASIS]);
         for k in 0..n {
             let s = tl.t0 + k as f64 * tc;
             let stance = (k + 1) as f64 * ds;
             xk.push(s + td);
-            base.push(stance);
-            per_sd.push(-1.0);
-            per_ed.push(0.0);
+            let mut r = unit(0, stance);
+            r[1] = -1.0;
+            rows.push(r);
             xk.push(s + tc);
-            base.push(stance);
-            per_sd.push(0.0);
-            per_ed.push(1.0);
+            let mut r = unit(0, stance);
+            r[2] = 1.0;
+            rows.push(r);
         }
-        for f in fr {
-            free.push(xk.len());
-            xk.push(tn + f * (tl.t_b - tn));
-            base.push(0.0);
-            per_sd.push(0.0);
-            per_ed.push(0.0);
+        // Stop ramp (t_n, t_b], mirrored: a solved knot next to the join at t_n, the inner
+        // knots, a solved knot, the rest knot.
+        let ramp = ramp_knots(&tl, false);
+        let last = n as f64 * ds;
+        free.push(xk.len());
+        xk.push(ramp[1]);
+        rows.push([0.0; HIP_BASIS]);
+        for j in 0..TRANSITION_KNOTS {
+            xk.push(ramp[2 + j]);
+            rows.push(unit(STOP + 1 + j, last));
         }
-        xk.push(tl.t_b);
-        base.push(n as f64 * ds + run);
-        per_sd.push(0.0);
-        per_ed.push(1.0);
+        free.push(xk.len());
+        xk.push(ramp[TRANSITION_KNOTS + 2]);
+        rows.push([0.0; HIP_BASIS]);
+        xk.push(ramp[TRANSITION_KNOTS + 3]);
+        rows.push(unit(STOP, last));
         let der = |t: f64, t_ref: Option<f64>, order: u8| Condition {
             t,
             t_ref,
@@ -132,8 +286,15 @@ impl WalkPlan {
             der(t1, Some(t1 + 2.0 * tc), 2),
             der(tl.t_b, None, 2),
         ];
-        let build = |v: &[f64]| spline_with_conditions(&xk, v, 0.0, 0.0, &free, &conds);
-        let hip_x = [build(&base)?, build(&per_sd)?, build(&per_ed)?];
+        let build = |j: usize| {
+            let v: Vec<f64> = rows.iter().map(|r| r[j]).collect();
+            spline_with_conditions(&xk, &v, 0.0, 0.0, &free, &conds)
+        };
+        let mut hip_x = Vec::with_capacity(HIP_BASIS);
+        for j in 0..HIP_BASIS {
+            hip_x.push(build(j)?);
+        }
+        let hip_x: [CubicSpline; HIP_BASIS] = hip_x.try_into().expect("HIP_BASIS splines");
         Ok(WalkPlan {
             biped: *biped,
             timeline: tl,
@@ -183,8 +344,8 @@ impl WalkPlan {
         let (contacts, phase) = tl.contacts(t);
         Frame {
             t,
-            hip_z: at(&self.hip_z),
-            hip_x: [at(&self.hip_x[0]), at(&self.hip_x[1]), at(&self.hip_x[2])],
+            hip_z: std::array::from_fn(|j| at(&self.hip_z[j])),
+            hip_x: std::array::from_fn(|j| at(&self.hip_x[j])),
             right,
             left,
             contacts,
@@ -195,38 +356,47 @@ impl WalkPlan {
 }
 
 impl Frame {
-    /// Hip motion for `(x_sd, x_ed)` [m].
+    /// Hip motion for the coefficients `c` ([`HipParams::coefficients`]).
     #[inline]
-    pub(crate) fn hip(&self, x_sd: f64, x_ed: f64) -> Motion2 {
-        let [b, s, e] = self.hip_x;
+    pub(crate) fn hip(&self, c: &HipCoefficients) -> Motion2 {
+        let (mut x, mut v, mut a) = (0.0, 0.0, 0.0);
+        for (b, cj) in self.hip_x.iter().zip(&c.x) {
+            x += cj * b.0;
+            v += cj * b.1;
+            a += cj * b.2;
+        }
+        let (mut z, mut zv, mut za) = (0.0, 0.0, 0.0);
+        for (b, cj) in self.hip_z.iter().zip(&c.z) {
+            z += cj * b.0;
+            zv += cj * b.1;
+            za += cj * b.2;
+        }
         Motion2 {
-            pos: Pose2 {
-                x: b.0 + x_sd * s.0 + x_ed * e.0,
-                z: self.hip_z.0,
-                pitch: 0.0,
-            },
+            pos: Pose2 { x, z, pitch: 0.0 },
             vel: Pose2 {
-                x: b.1 + x_sd * s.1 + x_ed * e.1,
-                z: self.hip_z.1,
+                x: v,
+                z: zv,
                 pitch: 0.0,
             },
             acc: Pose2 {
-                x: b.2 + x_sd * s.2 + x_ed * e.2,
-                z: self.hip_z.2,
+                x: a,
+                z: za,
                 pitch: 0.0,
             },
         }
     }
 
-    /// Joint trajectories by leg IK of both legs for `(x_sd, x_ed)` [m].
+    /// [m] Hip height of the walk's own knots (standing at `H_hmin`), what the reach check
+    /// uses.
     #[inline]
-    pub(crate) fn kin(
-        &self,
-        biped: &Biped,
-        x_sd: f64,
-        x_ed: f64,
-    ) -> Result<Kin, (Side, ModelError)> {
-        let hip = self.hip(x_sd, x_ed);
+    pub(crate) fn nominal_hip_z(&self, h_hmin: f64) -> f64 {
+        self.hip_z[0].0 + h_hmin * (self.hip_z[1].0 + self.hip_z[2].0)
+    }
+
+    /// Joint trajectories by leg IK of both legs for the hip-x coefficients `c`.
+    #[inline]
+    pub(crate) fn kin(&self, biped: &Biped, c: &HipCoefficients) -> Result<Kin, (Side, ModelError)> {
+        let hip = self.hip(c);
         let r = leg_ik(biped, &hip, &self.right).map_err(|e| (Side::Right, e))?;
         let l = leg_ik(biped, &hip, &self.left).map_err(|e| (Side::Left, e))?;
         Ok(Kin {
@@ -270,16 +440,53 @@ pub(crate) fn sample_times(tl: &Timeline, rate: f64) -> impl Iterator<Item = f64
     (0..=n).map(move |i| i as f64 / rate)
 }
 
+/// [m] How far a swing foot's heel or toe may dip below the ground in the air before the
+/// walk is rejected: rounding only (the pivots hold their point to ~1e-12 m).
+const CLEARANCE_TOL: f64 = 1e-9;
+
+/// Checks that both feet keep their heel and toe above the ground at every sample time:
+/// the swing foot may only touch with its pivot point (the foot trajectories do not depend
+/// on the hip, so this is one pass).
+pub(crate) fn check_clearance(plan: &WalkPlan, p: &WalkParams) -> Result<(), GaitError> {
+    let b = &plan.biped;
+    let (heel, toe) = (b.heel_point(), b.toe_point());
+    for t in sample_times(&plan.timeline, p.sample_rate) {
+        let f = plan.frame(t);
+        for (side, m) in [("right", &f.right), ("left", &f.left)] {
+            let (s, c) = m.pos.pitch.sin_cos();
+            for (name, pt) in [("heel", heel), ("toe", toe)] {
+                let z = m.pos.z - pt[0] * s + pt[1] * c;
+                if z < -CLEARANCE_TOL {
+                    return Err(GaitError::Relation {
+                        fields: "H_ao, q_b, q_f, T_o".into(),
+                        relation: "the swing foot stays above the ground".into(),
+                        detail: format!(
+                            "at t = {t:.4} s the {side} {name} is {:.3} mm below the ground (H_ao = {} m, q_b = {} rad, q_f = {} rad, T_o = {} s)",
+                            -1e3 * z,
+                            p.apex_height,
+                            p.lift_off_slope,
+                            p.landing_slope,
+                            p.apex_time
+                        ),
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Checks that some hip x lets both legs reach their ankles at every sample time: with the
 /// hip at height z and ankles at (x_R, z_R), (x_L, z_L), the best hip x minimises the larger
 /// hip-ankle distance; that distance must not exceed the leg length.
 pub(crate) fn check_reach(biped: &Biped, p: &WalkParams) -> Result<(), GaitError> {
     let plan = WalkPlan::new(biped, p)?;
+    check_clearance(&plan, p)?;
     let leg = biped.leg_length();
     let mut worst: Option<(f64, f64, f64, &'static str)> = None;
     for t in sample_times(&plan.timeline, p.sample_rate) {
         let f = plan.frame(t);
-        let z = f.hip_z.0;
+        let z = f.nominal_hip_z(p.hip_height_min);
         let (dist, side) = min_max_distance(z, &f.right, &f.left);
         if dist > leg && worst.is_none_or(|w| dist > w.1) {
             worst = Some((t, dist, z, side));
@@ -333,9 +540,9 @@ pub(crate) fn min_max_distance(z: f64, r: &Motion2, l: &Motion2) -> (f64, &'stat
 impl WalkPlan {
     /// Fallback kinematics for a time where a leg cannot reach (see [`crate::Pattern::eval`]):
     /// that leg's ankle target is pulled toward the hip to just within reach.
-    pub(crate) fn kin_within_reach(&self, f: &Frame, x_sd: f64, x_ed: f64) -> Kin {
+    pub(crate) fn kin_within_reach(&self, f: &Frame, c: &HipCoefficients) -> Kin {
         let b = &self.biped;
-        let hip = f.hip(x_sd, x_ed);
+        let hip = f.hip(c);
         let reach = b.leg_length() - 1e-6;
         let pull = |a: &Motion2| {
             let (dx, dz) = (a.pos.x - hip.pos.x, a.pos.z - hip.pos.z);
@@ -350,7 +557,7 @@ impl WalkPlan {
         let mut g = *f;
         g.right = pull(&f.right);
         g.left = pull(&f.left);
-        g.kin(b, x_sd, x_ed).unwrap_or(Kin {
+        g.kin(b, c).unwrap_or(Kin {
             q: [hip.pos.x, hip.pos.z, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
             v: [0.0; NQ],
             a: [0.0; NQ],

@@ -1,45 +1,71 @@
-//! The `(x_sd, x_ed)` search for the largest stability margin (section 2.2, Fig. 3).
+//! The hip-x search for the largest stability margin (section 2.2, Fig. 3).
 //!
-//! A candidate's margin is the minimum over the walk's sample times of the signed distance
-//! from the ZMP to the sole-hull support interval. Only the hip x changes between
-//! candidates: the feet, the hip height, the hip-x basis functions and the support intervals
-//! are computed once per sample ([`Frame`]); a candidate costs two leg IKs, one
-//! `link_states` and one ZMP per sample, with no allocation.
+//! A candidate's margin is the minimum over a window of the walk's sample times of the
+//! signed distance from the ZMP to the support interval under the search's rule
+//! ([`crate::SearchSettings::rule`]). Three searches run in turn, each over the samples its
+//! parameters change:
+//! 1. the paper's `(x_sd, x_ed)` over the steady window (the hip is exactly periodic from the
+//!    first single support on, whatever the start and stop knots);
+//! 2. the start's two knots over the samples before the first single support;
+//! 3. the stop's two knots over the samples from the last heel strike on.
 //!
-//! Coarse grid (in parallel), then a compass search with 8 neighbours around the best point,
-//! halving its step when no neighbour improves, until the step is below the tolerance.
-//! Branch and bound: a candidate is abandoned as soon as one sample's margin falls below
-//! the best margin known, and the samples that limited the best candidate are tried first.
-//! The result does not depend on the thread count: each batch of candidates is evaluated
-//! against a threshold fixed before the batch (a candidate is only abandoned when strictly
-//! worse than an evaluated one, so the best is always evaluated in full), and ties go to
-//! the lowest index.
+//! The feet, the hip height, the hip-x basis functions and the support intervals are
+//! computed once per sample ([`Frame`]); a candidate costs two leg IKs, one `link_states`
+//! and one ZMP per sample, with no allocation.
+//!
+//! Each search: a coarse grid (in parallel), then a compass search with 8 neighbours around
+//! the best point, halving its step when no neighbour improves, until the step is below the
+//! tolerance. Branch and bound: a candidate is abandoned as soon as one sample's margin
+//! falls below the best margin known, and the samples that limited the best candidate are
+//! tried first. The result does not depend on the thread count: each batch of candidates is
+//! evaluated against a threshold fixed before the batch (a candidate is only abandoned when
+//! strictly worse than an evaluated one, so the best is always evaluated in full), and ties
+//! go to the lowest index.
+
+use std::ops::Range;
 
 use rayon::prelude::*;
 use walkspec_zmp::{MarginReport, SupportRule, signed_margin};
 
-use crate::plan::{Frame, WalkPlan, leg_failure, sample_times, zmp_of};
+use crate::plan::{
+    Frame, HipCoefficients, HipParams, WalkPlan, leg_failure, sample_times, zmp_of,
+};
 use crate::{GaitError, WalkParams};
 
 /// What the search found (or, for [`crate::plan_with`], the margins of the given
-/// `(x_sd, x_ed)`).
+/// `(x_sd, x_ed)` with the transitions searched).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SearchReport {
     /// [m] The chosen x_sd.
     pub x_sd: f64,
     /// [m] The chosen x_ed.
     pub x_ed: f64,
-    /// [m] Sole-hull margin over the whole walk (the search objective), per phase.
+    /// [m] Every hip-x parameter chosen: `(x_sd, x_ed)` and the start's and stop's knots.
+    pub hip: HipParams,
+    /// The rule whose margin was maximised.
+    pub rule: SupportRule,
+    /// [m] Margin under `rule` over the whole walk, standing to standing, per phase.
     pub margin: MarginReport,
-    /// [m] Sole-hull margin over the steady window ([`crate::Pattern::steady_window`]).
+    /// [m] Margin under `rule` over the steady window ([`crate::Pattern::steady_window`]):
+    /// the objective of `(x_sd, x_ed)`.
     pub steady: MarginReport,
-    /// [m] Pivot-aware margin over the whole walk (diagnostic, see `docs/method/zmp.md`).
+    /// [m] Margin under `rule` before the first single support (stand and start-up): the
+    /// objective of the start's knots.
+    pub start: MarginReport,
+    /// [m] Margin under `rule` from the last heel strike on (stop and stand): the objective
+    /// of the stop's knots.
+    pub stop: MarginReport,
+    /// [m] Sole-hull margin (the paper's classic rule) over the whole walk.
+    pub sole_hull: MarginReport,
+    /// [m] Sole-hull margin over the steady window.
+    pub sole_hull_steady: MarginReport,
+    /// [m] Pivot-aware margin over the whole walk (see `docs/method/zmp.md`).
     pub pivot_aware: MarginReport,
-    /// [m] Pivot-aware margin over the steady window (diagnostic).
+    /// [m] Pivot-aware margin over the steady window.
     pub pivot_aware_steady: MarginReport,
-    /// Candidates evaluated (0 for [`crate::plan_with`]).
+    /// Candidates evaluated, all three searches.
     pub candidates: usize,
-    /// Candidates of the coarse grid.
+    /// Candidates of the coarse grids.
     pub grid_candidates: usize,
     /// Candidates that were infeasible (a leg out of reach or stretched, or no ZMP).
     pub infeasible: usize,
@@ -58,10 +84,17 @@ pub(crate) enum Outcome {
 
 /// Precomputed samples and the evaluation order.
 pub(crate) struct Evaluator<'a> {
-    plan: &'a WalkPlan,
-    frames: Vec<Frame>,
-    /// Sole-hull support intervals, one per frame.
-    support: Vec<(f64, f64)>,
+    pub(crate) plan: &'a WalkPlan,
+    pub(crate) frames: Vec<Frame>,
+    /// Support intervals under the search's rule, one per frame.
+    pub(crate) support: Vec<(f64, f64)>,
+    /// The frames of the current objective.
+    pub(crate) window: Range<usize>,
+    /// [m] Margins above this count as this (the transitions need not beat the steady
+    /// steps); `+inf` for the steady search.
+    cap: f64,
+    /// [rad] Smallest knee bend allowed.
+    min_knee_bend: f64,
     /// Frames to try first: the best candidate's smallest margins...
     first_margin: Vec<usize>,
     /// ... and its most stretched knees.
@@ -123,6 +156,7 @@ const CRITICAL: usize = 24;
 
 impl<'a> Evaluator<'a> {
     pub(crate) fn new(plan: &'a WalkPlan, params: &WalkParams) -> Self {
+        let rule = params.search.rule;
         let tl = &plan.timeline;
         // Outside [t_a, t_b] the pattern holds the end poses: one frame for each suffices.
         let mut frames: Vec<Frame> = Vec::new();
@@ -135,31 +169,43 @@ impl<'a> Evaluator<'a> {
         }
         let support = frames
             .iter()
-            .map(|f| {
-                f.support(SupportRule::SoleHull)
-                    .expect("a foot always touches")
-            })
+            .map(|f| f.support(rule).expect("a foot always touches"))
             .collect();
+        let all = 0..frames.len();
         Evaluator {
             plan,
             frames,
             support,
+            window: all,
+            cap: f64::INFINITY,
+            min_knee_bend: params.search.min_knee_bend,
             first_margin: Vec::new(),
             first_stretch: Vec::new(),
         }
     }
 
-    /// Margin of `(x_sd, x_ed)`, abandoned below `threshold` [m], with its critical samples
-    /// when evaluated in full.
-    pub(crate) fn eval(&self, x_sd: f64, x_ed: f64, threshold: f64) -> (Outcome, Critical) {
+    /// Restricts the objective to the frames with `lo <= t < hi` [s] and forgets the
+    /// critical samples.
+    fn set_window(&mut self, lo: f64, hi: f64) {
+        let a = self.frames.partition_point(|f| f.t < lo);
+        let b = self.frames.partition_point(|f| f.t < hi);
+        self.window = a..b;
+        self.first_margin.clear();
+        self.first_stretch.clear();
+    }
+
+    /// Margin of the hip-x coefficients `c` over the window, abandoned below `threshold`
+    /// [m], with its critical samples when evaluated in full.
+    pub(crate) fn eval(&self, c: &HipCoefficients, threshold: f64) -> (Outcome, Critical) {
         let b = &self.plan.biped;
         let one = |i: usize| -> Result<f64, (f64, String)> {
             let f = &self.frames[i];
             let k = f
-                .kin(b, x_sd, x_ed)
+                .kin(b, c)
                 .map_err(|(side, e)| (f.t, leg_failure(side, &e)))?;
+            knee_check(&k, self.min_knee_bend).map_err(|r| (f.t, r))?;
             let x = zmp_of(b, &k).map_err(|e| (f.t, zmp_reason(e)))?;
-            Ok(signed_margin(x, self.support[i]))
+            Ok(signed_margin(x, self.support[i]).min(self.cap))
         };
         let mut crit = Critical::new();
         let mut min = f64::INFINITY;
@@ -168,7 +214,7 @@ impl<'a> Evaluator<'a> {
             .iter()
             .chain(self.first_stretch.iter())
             .copied();
-        for i in head.chain(0..self.frames.len()) {
+        for i in head.chain(self.window.clone()) {
             match one(i) {
                 Ok(m) => {
                     if m < threshold {
@@ -183,14 +229,15 @@ impl<'a> Evaluator<'a> {
         (Outcome::Margin(min), crit)
     }
 
-    /// Sets the samples tried first: the `CRITICAL` smallest margins of `(x_sd, x_ed)` and
+    /// Sets the samples tried first: the `CRITICAL` smallest margins of `c` in the window and
     /// the `CRITICAL` most stretched legs (a feasible candidate only).
-    fn focus(&mut self, x_sd: f64, x_ed: f64) {
+    fn focus(&mut self, c: &HipCoefficients) {
         let b = &self.plan.biped;
-        let mut margins = Vec::with_capacity(self.frames.len());
-        let mut stretch = Vec::with_capacity(self.frames.len());
-        for (i, f) in self.frames.iter().enumerate() {
-            let Ok(k) = f.kin(b, x_sd, x_ed) else { return };
+        let mut margins = Vec::with_capacity(self.window.len());
+        let mut stretch = Vec::with_capacity(self.window.len());
+        for i in self.window.clone() {
+            let f = &self.frames[i];
+            let Ok(k) = f.kin(b, c) else { return };
             let Ok(x) = zmp_of(b, &k) else { return };
             margins.push((signed_margin(x, self.support[i]), i));
             // Smallest knee bend first.
@@ -202,22 +249,24 @@ impl<'a> Evaluator<'a> {
         self.first_stretch = stretch.iter().take(CRITICAL).map(|m| m.1).collect();
     }
 
-    /// Full margin reports of `(x_sd, x_ed)`: whole walk and steady window, sole hull and
-    /// pivot-aware. Errors when infeasible.
-    pub(crate) fn report(
-        &self,
-        x_sd: f64,
-        x_ed: f64,
-        params: &WalkParams,
-    ) -> Result<SearchReport, GaitError> {
+    /// Full margin reports of `hip` over every sample time of the walk: the search's rule
+    /// (whole, steady, start, stop) and both rules (whole and steady). Errors when
+    /// infeasible.
+    pub(crate) fn report(&self, hip: HipParams, params: &WalkParams) -> Result<SearchReport, GaitError> {
         let b = &self.plan.biped;
-        let (ws, we) = self.plan.timeline.steady_window();
+        let c = hip.coefficients();
+        let tl = &self.plan.timeline;
+        let (ws, we) = tl.steady_window();
+        let (t_start, t_stop) = transition_windows(tl);
         let mut whole = MarginReport::new();
         let mut steady = MarginReport::new();
+        let mut start = MarginReport::new();
+        let mut stop = MarginReport::new();
+        let mut sh = MarginReport::new();
+        let mut sh_steady = MarginReport::new();
         let mut pa = MarginReport::new();
         let mut pa_steady = MarginReport::new();
         // Every sample time of the pattern (the stand samples repeat the end frames).
-        let tl = &self.plan.timeline;
         let mut j = 0;
         for t in sample_times(tl, params.sample_rate) {
             let tt = t.clamp(tl.t_a, tl.t_b);
@@ -226,29 +275,45 @@ impl<'a> Evaluator<'a> {
             }
             let f = &self.frames[j];
             let infeasible = |reason: String| GaitError::Infeasible {
-                x_sd,
-                x_ed,
+                x_sd: hip.x_sd,
+                x_ed: hip.x_ed,
                 time: t,
                 reason,
             };
             let k = f
-                .kin(b, x_sd, x_ed)
+                .kin(b, &c)
                 .map_err(|(side, e)| infeasible(leg_failure(side, &e)))?;
+            knee_check(&k, params.search.min_knee_bend).map_err(infeasible)?;
             let x = zmp_of(b, &k).map_err(|e| infeasible(zmp_reason(e)))?;
             let m = signed_margin(x, self.support[j]);
-            let mp = signed_margin(x, f.support(SupportRule::PivotAware));
+            let msh = signed_margin(x, f.support(SupportRule::SoleHull));
+            let mpa = signed_margin(x, f.support(SupportRule::PivotAware));
             whole.add(t, m, f.contacts);
-            pa.add(t, mp, f.contacts);
+            sh.add(t, msh, f.contacts);
+            pa.add(t, mpa, f.contacts);
             if t >= ws && t < we {
                 steady.add(t, m, f.contacts);
-                pa_steady.add(t, mp, f.contacts);
+                sh_steady.add(t, msh, f.contacts);
+                pa_steady.add(t, mpa, f.contacts);
+            }
+            if tt < t_start {
+                start.add(t, m, f.contacts);
+            }
+            if tt >= t_stop {
+                stop.add(t, m, f.contacts);
             }
         }
         Ok(SearchReport {
-            x_sd,
-            x_ed,
+            x_sd: hip.x_sd,
+            x_ed: hip.x_ed,
+            hip,
+            rule: params.search.rule,
             margin: whole,
             steady,
+            start,
+            stop,
+            sole_hull: sh,
+            sole_hull_steady: sh_steady,
             pivot_aware: pa,
             pivot_aware_steady: pa_steady,
             candidates: 0,
@@ -256,6 +321,25 @@ impl<'a> Evaluator<'a> {
             infeasible: 0,
         })
     }
+}
+
+/// [s] `(end of the start window, start of the stop window)`: the start's knots change the
+/// hip only before the first single support (`t0 + T_d`); the stop's only after the last
+/// heel strike (`t0 + N T_c`).
+pub(crate) fn transition_windows(tl: &crate::timeline::Timeline) -> (f64, f64) {
+    (tl.t0 + tl.td, tl.t0 + tl.steps as f64 * tl.tc)
+}
+
+/// Whether both knees of `k` are bent at least `min` [rad]; else why not, in words.
+fn knee_check(k: &crate::plan::Kin, min: f64) -> Result<(), String> {
+    for (side, knee) in [("right", k.q[4]), ("left", k.q[7])] {
+        if knee < min {
+            return Err(format!(
+                "the {side} knee is bent {knee:.4} rad, less than search.min_knee_bend = {min} rad"
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn zmp_reason(e: GaitError) -> String {
@@ -268,18 +352,22 @@ fn zmp_reason(e: GaitError) -> String {
 /// Evaluates candidates in parallel against a fixed threshold [m]; outcomes in input
 /// order. The threshold is fixed for the batch so that every candidate's outcome (margin,
 /// abandoned, or infeasible) is the same whatever the thread count.
-fn batch(ev: &Evaluator<'_>, cands: &[(f64, f64)], threshold: f64) -> Vec<(Outcome, Critical)> {
-    cands
-        .par_iter()
-        .map(|&(s, e)| ev.eval(s, e, threshold))
-        .collect()
+fn batch(
+    ev: &Evaluator<'_>,
+    cands: &[HipCoefficients],
+    threshold: f64,
+) -> Vec<(Outcome, Critical)> {
+    cands.par_iter().map(|c| ev.eval(c, threshold)).collect()
 }
 
-/// Index and margin of the best evaluated outcome (lowest index on ties).
-fn best_of(outcomes: &[(Outcome, Critical)]) -> Option<(usize, f64)> {
+/// Index and margin of the best evaluated outcome, ties going to the first in `order`.
+fn best_in_order(
+    outcomes: &[(Outcome, Critical)],
+    order: impl IntoIterator<Item = usize>,
+) -> Option<(usize, f64)> {
     let mut best: Option<(usize, f64)> = None;
-    for (i, o) in outcomes.iter().enumerate() {
-        if let Outcome::Margin(m) = o.0
+    for i in order {
+        if let Outcome::Margin(m) = outcomes[i].0
             && best.is_none_or(|b| m > b.1)
         {
             best = Some((i, m));
@@ -288,50 +376,102 @@ fn best_of(outcomes: &[(Outcome, Critical)]) -> Option<(usize, f64)> {
     best
 }
 
-/// Runs the search on a validated walk; returns the report of the optimum.
-pub(crate) fn search(plan: &WalkPlan, params: &WalkParams) -> Result<SearchReport, GaitError> {
-    let s = &params.search;
-    let mut ev = Evaluator::new(plan, params);
-    let n = s.grid;
-    let axis = |(lo, hi): (f64, f64), i: usize| lo + (hi - lo) * i as f64 / (n - 1) as f64;
-    let mut grid = Vec::with_capacity(n * n);
-    for i in 0..n {
-        for j in 0..n {
-            grid.push((axis(s.x_sd, i), axis(s.x_ed, j)));
-        }
+/// A box of `D` parameters searched by a grid and a compass search.
+struct Space<const D: usize> {
+    /// `(min, max)` per parameter [m].
+    range: [(f64, f64); D],
+    /// Grid points per parameter (>= 2).
+    points: [usize; D],
+    /// Where ties go: grid points are tried (and win ties) nearest this point first, the
+    /// distance measured in grid steps.
+    preferred: [f64; D],
+    /// Parameter names for messages.
+    names: [&'static str; D],
+}
+
+impl<const D: usize> Space<D> {
+    fn spacing(&self, d: usize) -> f64 {
+        (self.range[d].1 - self.range[d].0) / (self.points[d] - 1) as f64
     }
-    // The centre first, in full: it seeds the threshold and the critical samples.
-    let centre = (n / 2) * n + n / 2;
-    let c0 = ev.eval(grid[centre].0, grid[centre].1, f64::NEG_INFINITY);
+
+    /// Every grid point, nearest the preferred point first (then in index order).
+    fn grid(&self) -> Vec<[f64; D]> {
+        let total: usize = self.points.iter().product();
+        let mut pts: Vec<([f64; D], f64, usize)> = (0..total)
+            .map(|mut i| {
+                let mut x = [0.0; D];
+                let mut dist = 0.0;
+                for d in (0..D).rev() {
+                    let k = i % self.points[d];
+                    i /= self.points[d];
+                    x[d] = self.range[d].0 + self.spacing(d) * k as f64;
+                    let u = (x[d] - self.preferred[d]) / self.spacing(d);
+                    dist += u * u;
+                }
+                (x, dist, 0)
+            })
+            .collect();
+        for (i, p) in pts.iter_mut().enumerate() {
+            p.2 = i;
+        }
+        pts.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.2.cmp(&b.2)));
+        pts.into_iter().map(|p| p.0).collect()
+    }
+
+    fn describe(&self, x: &[f64; D]) -> String {
+        let parts: Vec<String> = (0..D)
+            .map(|d| format!("{} = {:.4} m", self.names[d], x[d]))
+            .collect();
+        parts.join(", ")
+    }
+}
+
+/// What one search found.
+struct Found<const D: usize> {
+    best: [f64; D],
+    margin: f64,
+    tried: usize,
+    grid: usize,
+    infeasible: usize,
+}
+
+/// Why one search found nothing feasible: candidates tried and the first (preferred)
+/// candidate's failure in words.
+struct NotFound {
+    tried: usize,
+    reason: String,
+}
+
+/// Grid plus compass search of `D` parameters in `space` over the evaluator's current
+/// window; `coef(x)` gives the hip coefficients of a candidate.
+fn search_box<const D: usize>(
+    ev: &mut Evaluator<'_>,
+    space: &Space<D>,
+    s: &crate::SearchSettings,
+    coef: impl Fn(&[f64; D]) -> HipCoefficients,
+) -> Result<Found<D>, NotFound> {
+    let grid = space.grid();
+    // The preferred point first, in full: it seeds the threshold and the critical samples.
+    let c0 = ev.eval(&coef(&grid[0]), f64::NEG_INFINITY);
     if let Outcome::Margin(_) = c0.0 {
-        ev.focus(grid[centre].0, grid[centre].1);
+        ev.focus(&coef(&grid[0]));
     }
     let mut threshold = match c0.0 {
         Outcome::Margin(m) => m,
         _ => f64::NEG_INFINITY,
     };
-    // The rest from the centre outward, in chunks evaluated in parallel; the threshold
-    // rises between chunks (chunk boundaries are fixed, so outcomes stay deterministic).
-    let mut order: Vec<usize> = (0..grid.len()).filter(|&i| i != centre).collect();
-    let dist = |i: usize| {
-        let (a, b) = (
-            (i / n) as i64 - (n / 2) as i64,
-            (i % n) as i64 - (n / 2) as i64,
-        );
-        a * a + b * b
-    };
-    order.sort_by_key(|&i| (dist(i), i));
-    let mut outcomes: Vec<(Outcome, Critical)> =
-        vec![(Outcome::Below, Critical::new()); grid.len()];
-    outcomes[centre] = c0.clone();
-    for chunk in order.chunks(CHUNK) {
-        let cands: Vec<(f64, f64)> = chunk.iter().map(|&i| grid[i]).collect();
-        let out = batch(&ev, &cands, threshold);
-        for (&i, o) in chunk.iter().zip(out) {
+    // The rest outward, in chunks evaluated in parallel; the threshold rises between chunks
+    // (chunk boundaries are fixed, so outcomes stay deterministic).
+    let mut outcomes: Vec<(Outcome, Critical)> = Vec::with_capacity(grid.len());
+    outcomes.push(c0.clone());
+    for chunk in grid[1..].chunks(CHUNK) {
+        let cands: Vec<HipCoefficients> = chunk.iter().map(&coef).collect();
+        let out = batch(ev, &cands, threshold);
+        for o in out {
             if let Outcome::Margin(m) = o.0 {
                 threshold = threshold.max(m);
             }
-            outcomes[i] = o;
+            outcomes.push(o);
         }
     }
     let mut tried = grid.len();
@@ -339,83 +479,261 @@ pub(crate) fn search(plan: &WalkPlan, params: &WalkParams) -> Result<SearchRepor
         .iter()
         .filter(|o| matches!(o.0, Outcome::Infeasible(..)))
         .count();
-    let Some((bi, mut cur_m)) = best_of(&outcomes) else {
+    let Some((bi, mut cur_m)) = best_in_order(&outcomes, 0..outcomes.len()) else {
         let reason = match &c0.0 {
             Outcome::Infeasible(t, r) => format!(
-                "the central candidate (x_sd = {:.4} m, x_ed = {:.4} m) fails at t = {t:.4} s: {r}",
-                grid[centre].0, grid[centre].1
+                "the first candidate ({}) fails at t = {t:.4} s: {r}",
+                space.describe(&grid[0])
             ),
             _ => "every candidate is infeasible".to_string(),
         };
-        return Err(GaitError::NoFeasibleCandidate {
-            x_sd: s.x_sd,
-            x_ed: s.x_ed,
-            tried,
-            reason,
-        });
+        return Err(NotFound { tried, reason });
     };
     let mut cur = grid[bi];
-    ev.focus(cur.0, cur.1);
-    // Compass search.
-    let mut step = (
-        0.5 * (s.x_sd.1 - s.x_sd.0) / (n - 1) as f64,
-        0.5 * (s.x_ed.1 - s.x_ed.0) / (n - 1) as f64,
-    );
-    const DIRS: [(f64, f64); 8] = [
-        (1.0, 0.0),
-        (-1.0, 0.0),
-        (0.0, 1.0),
-        (0.0, -1.0),
-        (1.0, 1.0),
-        (1.0, -1.0),
-        (-1.0, 1.0),
-        (-1.0, -1.0),
-    ];
+    ev.focus(&coef(&cur));
+    // Compass search over every direction of {-1, 0, 1}^D but zero.
+    let mut step: [f64; D] = std::array::from_fn(|d| 0.5 * space.spacing(d));
+    let dirs: Vec<[f64; D]> = (1..3usize.pow(D as u32))
+        .map(|mut i| {
+            std::array::from_fn(|_| {
+                let v = (i % 3) as f64 - 1.0;
+                i /= 3;
+                v
+            })
+        })
+        .filter(|d: &[f64; D]| d.iter().any(|&x| x != 0.0))
+        .collect();
     for _ in 0..s.refine {
-        if step.0 < s.tolerance && step.1 < s.tolerance {
+        if step.iter().all(|&h| h < s.tolerance) {
             break;
         }
-        let cands: Vec<(f64, f64)> = DIRS
+        let pts: Vec<[f64; D]> = dirs
             .iter()
-            .map(|d| {
-                (
-                    (cur.0 + d.0 * step.0).clamp(s.x_sd.0, s.x_sd.1),
-                    (cur.1 + d.1 * step.1).clamp(s.x_ed.0, s.x_ed.1),
-                )
+            .map(|dir| {
+                std::array::from_fn(|d| {
+                    (cur[d] + dir[d] * step[d]).clamp(space.range[d].0, space.range[d].1)
+                })
             })
             .filter(|c| *c != cur)
             .collect();
-        let out = batch(&ev, &cands, cur_m);
+        let cands: Vec<HipCoefficients> = pts.iter().map(&coef).collect();
+        let out = batch(ev, &cands, cur_m);
         tried += cands.len();
         infeasible += out
             .iter()
             .filter(|o| matches!(o.0, Outcome::Infeasible(..)))
             .count();
-        match best_of(&out) {
+        match best_in_order(&out, 0..out.len()) {
             Some((i, m)) if m > cur_m => {
-                cur = cands[i];
+                cur = pts[i];
                 cur_m = m;
                 ev.first_margin = out[i].1.indices();
             }
             _ => {
-                step = (0.5 * step.0, 0.5 * step.1);
+                for h in &mut step {
+                    *h *= 0.5;
+                }
             }
         }
     }
-    let mut report = ev.report(cur.0, cur.1, params)?;
-    report.candidates = tried;
-    report.grid_candidates = grid.len();
-    report.infeasible = infeasible;
-    debug_assert!(report.margin.overall == cur_m || cur_m.is_nan());
+    Ok(Found {
+        best: cur,
+        margin: cur_m,
+        tried,
+        grid: grid.len(),
+        infeasible,
+    })
+}
+
+/// Counts of candidates over the searches.
+#[derive(Default)]
+struct Counts {
+    tried: usize,
+    grid: usize,
+    infeasible: usize,
+}
+
+impl Counts {
+    fn add<const D: usize>(&mut self, f: &Found<D>) {
+        self.tried += f.tried;
+        self.grid += f.grid;
+        self.infeasible += f.infeasible;
+    }
+}
+
+/// Chooses the start's and then the stop's knots for `(x_sd, x_ed)` (already chosen), with
+/// margins above `cap` [m] counted as `cap` (see [`crate::transition`]).
+fn search_transitions(
+    ev: &mut Evaluator<'_>,
+    params: &WalkParams,
+    x_sd: f64,
+    x_ed: f64,
+    cap: f64,
+    counts: &mut Counts,
+) -> Result<HipParams, GaitError> {
+    use crate::transition::{Join, NV, Problem, Which};
+    let s = &params.search;
+    let ds = params.step_length;
+    let h = params.hip_height_min;
+    let range = s.transition_range(ds);
+    let mut hip = HipParams::centred(x_sd, x_ed, ds, h);
+    let (t_start, t_stop) = transition_windows(&ev.plan.timeline);
+    let mut bounds = [(-0.5 * ds, 1.5 * ds); NV];
+    bounds[0] = range;
+    bounds[NV - 1] = (h - s.crouch, h);
+    let dt = 1.0 / params.sample_rate;
+    // The periodic hip where the transitions join it (independent of the transitions).
+    let periodic = |t: f64, offset: f64| {
+        let f = ev.plan.frame(t);
+        let m = f.hip(&hip.coefficients());
+        Join {
+            t,
+            x: m.pos.x - offset,
+            v: m.vel.x,
+        }
+    };
+    let joins = [
+        periodic(t_start, 0.0),
+        periodic(t_stop, ev.plan.timeline.steps as f64 * ds),
+    ];
+    for (which, lo, hi, join) in [
+        (Which::Start, f64::NEG_INFINITY, t_start, joins[0]),
+        (Which::Stop, t_stop, f64::INFINITY, joins[1]),
+    ] {
+        ev.set_window(lo, hi);
+        let problem = Problem {
+            ev,
+            which,
+            base: hip,
+            cap,
+            height: h,
+            bounds,
+            min_knee_bend: s.min_knee_bend,
+            dt,
+        };
+        let name = match which {
+            Which::Start => "start",
+            Which::Stop => "stop",
+        };
+        let sol = problem
+            .solve(join)
+            .map_err(|(tried, reason)| GaitError::NoFeasibleTransition {
+                which: name,
+                range,
+                tried: counts.tried + tried,
+                reason,
+            })?;
+        counts.tried += sol.evaluations;
+        match which {
+            Which::Start => hip.start = sol.transition,
+            Which::Stop => hip.stop = sol.transition,
+        }
+    }
+    Ok(hip)
+}
+
+/// Runs the search on a validated walk; returns the report of the optimum.
+pub(crate) fn search(plan: &WalkPlan, params: &WalkParams) -> Result<SearchReport, GaitError> {
+    let s = &params.search;
+    let (ds, h) = (params.step_length, params.hip_height_min);
+    let mut ev = Evaluator::new(plan, params);
+    let (ws, we) = plan.timeline.steady_window();
+    ev.set_window(ws, we);
+    let mut counts = Counts::default();
+    let centre = |(lo, hi): (f64, f64)| 0.5 * (lo + hi);
+    let space = Space {
+        range: [s.x_sd, s.x_ed],
+        points: [s.grid, s.grid],
+        preferred: [centre(s.x_sd), centre(s.x_ed)],
+        names: ["x_sd", "x_ed"],
+    };
+    let steady = search_box(&mut ev, &space, s, |x| {
+        HipParams::centred(x[0], x[1], ds, h).coefficients()
+    })
+    .map_err(|nf| GaitError::NoFeasibleCandidate {
+        x_sd: s.x_sd,
+        x_ed: s.x_ed,
+        tried: nf.tried,
+        reason: nf.reason,
+    })?;
+    counts.add(&steady);
+    let [x_sd, x_ed] = steady.best;
+    let cap = steady.margin.min(s.transition_margin);
+    let hip = search_transitions(&mut ev, params, x_sd, x_ed, cap, &mut counts)?;
+    let mut report = ev.report(hip, params)?;
+    report.candidates = counts.tried;
+    report.grid_candidates = counts.grid;
+    report.infeasible = counts.infeasible;
+    // The transitions' basis splines are zero in the steady window up to rounding (~1e-14
+    // of a metre), so the report's recomputed margin agrees with the search's to rounding.
+    debug_assert!((report.steady.overall - steady.margin).abs() < 1e-9);
     Ok(report)
 }
 
-/// Margin reports of a given `(x_sd, x_ed)` (no search).
+/// Margin reports of a given `(x_sd, x_ed)` with the start and stop knots searched.
 pub(crate) fn evaluate(
     plan: &WalkPlan,
     params: &WalkParams,
     x_sd: f64,
     x_ed: f64,
 ) -> Result<SearchReport, GaitError> {
-    Evaluator::new(plan, params).report(x_sd, x_ed, params)
+    let mut ev = Evaluator::new(plan, params);
+    let mut counts = Counts::default();
+    // The steady steps first: an infeasible (x_sd, x_ed) is reported as such.
+    let (ws, we) = plan.timeline.steady_window();
+    ev.set_window(ws, we);
+    let c = HipParams::centred(x_sd, x_ed, params.step_length, params.hip_height_min)
+        .coefficients();
+    let cap = match ev.eval(&c, f64::NEG_INFINITY).0 {
+        Outcome::Infeasible(time, reason) => {
+            return Err(GaitError::Infeasible {
+                x_sd,
+                x_ed,
+                time,
+                reason,
+            });
+        }
+        Outcome::Margin(m) => m.min(params.search.transition_margin),
+        Outcome::Below => unreachable!("no threshold"),
+    };
+    let hip = search_transitions(&mut ev, params, x_sd, x_ed, cap, &mut counts)?;
+    let mut report = ev.report(hip, params)?;
+    report.candidates = counts.tried;
+    report.grid_candidates = counts.grid;
+    report.infeasible = counts.infeasible;
+    Ok(report)
+}
+
+/// The steady-window margin of `(x_sd, x_ed)` under the walk's rule: the objective of the
+/// `(x_sd, x_ed)` search, without the transitions. Errors when a leg cannot follow the
+/// steady steps.
+pub(crate) fn steady_report(
+    plan: &WalkPlan,
+    params: &WalkParams,
+    x_sd: f64,
+    x_ed: f64,
+) -> Result<MarginReport, GaitError> {
+    let mut ev = Evaluator::new(plan, params);
+    let (ws, we) = plan.timeline.steady_window();
+    ev.set_window(ws, we);
+    let b = &plan.biped;
+    let c = HipParams::centred(x_sd, x_ed, params.step_length, params.hip_height_min)
+        .coefficients();
+    let mut r = MarginReport::new();
+    for i in ev.window.clone() {
+        let f = &ev.frames[i];
+        let infeasible = |reason: String| GaitError::Infeasible {
+            x_sd,
+            x_ed,
+            time: f.t,
+            reason,
+        };
+        let k = f
+            .kin(b, &c)
+            .map_err(|(side, e)| infeasible(leg_failure(side, &e)))?;
+        knee_check(&k, params.search.min_knee_bend).map_err(infeasible)?;
+        let x = zmp_of(b, &k).map_err(|e| infeasible(zmp_reason(e)))?;
+        r.add(f.t, signed_margin(x, ev.support[i]), f.contacts);
+    }
+    Ok(r)
 }

@@ -31,6 +31,17 @@ fn setup_with(p: WalkParams) -> (Biped, WalkParams, WalkPlan) {
     (b, p, plan)
 }
 
+/// Hip-x coefficients of `(x_sd, x_ed)` with the start and stop knots centred.
+fn hc(x_sd: f64, x_ed: f64) -> crate::plan::HipCoefficients {
+    let p = WalkParams::huang1999();
+    crate::plan::HipParams::centred(x_sd, x_ed, p.step_length, p.hip_height_min).coefficients()
+}
+
+/// Hip height of the walk's own knots (standing at H_hmin) at `f`.
+fn hz(f: &crate::plan::Frame) -> f64 {
+    f.nominal_hip_z(WalkParams::huang1999().hip_height_min)
+}
+
 fn comps(m: &Motion2) -> [[f64; 3]; 3] {
     [
         [m.pos.x, m.vel.x, m.acc.x],
@@ -117,7 +128,7 @@ fn foot_breakpoints_of_eqs_1_to_3() {
 /// clearance (Fig. 7), and the default.
 fn variants() -> Vec<WalkParams> {
     let d = WalkParams::huang1999();
-    let mut out = vec![d.clone()];
+    let mut out = vec![d.clone(), d.paper_timing()];
     for (qb, qf, hao) in [
         (0.0, 0.0, 0.15),
         (0.5, 0.5, 0.15),
@@ -163,9 +174,12 @@ fn pivots_and_ground(p: WalkParams) {
             lowest = lowest.min(h[1]).min(o[1]);
             assert!(
                 h[1] > -TOL_PIVOT && o[1] > -TOL_PIVOT,
-                "t {t}: a foot below ground: heel {} toe {}",
+                "t {t}: a foot below ground: heel {} toe {} (q_b {}, q_f {}, H_ao {})",
                 h[1],
-                o[1]
+                o[1],
+                p.lift_off_slope,
+                p.landing_slope,
+                p.apex_height
             );
             match tl.foot(side, t) {
                 FootPhase::Still(x) => {
@@ -211,7 +225,7 @@ fn continuity_at_every_breakpoint() {
         }
     }
     times.extend_from_slice(plan.hip_x[0].knots());
-    times.extend_from_slice(plan.hip_z.knots());
+    times.extend_from_slice(plan.hip_z[0].knots());
     let (x_sd, x_ed) = (0.18, 0.15);
     for &t in &times {
         let (a, c) = (plan.frame(t - EPS), plan.frame(t + EPS));
@@ -220,8 +234,8 @@ fn continuity_at_every_breakpoint() {
         check_continuous(
             "hip",
             t,
-            comps(&a.hip(x_sd, x_ed)),
-            comps(&c.hip(x_sd, x_ed)),
+            comps(&a.hip(&hc(x_sd, x_ed))),
+            comps(&c.hip(&hc(x_sd, x_ed))),
         );
     }
     // The test can fail: a point inside a swing against one 1 ms later differs by far more.
@@ -238,16 +252,16 @@ fn hip_breakpoints_of_eqs_4_and_5_and_rest_at_both_ends() {
     for k in 0..p.steps {
         let s = tl.t0 + k as f64 * tc;
         let f = plan.frame(s + 0.5 * td);
-        assert!((f.hip_z.0 - p.hip_height_min).abs() < TOL_KNOT);
+        assert!((hz(&f) - p.hip_height_min).abs() < TOL_KNOT);
         let f = plan.frame(s + 0.5 * (tc + td));
-        assert!((f.hip_z.0 - p.hip_height_max).abs() < TOL_KNOT);
+        assert!((hz(&f) - p.hip_height_max).abs() < TOL_KNOT);
         let stance = (k + 1) as f64 * ds;
-        let h = plan.frame(s + td).hip(x_sd, x_ed);
+        let h = plan.frame(s + td).hip(&hc(x_sd, x_ed));
         assert!(
             (h.pos.x - (stance - x_sd)).abs() < TOL_KNOT,
             "eq. 5 x_sd, step {k}"
         );
-        let h = plan.frame(s + tc).hip(x_sd, x_ed);
+        let h = plan.frame(s + tc).hip(&hc(x_sd, x_ed));
         assert!(
             (h.pos.x - (stance + x_ed)).abs() < TOL_KNOT,
             "eq. 5 x_ed, step {k}"
@@ -255,11 +269,11 @@ fn hip_breakpoints_of_eqs_4_and_5_and_rest_at_both_ends() {
         assert!(h.pos.pitch == 0.0 && h.vel.pitch == 0.0 && h.acc.pitch == 0.0);
     }
     let last = tl.t0 + p.steps as f64 * tc + 0.5 * td;
-    assert!((plan.frame(last).hip_z.0 - p.hip_height_min).abs() < TOL_KNOT);
+    assert!((hz(&plan.frame(last)) - p.hip_height_min).abs() < TOL_KNOT);
     // At rest (zero speed and acceleration) at both ends, approached continuously.
     for t in [tl.t_a, tl.t_b] {
         for tt in [t - EPS, t, t + EPS] {
-            let h = plan.frame(tt).hip(x_sd, x_ed);
+            let h = plan.frame(tt).hip(&hc(x_sd, x_ed));
             for v in [h.vel.x, h.vel.z, h.acc.x, h.acc.z] {
                 assert!(v.abs() < TOL_JUMP[1], "hip not at rest near t = {t}: {v}");
             }
@@ -278,8 +292,8 @@ fn hip_is_periodic_from_the_first_single_support() {
     let t1 = tl.t0 + p.double_support;
     let mut t = t1;
     while t + two <= tl.t0 + p.steps as f64 * p.step_period + 1e-12 {
-        let a = plan.frame(t).hip(x_sd, x_ed);
-        let c = plan.frame(t + two).hip(x_sd, x_ed);
+        let a = plan.frame(t).hip(&hc(x_sd, x_ed));
+        let c = plan.frame(t + two).hip(&hc(x_sd, x_ed));
         assert!(
             (c.pos.x - a.pos.x - 2.0 * p.step_length).abs() < tol,
             "t {t}"
@@ -297,17 +311,36 @@ fn hip_is_periodic_from_the_first_single_support() {
 
 #[test]
 fn phases_and_contacts() {
-    let (_, p, plan) = setup();
+    use walkspec_zmp::FootContact::{Air, Flat, HeelPivot, ToePivot};
+    // The paper's simultaneous pivots: rear toe and front heel over the whole T_d.
+    let (_, p, plan) = setup_with(WalkParams::huang1999().paper_timing());
     let tl = plan.timeline;
     let (tc, td) = (p.step_period, p.double_support);
-    use walkspec_zmp::FootContact::{Air, Flat, HeelPivot, ToePivot};
     let at = |t: f64| tl.contacts(t);
-    assert_eq!(at(0.0), ([Flat, Flat], Phase::Stand));
     assert_eq!(at(tl.t0 + 0.5 * td), ([ToePivot, Flat], Phase::Double));
-    assert_eq!(at(tl.t0 + 0.5 * tc), ([Air, Flat], Phase::SingleLeft));
     assert_eq!(
         at(tl.t0 + tc + 0.5 * td),
         ([HeelPivot, ToePivot], Phase::Double)
+    );
+    // In sequence (the default, T_f = T_d / 2): the front foot flattens, then the rear heel
+    // lifts.
+    let (_, p, plan) = setup();
+    let tl = plan.timeline;
+    let (tc, td) = (p.step_period, p.double_support);
+    let tf = match p.heel_toe() {
+        crate::HeelToe::Sequential { flat_time } => flat_time,
+        crate::HeelToe::Simultaneous => unreachable!("the default is sequential"),
+    };
+    assert!((tf - 0.5 * td).abs() < 1e-15);
+    let at = |t: f64| tl.contacts(t);
+    assert_eq!(at(0.0), ([Flat, Flat], Phase::Stand));
+    assert_eq!(at(tl.t0 + 0.5 * tf), ([Flat, Flat], Phase::Double));
+    assert_eq!(at(tl.t0 + 0.5 * (tf + td)), ([ToePivot, Flat], Phase::Double));
+    assert_eq!(at(tl.t0 + 0.5 * tc), ([Air, Flat], Phase::SingleLeft));
+    assert_eq!(at(tl.t0 + tc + 0.5 * tf), ([HeelPivot, Flat], Phase::Double));
+    assert_eq!(
+        at(tl.t0 + tc + 0.5 * (tf + td)),
+        ([Flat, ToePivot], Phase::Double)
     );
     assert_eq!(at(tl.t0 + 1.5 * tc), ([Flat, Air], Phase::SingleRight));
     assert_eq!(at(tl.t_f + 0.01), ([Flat, Flat], Phase::Stand));
@@ -407,11 +440,11 @@ fn eval_fallback_pulls_an_unreachable_ankle_within_reach() {
     let (b, _, plan) = setup();
     let mut f = plan.frame(plan.timeline.t0 + 0.5);
     // Move the right ankle 0.9 m below the hip: beyond the 0.8 m leg.
-    let hip = f.hip(0.18, 0.15);
+    let hip = f.hip(&hc(0.18, 0.15));
     f.right.pos.x = hip.pos.x;
     f.right.pos.z = hip.pos.z - 0.9;
-    assert!(f.kin(&b, 0.18, 0.15).is_err());
-    let k = plan.kin_within_reach(&f, 0.18, 0.15);
+    assert!(f.kin(&b, &hc(0.18, 0.15)).is_err());
+    let k = plan.kin_within_reach(&f, &hc(0.18, 0.15));
     assert!(
         k.q.iter()
             .chain(k.v.iter())

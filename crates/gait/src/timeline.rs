@@ -4,8 +4,10 @@
 //! - `[0, t_a]`: standing still (`stand` seconds);
 //! - `[t_a, t0]`: the hip starts moving (both feet flat, one step period `T_c` long);
 //! - step k in `0..N` runs over `[t0 + k T_c, t0 + (k+1) T_c]`; its swing foot (right for
-//!   even k, left for odd k) pivots on its toe during `[t0 + k T_c, t0 + k T_c + T_d]`, flies
-//!   until `t0 + (k+1) T_c`, pivots on its heel until `t0 + (k+1) T_c + T_d` and stays flat;
+//!   even k, left for odd k) pivots on its toe during `[t0 + k T_c + T_s, t0 + k T_c + T_d]`,
+//!   flies until `t0 + (k+1) T_c`, pivots on its heel until `t0 + (k+1) T_c + T_e` and stays
+//!   flat, with `(T_s, T_e) = (0, T_d)` for the paper's simultaneous pivots and `(T_f, T_f)`
+//!   for the sequential heel-toe timing ([`crate::HeelToe`]);
 //! - `[t_f, t_b]`: the last step has landed (`t_f = t0 + N T_c + T_d`), the hip comes to rest
 //!   (`T_c` long);
 //! - `[t_b, t_b + stand]`: standing still.
@@ -78,6 +80,10 @@ pub(crate) struct Timeline {
     pub(crate) duration: f64,
     /// Whether the toe/heel pivots really rotate the foot (false when q_b = q_f = 0).
     pub(crate) pivots: bool,
+    /// [s] Local swing time when the toe pivot starts (0, or T_f in sequence).
+    pub(crate) toe_start: f64,
+    /// [s] Local swing time when the heel pivot ends (T_c + T_d, or T_c + T_f in sequence).
+    pub(crate) heel_end: f64,
 }
 
 impl Timeline {
@@ -89,6 +95,7 @@ impl Timeline {
         let t0 = t_a + RAMP * tc;
         let t_f = t0 + n * tc + td;
         let t_b = t_f + RAMP * tc;
+        let (toe_start, heel_end) = p.heel_toe().pivot_times(tc, td);
         Timeline {
             steps: p.steps,
             ds: p.step_length,
@@ -100,6 +107,8 @@ impl Timeline {
             t_b,
             duration: t_b + p.stand,
             pivots: p.lift_off_slope != 0.0 || p.landing_slope != 0.0,
+            toe_start,
+            heel_end,
         }
     }
 
@@ -135,7 +144,9 @@ impl Timeline {
 
     /// Contact of one foot at local swing time `tau` [s].
     pub(crate) fn swing_contact(&self, tau: f64) -> FootContact {
-        if tau < self.td {
+        if tau < self.toe_start {
+            FootContact::Flat
+        } else if tau < self.td {
             if self.pivots {
                 FootContact::ToePivot
             } else {
@@ -143,7 +154,7 @@ impl Timeline {
             }
         } else if tau < self.tc {
             FootContact::Air
-        } else if tau < self.tc + self.td {
+        } else if tau < self.heel_end {
             if self.pivots {
                 FootContact::HeelPivot
             } else {
@@ -181,5 +192,90 @@ impl Timeline {
             self.t0 + self.tc,
             self.t0 + (1 + 2 * cycles) as f64 * self.tc,
         )
+    }
+}
+
+/// What happens to one contact point at a planned contact event.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+pub enum EventKind {
+    /// The heel touches down (heel strike; with flat feet the whole sole, with a
+    /// [`EventKind::FootFlat`] at the same time).
+    HeelStrike,
+    /// The toe comes down: the landing foot is flat.
+    FootFlat,
+    /// The heel leaves the ground (the rear foot starts its toe pivot).
+    HeelLift,
+    /// The toe leaves the ground: lift-off.
+    ToeOff,
+}
+
+impl EventKind {
+    /// Short name for files and tables: `heel_strike`, `foot_flat`, `heel_lift`, `toe_off`.
+    pub fn name(self) -> &'static str {
+        match self {
+            EventKind::HeelStrike => "heel_strike",
+            EventKind::FootFlat => "foot_flat",
+            EventKind::HeelLift => "heel_lift",
+            EventKind::ToeOff => "toe_off",
+        }
+    }
+
+    /// Whether the event starts the point's contact (else it ends it).
+    pub fn starts_contact(self) -> bool {
+        matches!(self, EventKind::HeelStrike | EventKind::FootFlat)
+    }
+
+    /// Whether the event concerns the heel point (else the toe).
+    pub fn is_heel(self) -> bool {
+        matches!(self, EventKind::HeelStrike | EventKind::HeelLift)
+    }
+}
+
+/// A planned contact event: one point of one foot starts or ends its contact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactEvent {
+    /// [s] When, on the pattern's clock.
+    pub time: f64,
+    /// Which foot.
+    pub side: Side,
+    /// What happens.
+    pub kind: EventKind,
+    /// The step (0-based) whose swing this event belongs to.
+    pub step: usize,
+}
+
+impl Timeline {
+    /// Every planned contact event, in time order (ties: right foot first, then kind order).
+    pub(crate) fn events(&self) -> Vec<ContactEvent> {
+        let mut out = Vec::with_capacity(4 * self.steps);
+        let (lift, land_flat) = if self.pivots {
+            (self.toe_start, self.heel_end)
+        } else {
+            (self.td, self.tc)
+        };
+        for k in 0..self.steps {
+            let side = if k % 2 == 0 { Side::Right } else { Side::Left };
+            let s = self.t0 + k as f64 * self.tc;
+            for (dt, kind) in [
+                (lift, EventKind::HeelLift),
+                (self.td, EventKind::ToeOff),
+                (self.tc, EventKind::HeelStrike),
+                (land_flat, EventKind::FootFlat),
+            ] {
+                out.push(ContactEvent {
+                    time: s + dt,
+                    side,
+                    kind,
+                    step: k,
+                });
+            }
+        }
+        out.sort_by(|a, b| {
+            a.time
+                .total_cmp(&b.time)
+                .then((a.side as u8).cmp(&(b.side as u8)))
+                .then((a.kind as u8).cmp(&(b.kind as u8)))
+        });
+        out
     }
 }

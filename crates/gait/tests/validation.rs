@@ -161,9 +161,9 @@ fn plan_with_checks_its_offsets() {
         msg.contains("`x_sd` = 0.6") && msg.contains("(0, D_s = 0.5)"),
         "{msg}"
     );
-    // Hip offsets far from the legs' comfortable range: the walk cannot be followed (the
-    // hip's run-up whips the legs so hard that the ground would have to pull).
-    match plan_with(&b, &p, 0.02, 0.02) {
+    // Hip offsets beyond the legs' reach: 0.49 m behind the stance ankle at a 0.74 m hip
+    // puts it sqrt(0.49^2 + 0.64^2) = 0.806 m from the ankle, beyond the 0.8 m leg.
+    match plan_with(&b, &p, 0.49, 0.49) {
         Err(GaitError::Infeasible { time, reason, .. }) => {
             assert!(time > 0.0 && !reason.is_empty(), "{reason}");
         }
@@ -175,8 +175,8 @@ fn plan_with_checks_its_offsets() {
 fn no_feasible_candidate() {
     let b = Biped::huang1999();
     let mut p = WalkParams::huang1999();
-    p.search.x_sd = (0.01, 0.03);
-    p.search.x_ed = (0.01, 0.03);
+    p.search.x_sd = (0.47, 0.49);
+    p.search.x_ed = (0.47, 0.49);
     let msg = plan(&b, &p).unwrap_err().to_string();
     assert!(
         msg.contains("no feasible (x_sd, x_ed)") && msg.contains("fails at t ="),

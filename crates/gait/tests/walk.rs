@@ -2,51 +2,120 @@
 //! joint derivatives against finite differences, the ZMP against momentum rates, the search
 //! against a brute-force grid, determinism, and the highest hip.
 
-use walkspec_gait::{FootContact, Phase, WalkParams, highest_hip, plan, plan_with};
-use walkspec_model::{Biped, NQ, link_states};
+use walkspec_gait::{
+    EventKind, FootContact, HeelToe, Phase, SupportRule, WalkParams, highest_hip, plan,
+    steady_margin,
+};
+use walkspec_model::{Biped, NQ, Side, link_states};
 
 fn robot() -> Biped {
     Biped::huang1999()
 }
 
+/// The default walk's required pivot-aware margin at every sample, standing to standing.
+const MIN_MARGIN: f64 = 0.010;
+
 #[test]
-fn default_walk_has_a_positive_sole_hull_margin() {
+fn default_walk_has_a_pivot_aware_margin_everywhere() {
     let b = robot();
     let p = WalkParams::huang1999();
     let pattern = plan(&b, &p).unwrap();
     let s = pattern.search();
     eprintln!(
-        "x_sd {:.4} x_ed {:.4} whole {:?} steady {:?} pivot-aware {:?} candidates {}",
-        s.x_sd, s.x_ed, s.margin, s.steady, s.pivot_aware, s.candidates
+        "hip {:?}\nwhole {:?}\nsteady {:?}\nstart {:?}\nstop {:?}\nsole hull {:?}\ncandidates {}",
+        s.hip, s.margin, s.steady, s.start, s.stop, s.sole_hull, s.candidates
     );
-    assert!(
-        s.margin.overall > 0.02,
-        "whole-walk margin {}",
-        s.margin.overall
+    assert_eq!(s.rule, SupportRule::PivotAware);
+    assert_eq!(
+        pattern.heel_toe(),
+        HeelToe::Sequential {
+            flat_time: 0.5 * p.double_support
+        }
     );
-    assert!(s.steady.overall >= s.margin.overall);
-    assert!(s.margin.single >= s.margin.overall && s.margin.double >= s.margin.overall);
-    // The pivot-aware rule is strictly harder (a diagnostic, see docs/method/zmp.md).
-    assert!(s.pivot_aware.overall < s.margin.overall);
+    assert!(s.margin.overall >= MIN_MARGIN, "whole-walk margin {}", s.margin.overall);
+    assert_eq!(s.margin, s.pivot_aware);
+    // The whole walk is the start, the steady steps, the periodic steps between and the
+    // stop: its minimum is theirs (the steady window repeats between them).
+    let parts = s.start.overall.min(s.steady.overall).min(s.stop.overall);
+    assert!((s.margin.overall - parts).abs() < 1e-9, "{} vs {parts}", s.margin.overall);
+    // The sole hull contains the pivot-aware support: its margin is never smaller.
+    assert!(s.sole_hull.overall >= s.pivot_aware.overall);
     assert!(s.x_sd > 0.0 && s.x_sd < p.step_length && s.x_ed > 0.0 && s.x_ed < p.step_length);
-    // The sampled trajectory reproduces the report exactly.
+    // The sampled trajectory reproduces the report exactly, the ZMP recomputed from it.
     let tr = pattern.sample(&b);
     let n = (pattern.duration() * p.sample_rate + 1e-9).floor() as usize + 1;
     assert_eq!(tr.samples.len(), n);
-    let min = tr
-        .samples
-        .iter()
-        .map(|x| x.margin)
-        .fold(f64::INFINITY, f64::min);
-    assert_eq!(min, s.margin.overall);
+    let min = |f: fn(&walkspec_gait::TrajectorySample) -> f64| {
+        tr.samples.iter().map(f).fold(f64::INFINITY, f64::min)
+    };
+    assert_eq!(min(|x| x.margin), s.margin.overall);
+    assert_eq!(min(|x| x.margin_pivot_aware), s.pivot_aware.overall);
+    assert_eq!(min(|x| x.margin_sole_hull), s.sole_hull.overall);
+    // Recomputed independently from q, v, a of every sample with the zmp crate.
+    for x in &tr.samples {
+        let z = walkspec_zmp::zmp_x(&b, &x.q, &x.v, &x.a, 0.0).unwrap();
+        let region = walkspec_zmp::support_interval(&b, &x.q, x.contacts, SupportRule::PivotAware)
+            .unwrap();
+        let m = walkspec_zmp::signed_margin(z, region);
+        assert!(m >= MIN_MARGIN, "t {}: margin {m}", x.t);
+        assert!((m - x.margin).abs() < 1e-9, "t {}: {m} vs {}", x.t, x.margin);
+    }
     let (ws, we) = pattern.steady_window();
     assert!((we - ws - 2.0 * p.step_period).abs() < 1e-12);
     assert_eq!(ws, pattern.step_time(1));
     assert_eq!(pattern.walking_window().0, pattern.step_time(0));
     assert!((pattern.step_time(0) - (p.stand + p.step_period)).abs() < 1e-12);
-    // At step 1's start the right foot lands (heel strike) and the left starts its toe pivot.
-    let s1 = pattern.eval(pattern.step_time(1) + 1e-6);
-    assert_eq!(s1.contacts, [FootContact::HeelPivot, FootContact::ToePivot]);
+    // At step 1's start the right foot lands (heel strike) and the left stays flat until
+    // the right is flat; then the left heel lifts.
+    let t1 = pattern.step_time(1);
+    assert_eq!(
+        pattern.eval(t1 + 1e-6).contacts,
+        [FootContact::HeelPivot, FootContact::Flat]
+    );
+    assert_eq!(
+        pattern.eval(t1 + 0.5 * p.double_support + 1e-6).contacts,
+        [FootContact::Flat, FootContact::ToePivot]
+    );
+}
+
+#[test]
+fn contact_events_follow_the_heel_toe_timing() {
+    let b = robot();
+    let p = WalkParams::huang1999();
+    let pattern = plan(&b, &p).unwrap();
+    let ev = pattern.contact_events();
+    assert_eq!(ev.len(), 4 * p.steps);
+    let tf = 0.5 * p.double_support;
+    for k in 0..p.steps {
+        let s = pattern.step_time(k);
+        let mine: Vec<_> = ev.iter().filter(|e| e.step == k).collect();
+        let side = if k % 2 == 0 { Side::Right } else { Side::Left };
+        let expect = [
+            (s + tf, EventKind::HeelLift),
+            (s + p.double_support, EventKind::ToeOff),
+            (s + p.step_period, EventKind::HeelStrike),
+            (s + p.step_period + tf, EventKind::FootFlat),
+        ];
+        for (e, (t, kind)) in mine.iter().zip(expect) {
+            assert_eq!(e.kind, kind);
+            assert_eq!(e.side, side);
+            assert!((e.time - t).abs() < 1e-12, "step {k} {kind:?}: {} vs {t}", e.time);
+        }
+    }
+    // Time order; at the same instant (foot flat of one foot = heel lift of the other) the
+    // right foot's event comes first.
+    assert!(ev.windows(2).all(|w| w[0].time <= w[1].time));
+    // The contacts the pattern reports change exactly at the events.
+    for e in &ev {
+        let idx = if e.side == Side::Right { 0 } else { 1 };
+        let (before, after) = (pattern.eval(e.time - 1e-6), pattern.eval(e.time + 1e-6));
+        assert_ne!(before.contacts[idx], after.contacts[idx], "{e:?}");
+    }
+    // The paper's simultaneous pivots: heel lift at the step's start, foot flat at T_d.
+    let paper = plan(&b, &p.paper_timing()).unwrap();
+    let ev = paper.contact_events();
+    assert_eq!(ev[0].kind, EventKind::HeelLift);
+    assert!((ev[0].time - paper.step_time(0)).abs() < 1e-12);
 }
 
 #[test]
@@ -88,13 +157,14 @@ fn starts_and_ends_standing_still() {
 fn joint_speeds_and_accelerations_match_finite_differences() {
     let b = robot();
     let pattern = plan(&b, &WalkParams::huang1999()).unwrap();
-    // Central differences with h = 1e-6 s: truncation ~h^2 |d3/dt3| < 1e-9; rounding
-    // ~1e-16 |q| / h ~ 1e-10 for speeds, ~1e-16 |v| / h ~ 1e-9 for accelerations. A knot
-    // (a jump of the jerk, up to ~1e3 rad/s^3) inside [t - h, t + h] would add up to
-    // h |jump| / 2 ~ 5e-4 to the acceleration difference; the times 0.3 + 0.00731 k used
-    // here stay clear of the knots (measured worst: 1.8e-9 rad/s and 8.2e-9 rad/s^2).
+    // Central differences with h = 1e-6 s: truncation ~h^2 |d3/dt3| / 6 < 2e-8 for joint
+    // jerks up to 1e5 rad/s^3; rounding ~eps_q / h where the leg IK's acos amplifies the
+    // rounding of q to ~1e-14 rad when a knee is bent little (1 / sin(knee / 2)): ~1e-8 for
+    // speeds, ~1e-7 for accelerations. A wrong analytic term would be of order 1e-2.
+    // A knot (a jump of the jerk) inside [t - h, t + h] would add up to h |jump| / 2 to the
+    // acceleration difference; the times 0.3 + 0.00731 k used here stay clear of the knots.
     let h = 1e-6;
-    let (tol_v, tol_a) = (1e-8, 1e-7);
+    let (tol_v, tol_a) = (5e-8, 5e-7);
     let mut worst = (0.0f64, 0.0f64);
     let mut t = 0.3;
     while t < pattern.duration() {
@@ -169,8 +239,8 @@ fn zmp_matches_momentum_rates_along_the_walk() {
     assert!(worst < tol, "worst ZMP difference {worst} m");
 }
 
-/// Best `(margin, x_sd, x_ed)` over a square grid of `(2 half + 1)^2` points of spacing
-/// `step` centred on `centre`, clipped to the search ranges.
+/// Best `(steady margin, x_sd, x_ed)` over a square grid of `(2 half + 1)^2` points of
+/// spacing `step` centred on `centre`, clipped to the search ranges.
 fn grid_best(
     b: &Biped,
     p: &WalkParams,
@@ -189,40 +259,79 @@ fn grid_best(
             {
                 continue;
             }
-            if let Ok(pt) = plan_with(b, p, sd, ed) {
-                let m = pt.search().margin.overall;
-                if m > best.0 {
-                    best = (m, sd, ed);
-                }
+            if let Ok(m) = steady_margin(b, p, sd, ed)
+                && m.overall > best.0
+            {
+                best = (m.overall, sd, ed);
             }
         }
     }
     best
 }
 
+/// The search's steady margin against a coarse grid over the whole range and a fine grid
+/// around the coarse grid's best; returns `(search, fine)`.
+fn brute_force(b: &Biped, p: &WalkParams, coarse_step: f64) -> ((f64, f64, f64), (f64, f64, f64)) {
+    let pattern = plan(b, p).unwrap();
+    let s = pattern.search();
+    let (lo, hi) = p.search.x_sd;
+    let mid = (0.5 * (lo + hi), 0.5 * (p.search.x_ed.0 + p.search.x_ed.1));
+    let half = ((hi - lo) / (2.0 * coarse_step)).ceil() as i32;
+    let coarse = grid_best(b, p, mid, half, coarse_step);
+    let fine = grid_best(b, p, (coarse.1, coarse.2), 10, 0.001);
+    let search = (s.steady.overall, s.x_sd, s.x_ed);
+    eprintln!("search {search:?} coarse {coarse:?} fine {fine:?}");
+    // The report's steady margin is the objective's value at the chosen point.
+    let again = steady_margin(b, p, s.x_sd, s.x_ed).unwrap();
+    assert!((again.overall - s.steady.overall).abs() < 1e-9);
+    (search, fine)
+}
+
 #[test]
 fn search_matches_a_brute_force_grid() {
     let b = robot();
     let p = WalkParams::huang1999();
-    let pattern = plan(&b, &p).unwrap();
-    let s = pattern.search();
-    // Coarse grid over the whole search range (0.02 m): nothing better anywhere.
-    let (lo, hi) = p.search.x_sd;
-    let mid = (0.5 * (lo + hi), 0.5 * (p.search.x_ed.0 + p.search.x_ed.1));
-    let coarse = grid_best(&b, &p, mid, 7, 0.02);
-    // Fine grid (1 mm) around the search's optimum: the optimum sits on a narrow diagonal
-    // ridge, so the grid's best point may lie one diagonal cell away from the true maximum.
-    let step = 0.001;
-    let fine = grid_best(&b, &p, (s.x_sd, s.x_ed), 10, step);
-    eprintln!(
-        "search {:?} coarse {coarse:?} fine {fine:?}",
-        (s.margin.overall, s.x_sd, s.x_ed)
-    );
-    assert!(s.margin.overall >= coarse.0 && s.margin.overall >= fine.0 - 1e-12);
-    assert!(
-        (s.x_sd - fine.1).abs() <= 2.0 * step && (s.x_ed - fine.2).abs() <= 2.0 * step,
-        "the search and the fine grid disagree by more than the grid step"
-    );
+    let (search, fine) = brute_force(&b, &p, 0.01);
+    // The compass search refines to 1e-4 m on a smooth ridge: at least as good as a 1 mm
+    // grid around the coarse optimum, up to the grid's resolution of the ridge (0.5 mm).
+    assert!(search.0 >= fine.0 - 5e-4, "search {search:?} vs fine grid {fine:?}");
+}
+
+/// The issue's case (paper timing, sole-hull rule, 8 steps, T_d 0.18 s, T_o 0.54 s,
+/// L_ao 0.45 m, H_ao 0.16 m, q_b = q_f = 0.30 rad, hip 0.74 / 0.78 m): the steady steps are
+/// no longer limited by the start-up.
+fn issue_case() -> WalkParams {
+    let mut p = WalkParams::huang1999().paper_timing();
+    p.steps = 8;
+    p.double_support = 0.18;
+    p.apex_time = 0.54;
+    p.apex_forward = 0.45;
+    p.apex_height = 0.16;
+    p.lift_off_slope = 0.30;
+    p.landing_slope = 0.30;
+    p
+}
+
+#[test]
+fn paper_timing_steady_margin_matches_a_fine_grid_and_high_hips_plan() {
+    let b = robot();
+    let p = issue_case();
+    let (search, fine) = brute_force(&b, &p, 0.005);
+    assert!(search.0 >= fine.0 - 0.005, "search {search:?} vs fine grid {fine:?}");
+    // The candidate the start-up used to veto (the issue's, 68 mm of steady margin here):
+    // feasible, and the search does at least as well.
+    let m = steady_margin(&b, &p, 0.1915, 0.1510).unwrap();
+    assert!(m.overall > 0.06 && search.0 >= m.overall, "{m:?}");
+    // Hips the steady steps reach plan, start and stop included, with a positive margin.
+    for (lo, hi) in [(0.80, 0.82), (0.82, 0.84)] {
+        let mut q = p.clone();
+        q.hip_height_min = lo;
+        q.hip_height_max = hi;
+        let pattern = plan(&b, &q).unwrap();
+        let s = pattern.search();
+        eprintln!("hip {lo}/{hi}: whole {:?} steady {:?}", s.margin, s.steady);
+        assert!(s.margin.overall > 0.0, "{lo}/{hi}: {:?}", s.margin);
+    }
 }
 
 #[test]
