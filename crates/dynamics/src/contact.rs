@@ -18,6 +18,14 @@ pub const HERTZ_FACTOR: f64 = 0.733;
 pub trait NormalLaw {
     /// [N] Normal force for a penetration `depth` [m] changing at `depth_rate` [m/s].
     fn normal_force(&self, depth: f64, depth_rate: f64) -> f64;
+
+    /// [m] The penetration at which the law carries `force` [N] at rest (zero depth rate):
+    /// the inverse of `normal_force(., 0)`; 0 for a non-positive force.
+    fn static_depth(&self, force: f64) -> f64;
+
+    /// [-] The exponent `p` of the law at rest, `F = K delta^p`: 1 for the spring-damper,
+    /// 1.5 for Hertz.
+    fn static_exponent(&self) -> f64;
 }
 
 /// Spring-damper normal law (eq. 6): `F_n = K delta + D delta_dot` while `delta > 0`.
@@ -39,6 +47,18 @@ impl NormalLaw for SpringDamper {
             return 0.0;
         }
         self.stiffness * depth + self.damping * depth_rate
+    }
+
+    fn static_depth(&self, force: f64) -> f64 {
+        if force > 0.0 {
+            force / self.stiffness
+        } else {
+            0.0
+        }
+    }
+
+    fn static_exponent(&self) -> f64 {
+        1.0
     }
 }
 
@@ -95,6 +115,18 @@ impl NormalLaw for Hertz {
         let shape = 1.0 + self.damping_ratio() * self.velocity_shape(depth_rate);
         self.stiffness() * shape * depth * depth.sqrt()
     }
+
+    fn static_depth(&self, force: f64) -> f64 {
+        if force > 0.0 {
+            (force / self.stiffness()).powf(2.0 / 3.0)
+        } else {
+            0.0
+        }
+    }
+
+    fn static_exponent(&self) -> f64 {
+        1.5
+    }
 }
 
 /// The normal law of a [`Ground`], as configured in RON.
@@ -112,6 +144,22 @@ impl NormalLaw for NormalLawConfig {
         match self {
             NormalLawConfig::SpringDamper(l) => l.normal_force(depth, depth_rate),
             NormalLawConfig::Hertz(l) => l.normal_force(depth, depth_rate),
+        }
+    }
+
+    #[inline]
+    fn static_depth(&self, force: f64) -> f64 {
+        match self {
+            NormalLawConfig::SpringDamper(l) => l.static_depth(force),
+            NormalLawConfig::Hertz(l) => l.static_depth(force),
+        }
+    }
+
+    #[inline]
+    fn static_exponent(&self) -> f64 {
+        match self {
+            NormalLawConfig::SpringDamper(l) => l.static_exponent(),
+            NormalLawConfig::Hertz(l) => l.static_exponent(),
         }
     }
 }
@@ -443,6 +491,26 @@ mod tests {
         assert!((h.normal_force(d, v) - expect).abs() < TOL_FORMULA * base);
         assert_eq!(h.normal_force(0.0, 1.0), 0.0);
         assert_eq!(h.normal_force(-1e-3, 1.0), 0.0);
+    }
+
+    #[test]
+    fn static_depth_inverts_the_law_at_rest() {
+        let laws = [
+            NormalLawConfig::Hertz(hertz()),
+            Ground::spring_damper().normal,
+        ];
+        for law in laws {
+            for f in [1e-3, 1.0, 147.0, 600.0, 2e4] {
+                let d = law.static_depth(f);
+                assert!(d > 0.0);
+                assert!((law.normal_force(d, 0.0) - f).abs() < TOL_FORMULA * f, "{law:?} {f}");
+                // F = K delta^p: doubling the depth multiplies the force by 2^p.
+                let ratio = law.normal_force(2.0 * d, 0.0) / f;
+                assert!((ratio - 2f64.powf(law.static_exponent())).abs() < 1e-9);
+            }
+            assert_eq!(law.static_depth(0.0), 0.0);
+            assert_eq!(law.static_depth(-5.0), 0.0);
+        }
     }
 
     #[test]

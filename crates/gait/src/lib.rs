@@ -30,7 +30,8 @@ pub use error::GaitError;
 pub use highest::highest_hip;
 pub use params::{HeelToe, SearchSettings, WalkParams};
 pub use pattern::{
-    Pattern, PatternState, Trajectory, TrajectorySample, plan, plan_with, steady_margin,
+    BodyMotion, Pattern, PatternState, Trajectory, TrajectorySample, plan, plan_with,
+    steady_margin,
 };
 pub use plan::{HipParams, TRANSITION_KNOTS, Transition};
 pub use search::SearchReport;

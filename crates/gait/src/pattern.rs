@@ -1,6 +1,6 @@
 //! The planned walking pattern: joint trajectories of the whole walk, evaluated at any time.
 
-use walkspec_model::{Biped, NQ};
+use walkspec_model::{Biped, Motion2, NQ};
 use walkspec_zmp::{FootContact, MarginReport, SupportRule, signed_margin};
 
 use crate::plan::{HipParams, WalkPlan, sample_times, zmp_of};
@@ -19,6 +19,20 @@ pub struct PatternState {
     pub v: [f64; NQ],
     /// Their accelerations [m/s^2, rad/s^2].
     pub a: [f64; NQ],
+    /// Phase of the walk.
+    pub phase: Phase,
+    /// How each foot touches the ground, `[right, left]`.
+    pub contacts: [FootContact; 2],
+}
+
+/// The planned motions the joint trajectories come from, at one time: the hip and both
+/// ankles (world frame; what [`Pattern::eval`] feeds the legs' inverse kinematics).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyMotion {
+    /// [m, rad and rates] The hip point and the trunk pitch.
+    pub hip: Motion2,
+    /// [m, rad and rates] The ankles `[right, left]` and the foot pitches.
+    pub ankles: [Motion2; 2],
     /// Phase of the walk.
     pub phase: Phase,
     /// How each foot touches the ground, `[right, left]`.
@@ -157,6 +171,18 @@ impl Pattern {
             q: k.q,
             v: k.v,
             a: k.a,
+            phase: f.phase,
+            contacts: f.contacts,
+        }
+    }
+
+    /// The hip and ankle motions at `t` [s] (see [`BodyMotion`]); outside `[0, duration]`
+    /// the standing poses at rest.
+    pub fn body(&self, t: f64) -> BodyMotion {
+        let f = self.plan.frame_without_points(t);
+        BodyMotion {
+            hip: f.hip(&self.report.hip.coefficients()),
+            ankles: [f.right, f.left],
             phase: f.phase,
             contacts: f.contacts,
         }

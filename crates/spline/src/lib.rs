@@ -38,10 +38,12 @@
 //! # Ok::<(), walkspec_spline::SplineError>(())
 //! ```
 
+mod bspline;
 mod cursor;
 mod error;
 mod spline;
 
+pub use bspline::UniformBSpline;
 pub use cursor::Cursor;
 pub use error::SplineError;
 pub use spline::{Boundary, CubicSpline, EndCondition};

@@ -1,0 +1,448 @@
+//! The joint reference that walks the pattern on a compliant ground.
+//!
+//! The pattern places every contact point exactly on the ground. A compliant ground carries
+//! a load only when the point sinks into it (eq. 7: `F_n = K delta^1.5` at rest): under the
+//! pattern's own joint motion the robot would stand on points sunk by equal amounts, not by
+//! the ones its planned load needs, so it tips onto them, its heels strike tens of
+//! milliseconds early and its base drifts from the plan. The reference here lowers each
+//! contact point by the penetration its planned load needs ([`crate::distribute`] with the
+//! weights of a [`crate::ContactSchedule`], through the normal law's static inverse): with
+//! the base on the planned hip, the simulated ground then carries exactly the planned
+//! reaction, every point touches down and lifts off when the pattern says, and the motion
+//! the drives follow differs from the pattern's by the penetrations (a millimetre or two).
+//!
+//! The per-foot corrections (ankle x, z and foot pitch) are computed at `rate` and fitted
+//! by least-squares cubic B-splines with knots `smoothing` apart ([`ReferenceSettings`]),
+//! so the reference is C2 and its joint speeds and accelerations come from the legs'
+//! inverse kinematics analytically.
+
+use walkspec_dynamics::{Data, Ground, JointTarget, Model, NormalLaw};
+use walkspec_gait::Pattern;
+use walkspec_model::{Biped, Motion2, Pose2, leg_ik};
+use walkspec_spline::UniformBSpline;
+
+use crate::distribute::{Reaction, distribute};
+use crate::schedule::{ContactSchedule, POINTS};
+use crate::ReactionError;
+
+/// Settings of a [`GroundReference`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferenceSettings {
+    /// [s] Shortest time over which a contact point's load ramps in after touch-down and out
+    /// before lift-off, in `(0, 0.5]` and at most half of every contact interval (default
+    /// 0.04 s).
+    pub ramp: f64,
+    /// [m/s] A ramp lasts at least `delta / ramp_rate`, `delta` the point's planned
+    /// penetration at its end (without the ramp), so that the penetration changes at about
+    /// this rate or less, in `(0, 1]` (default 0.02 m/s, the default ground's transition
+    /// velocity `v_t`). A viscous sole (eq. 7 with a small `v_t`) cannot load or unload
+    /// faster than about `v_t`: a heavily loaded heel lifting (the start-up's first step)
+    /// needs a longer ramp than the lightly loaded heels of the steady steps.
+    pub ramp_rate: f64,
+    /// [s] Longest ramp, in `[ramp, 0.5]` (default 0.12 s).
+    pub max_ramp: f64,
+    /// [Hz] Rate at which the planned reaction and the penetrations are computed and then
+    /// interpolated, in `[50, 1e5]` (default 500 Hz).
+    pub rate: f64,
+    /// [s] Knot spacing of the least-squares cubic B-spline through the corrections, in
+    /// `[2 / rate, 0.1]` (default 0.01 s). The planned reaction has kinks (a cubic spline's
+    /// jerk jumps at its knots; a point unloading): interpolated, a kink becomes an
+    /// acceleration spike that grows with the sampling rate and that the stiff contact turns
+    /// into force spikes; the fit rounds it over about one spacing (the free base of the real
+    /// system does the same), and still resolves the load ramps.
+    pub smoothing: f64,
+    /// Whether the feet are lowered by the ground's penetration (default `true`); `false`
+    /// gives the pattern's own joint motion (for comparison).
+    pub compensate: bool,
+}
+
+impl Default for ReferenceSettings {
+    fn default() -> Self {
+        ReferenceSettings {
+            ramp: 0.04,
+            ramp_rate: 0.02,
+            max_ramp: 0.12,
+            rate: 500.0,
+            smoothing: 0.01,
+            compensate: true,
+        }
+    }
+}
+
+impl ReferenceSettings {
+    /// Checks every field; the error names the field, its value and the range.
+    pub fn validate(&self) -> Result<(), ReactionError> {
+        if !(self.ramp.is_finite() && self.ramp > 0.0 && self.ramp <= 0.5) {
+            return Err(ReactionError::invalid(
+                "ramp",
+                self.ramp,
+                "finite and in (0, 0.5] s",
+            ));
+        }
+        if !(self.rate.is_finite() && (50.0..=1e5).contains(&self.rate)) {
+            return Err(ReactionError::invalid(
+                "rate",
+                self.rate,
+                "finite and in [50, 1e5] Hz",
+            ));
+        }
+        if !(self.ramp_rate.is_finite() && self.ramp_rate > 0.0 && self.ramp_rate <= 1.0) {
+            return Err(ReactionError::invalid(
+                "ramp_rate",
+                self.ramp_rate,
+                "finite and in (0, 1] m/s",
+            ));
+        }
+        if !(self.max_ramp.is_finite() && self.max_ramp >= self.ramp && self.max_ramp <= 0.5) {
+            return Err(ReactionError::invalid(
+                "max_ramp",
+                self.max_ramp,
+                format!("finite and in [ramp = {}, 0.5] s", self.ramp),
+            ));
+        }
+        let min = 2.0 / self.rate;
+        if !(self.smoothing.is_finite() && self.smoothing >= min && self.smoothing <= 0.1) {
+            return Err(ReactionError::invalid(
+                "smoothing",
+                self.smoothing,
+                format!("finite and in [2 / rate = {min}, 0.1] s"),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The joint state the drives follow, with the base's planned motion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferenceState {
+    /// Generalized coordinates [m, m, rad x7]: the planned hip and the joints that put the
+    /// feet where the ground carries the planned reaction.
+    pub q: [f64; 9],
+    /// Their rates [m/s, rad/s].
+    pub v: [f64; 9],
+    /// Their accelerations [m/s^2, rad/s^2].
+    pub a: [f64; 9],
+}
+
+/// The ground-compensated joint reference of a pattern (see the module docs).
+#[derive(Debug, Clone)]
+pub struct GroundReference {
+    pattern: Pattern,
+    schedule: ContactSchedule,
+    /// Corrections `[dx_R, dz_R, dpitch_R, dx_L, dz_L, dpitch_L]` [m, m, rad] of the
+    /// ankles, or `None` without compensation.
+    corrections: Option<Vec<UniformBSpline>>,
+    /// [m] The deepest planned penetration over the walk.
+    deepest: f64,
+    /// [-] The ground law's exponent at rest (the sharing rule's springs).
+    exponent: f64,
+}
+
+/// World offset `R(th) p` [m] of a foot-frame point `p`.
+#[inline]
+fn rotated(th: f64, p: [f64; 2]) -> [f64; 2] {
+    let (s, c) = th.sin_cos();
+    [p[0] * c + p[1] * s, -p[0] * s + p[1] * c]
+}
+
+/// The correction `(dx, dz, dpitch)` [m, m, rad] of the ankle `a` that moves the heel and
+/// toe (foot frame `heel`, `toe`) by `-depth * normal` each: the foot's pitch follows the
+/// heel-to-toe line, its middle the middle of the two points.
+fn foot_correction(
+    a: &Pose2,
+    heel: [f64; 2],
+    toe: [f64; 2],
+    depth: [f64; 2],
+    normal: [f64; 2],
+) -> [f64; 3] {
+    if depth == [0.0, 0.0] {
+        return [0.0; 3];
+    }
+    let (rh, rt) = (rotated(a.pitch, heel), rotated(a.pitch, toe));
+    let ph = [a.x + rh[0] - depth[0] * normal[0], a.z + rh[1] - depth[0] * normal[1]];
+    let pt = [a.x + rt[0] - depth[1] * normal[0], a.z + rt[1] - depth[1] * normal[1]];
+    // In the foot frame the toe is straight ahead of the heel, so the pitch is the angle of
+    // the heel-to-toe line: (dx, dz) = L (cos th, -sin th).
+    let d0 = [rt[0] - rh[0], rt[1] - rh[1]];
+    let d1 = [pt[0] - ph[0], pt[1] - ph[1]];
+    let dpitch = (-d1[1]).atan2(d1[0]) - (-d0[1]).atan2(d0[0]);
+    let pitch = a.pitch + dpitch;
+    let mid = [0.5 * (heel[0] + toe[0]), 0.5 * (heel[1] + toe[1])];
+    let rm = rotated(pitch, mid);
+    let ax = 0.5 * (ph[0] + pt[0]) - rm[0];
+    let az = 0.5 * (ph[1] + pt[1]) - rm[1];
+    [ax - a.x, az - a.z, dpitch]
+}
+
+impl GroundReference {
+    /// The reference of `pattern` on `ground` for the robot of `model` (the pattern's robot).
+    ///
+    /// Errors: invalid settings (named field, value, range); a ramp longer than half a
+    /// contact interval of the pattern.
+    pub fn new(
+        model: &Model,
+        data: &mut Data,
+        ground: &Ground,
+        pattern: &Pattern,
+        settings: &ReferenceSettings,
+    ) -> Result<GroundReference, ReactionError> {
+        settings.validate()?;
+        // Each ramp from the load its point carries (every point fully weighted) one
+        // shortest ramp inside its interval.
+        let exponent = ground.normal.static_exponent();
+        let normal_dir = ground.normal_direction();
+        let mut load_depth = |i: usize, t: f64| {
+            let s = pattern.eval(t);
+            let mut w = [0.0; POINTS];
+            w[i] = 1.0;
+            let c = s.contacts;
+            for (j, wj) in w.iter_mut().enumerate() {
+                let foot = c[j / 2];
+                let touches = match foot {
+                    walkspec_gait::FootContact::Flat => true,
+                    walkspec_gait::FootContact::ToePivot => j % 2 == 1,
+                    walkspec_gait::FootContact::HeelPivot => j % 2 == 0,
+                    walkspec_gait::FootContact::Air => false,
+                };
+                if touches {
+                    *wj = 1.0;
+                }
+            }
+            let r = distribute(model, data, &s.q, &s.v, &s.a, w, exponent);
+            let f = r.forces[i];
+            ground
+                .normal
+                .static_depth(f[0] * normal_dir[0] + f[1] * normal_dir[1])
+        };
+        let (r0, rate, rmax) = (settings.ramp, settings.ramp_rate, settings.max_ramp);
+        let schedule = ContactSchedule::with_ramps(pattern, r0, |i, a, b| {
+            let mut len = |t: f64| (load_depth(i, t) / rate).clamp(r0, rmax);
+            let r_in = if a.is_finite() { len(a + r0) } else { r0 };
+            let r_out = if b.is_finite() { len(b - r0) } else { r0 };
+            (r_in, r_out)
+        })?;
+        let mut reference = GroundReference {
+            pattern: pattern.clone(),
+            schedule,
+            corrections: None,
+            deepest: 0.0,
+            exponent,
+        };
+        if !settings.compensate {
+            return Ok(reference);
+        }
+        let duration = pattern.duration();
+        let n = (duration * settings.rate).ceil() as usize;
+        let dt = duration / n as f64;
+        let biped = pattern.biped();
+        let (heel, toe) = (biped.heel_point(), biped.toe_point());
+        let normal = ground.normal_direction();
+        let mut times = Vec::with_capacity(n + 1);
+        let mut values: Vec<Vec<f64>> = vec![Vec::with_capacity(n + 1); 6];
+        let mut deepest: f64 = 0.0;
+        let mut depth = [0.0; POINTS];
+        for k in 0..=n {
+            let t = if k == n { duration } else { k as f64 * dt };
+            let r = reference.reaction(model, data, t);
+            for i in 0..POINTS {
+                let f = r.forces[i];
+                let fn_ = f[0] * normal[0] + f[1] * normal[1];
+                depth[i] = if fn_ <= 0.0 {
+                    // Unloaded: lifted by the body's tilt (negative), smoothly through zero.
+                    let l = r.spring_load[i];
+                    -ground.normal.static_depth(-l)
+                } else if k == 0 {
+                    // The walk starts at rest: the static depth.
+                    ground.normal.static_depth(fn_)
+                } else {
+                    depth_for(&ground.normal, fn_, depth[i].max(0.0), dt)
+                };
+            }
+            deepest = depth.iter().copied().fold(deepest, f64::max);
+            let body = pattern.body(t);
+            for foot in 0..2 {
+                let c = foot_correction(
+                    &body.ankles[foot].pos,
+                    heel,
+                    toe,
+                    [depth[2 * foot], depth[2 * foot + 1]],
+                    normal,
+                );
+                for j in 0..3 {
+                    values[3 * foot + j].push(c[j]);
+                }
+            }
+            times.push(t);
+        }
+        // Pad with the rest values beyond both ends (the walk starts and ends at rest) so
+        // that the fit is flat there, then fit.
+        let pad = (3.0 * settings.smoothing / dt).ceil() as usize;
+        let mut t_fit = Vec::with_capacity(times.len() + 2 * pad);
+        for k in (1..=pad).rev() {
+            t_fit.push(-(k as f64) * dt);
+        }
+        t_fit.extend_from_slice(&times);
+        for k in 1..=pad {
+            t_fit.push(duration + k as f64 * dt);
+        }
+        let t_start = -(pad as f64) * dt;
+        let intervals = ((t_fit[t_fit.len() - 1] - t_start) / settings.smoothing).ceil() as usize;
+        let h = (t_fit[t_fit.len() - 1] - t_start) / intervals as f64;
+        let splines = values
+            .iter()
+            .map(|v| {
+                let mut y = Vec::with_capacity(t_fit.len());
+                y.extend(std::iter::repeat_n(v[0], pad));
+                y.extend_from_slice(v);
+                y.extend(std::iter::repeat_n(v[v.len() - 1], pad));
+                UniformBSpline::fit(t_start, h, intervals, &t_fit, &y)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        reference.corrections = Some(splines);
+        reference.deepest = deepest;
+        Ok(reference)
+    }
+
+    /// The pattern the reference follows.
+    pub fn pattern(&self) -> &Pattern {
+        &self.pattern
+    }
+
+    /// The contact schedule (load weights) of the planned reaction.
+    pub fn schedule(&self) -> &ContactSchedule {
+        &self.schedule
+    }
+
+    /// [m] The deepest planned penetration of any contact point over the walk (0 without
+    /// compensation).
+    pub fn deepest_penetration(&self) -> f64 {
+        self.deepest
+    }
+
+    /// The planned ground reaction at `t` [s]: the pattern's motion's wrench shared over the
+    /// contact points by the schedule's weights.
+    pub fn reaction(&self, model: &Model, data: &mut Data, t: f64) -> Reaction {
+        let s = self.pattern.eval(t);
+        distribute(
+            model,
+            data,
+            &s.q,
+            &s.v,
+            &s.a,
+            self.schedule.weights(t),
+            self.exponent,
+        )
+    }
+
+    /// The ankles `[right, left]` at `t` [s], lowered by the planned penetrations.
+    pub fn ankles(&self, t: f64) -> [Motion2; 2] {
+        let body = self.pattern.body(t);
+        let mut out = body.ankles;
+        if let Some(c) = &self.corrections {
+            let tt = t.clamp(0.0, self.pattern.duration());
+            let rest = t != tt;
+            for (foot, m) in out.iter_mut().enumerate() {
+                let e = |j: usize| {
+                    let (x, v, a) = c[3 * foot + j].eval(tt);
+                    if rest { (x, 0.0, 0.0) } else { (x, v, a) }
+                };
+                let (dx, dz, dp) = (e(0), e(1), e(2));
+                m.pos.x += dx.0;
+                m.vel.x += dx.1;
+                m.acc.x += dx.2;
+                m.pos.z += dz.0;
+                m.vel.z += dz.1;
+                m.acc.z += dz.2;
+                m.pos.pitch += dp.0;
+                m.vel.pitch += dp.1;
+                m.acc.pitch += dp.2;
+            }
+        }
+        out
+    }
+
+    /// The reference state at `t` [s]: the planned hip and the joints by the legs' inverse
+    /// kinematics to the lowered ankles. A leg that cannot reach its lowered ankle (a knee
+    /// within the penetration of straight) is pulled to just within reach.
+    pub fn eval(&self, t: f64) -> ReferenceState {
+        let body = self.pattern.body(t);
+        let ankles = self.ankles(t);
+        let biped = self.pattern.biped();
+        let hip = body.hip;
+        let mut q = [hip.pos.x, hip.pos.z, hip.pos.pitch, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let mut v = [hip.vel.x, hip.vel.z, hip.vel.pitch, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let mut a = [hip.acc.x, hip.acc.z, hip.acc.pitch, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        for (foot, ankle) in ankles.iter().enumerate() {
+            let j = leg(biped, &hip, ankle);
+            let o = 3 + 3 * foot;
+            q[o..o + 3].copy_from_slice(&j.0);
+            v[o..o + 3].copy_from_slice(&j.1);
+            a[o..o + 3].copy_from_slice(&j.2);
+        }
+        ReferenceState { q, v, a }
+    }
+
+    /// The six joints of [`GroundReference::eval`] as a motion driver's target.
+    pub fn joint_target(&self, t: f64) -> JointTarget {
+        let s = self.eval(t);
+        let j = |x: &[f64; 9]| [x[3], x[4], x[5], x[6], x[7], x[8]];
+        JointTarget {
+            q: j(&s.q),
+            v: j(&s.v),
+            a: j(&s.a),
+        }
+    }
+}
+
+/// [m] Bisection steps of [`depth_for`]: the bracket (at most a few centimetres) shrinks
+/// below 1e-14 m.
+const DEPTH_ITERATIONS: usize = 50;
+
+/// [m] The depth at the end of a step of `h` [s] from depth `prev` [m] at which the normal
+/// law carries `force` [N] with the depth rate `(depth - prev) / h` of that step (implicit
+/// Euler): the law's force grows with the depth at the step's end (the depth and its rate
+/// both grow), so the root is unique; bisection between 0 and a depth that surely carries
+/// the force. Where the law jumps (eq. 7's damping shape at `|rate| = v_t`) the root is the
+/// jump.
+fn depth_for(law: &impl NormalLaw, force: f64, prev: f64, h: f64) -> f64 {
+    if force <= 0.0 {
+        return 0.0;
+    }
+    let n = |d: f64| law.normal_force(d, (d - prev) / h);
+    let mut lo = 0.0;
+    // At or beyond `prev` the rate is >= 0, so the force is at least the static one.
+    let mut hi = prev.max(law.static_depth(force)) * (1.0 + 1e-12) + 1e-15;
+    if n(hi) < force {
+        // Only a law whose force falls with a penetrating rate could get here.
+        return hi;
+    }
+    for _ in 0..DEPTH_ITERATIONS {
+        let mid = 0.5 * (lo + hi);
+        if n(mid) < force {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Joint angles, speeds and accelerations of one leg, the ankle pulled within reach if need
+/// be (then at rest: the speeds of a stretched leg are undefined).
+fn leg(biped: &Biped, hip: &Motion2, ankle: &Motion2) -> ([f64; 3], [f64; 3], [f64; 3]) {
+    if let Ok(j) = leg_ik(biped, hip, ankle) {
+        return (j.angle, j.speed, j.accel);
+    }
+    let reach = biped.leg_length() - 1e-6;
+    let (dx, dz) = (ankle.pos.x - hip.pos.x, ankle.pos.z - hip.pos.z);
+    let d = dx.hypot(dz);
+    let mut m = *ankle;
+    if d > reach {
+        m.pos.x = hip.pos.x + dx * reach / d;
+        m.pos.z = hip.pos.z + dz * reach / d;
+    }
+    match leg_ik(biped, hip, &m) {
+        Ok(j) => (j.angle, j.speed, j.accel),
+        Err(_) => ([0.0; 3], [0.0; 3], [0.0; 3]),
+    }
+}

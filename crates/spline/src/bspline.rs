@@ -1,0 +1,251 @@
+//! Least-squares fits by uniform cubic B-splines: a C2 curve that follows sampled data
+//! without interpolating its kinks.
+
+use crate::SplineError;
+
+/// A uniform cubic B-spline `s(t) = sum_j c_j beta((t - t0) / h - j)`, `j = -1 ..= n + 1`,
+/// over `[t0, t0 + n h]`, with `beta` the cardinal cubic B-spline (support `[-2, 2]`).
+/// C2 everywhere; constant (its end value) outside the span.
+///
+/// Built by [`UniformBSpline::fit`], the least-squares fit to samples: where the data has
+/// a kink (a jump of its slope) the fit rounds it over about one knot spacing, so its second
+/// derivative stays of order `jump / h` instead of growing with the sampling rate as an
+/// interpolating spline's does.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UniformBSpline {
+    t0: f64,
+    h: f64,
+    n: usize,
+    /// Coefficients `c_{-1} ..= c_{n+1}` (`n + 3` of them).
+    coef: Vec<f64>,
+}
+
+/// The cardinal cubic B-spline and its first two derivatives at `u`.
+#[inline]
+fn beta(u: f64) -> (f64, f64, f64) {
+    let a = u.abs();
+    let s = u.signum();
+    if a < 1.0 {
+        (
+            (4.0 - 6.0 * a * a + 3.0 * a * a * a) / 6.0,
+            s * (-2.0 * a + 1.5 * a * a),
+            -2.0 + 3.0 * a,
+        )
+    } else if a < 2.0 {
+        let b = 2.0 - a;
+        (b * b * b / 6.0, -s * 0.5 * b * b, b)
+    } else {
+        (0.0, 0.0, 0.0)
+    }
+}
+
+impl UniformBSpline {
+    /// The least-squares fit over `[t0, t0 + intervals h]` to the samples `(times[i],
+    /// values[i])` (samples outside the span are ignored): minimises
+    /// `sum_i (s(t_i) - y_i)^2`. Needs enough samples in every knot interval for the fit
+    /// to be determined (more samples than knots, spread over the span); a tiny ridge
+    /// (1e-12 of the diagonal) keeps a sparse interval from making the system singular.
+    ///
+    /// Errors: `intervals == 0`, a non-finite or non-positive `h`, a non-finite `t0`, a
+    /// length mismatch, or a non-finite sample ([`SplineError`]).
+    pub fn fit(
+        t0: f64,
+        h: f64,
+        intervals: usize,
+        times: &[f64],
+        values: &[f64],
+    ) -> Result<UniformBSpline, SplineError> {
+        if intervals == 0 {
+            return Err(SplineError::TooFewKnots { found: 1 });
+        }
+        for (array, v) in [("t0", t0), ("h", h)] {
+            if !v.is_finite() || (array == "h" && v <= 0.0) {
+                return Err(SplineError::NonFinite {
+                    array,
+                    index: 0,
+                    value: v,
+                });
+            }
+        }
+        if times.len() != values.len() {
+            return Err(SplineError::LengthMismatch {
+                array: "values",
+                expected: times.len(),
+                found: values.len(),
+                per: "time",
+            });
+        }
+        for (array, a) in [("times", times), ("values", values)] {
+            if let Some((index, &value)) = a.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                return Err(SplineError::NonFinite {
+                    array,
+                    index,
+                    value,
+                });
+            }
+        }
+        let m = intervals + 3;
+        // Banded normal equations: g[j][d] = G(j, j + d), d = 0..=3.
+        let mut g = vec![[0.0f64; 4]; m];
+        let mut rhs = vec![0.0f64; m];
+        let span = intervals as f64;
+        for (&t, &y) in times.iter().zip(values) {
+            let u = (t - t0) / h;
+            if !(0.0..=span).contains(&u) {
+                continue;
+            }
+            let i = (u.floor() as usize).min(intervals - 1);
+            // Basis indices j = i-1 ..= i+2 (coefficient slots i ..= i+3).
+            let mut b = [0.0; 4];
+            for (k, bk) in b.iter_mut().enumerate() {
+                *bk = beta(u - (i as f64 + k as f64 - 1.0)).0;
+            }
+            for a in 0..4 {
+                rhs[i + a] += b[a] * y;
+                for c in a..4 {
+                    g[i + a][c - a] += b[a] * b[c];
+                }
+            }
+        }
+        let ridge = 1e-12 * g.iter().map(|r| r[0]).fold(0.0, f64::max).max(1e-300);
+        for r in &mut g {
+            r[0] += ridge;
+        }
+        // Banded Cholesky G = L L^T (half-bandwidth 3), in place: l[j][d] = L(j + d, j).
+        let mut l = vec![[0.0f64; 4]; m];
+        for j in 0..m {
+            let mut d = g[j][0];
+            for k in 1..4.min(j + 1) {
+                d -= l[j - k][k] * l[j - k][k];
+            }
+            let d = d.max(ridge).sqrt();
+            l[j][0] = d;
+            for r in 1..4 {
+                if j + r >= m {
+                    break;
+                }
+                let mut v = g[j][r];
+                for k in 1..4 {
+                    if k + r < 4 && k <= j {
+                        v -= l[j - k][k] * l[j - k][k + r];
+                    }
+                }
+                l[j][r] = v / d;
+            }
+        }
+        // Forward then backward substitution.
+        let mut z = rhs;
+        for j in 0..m {
+            let mut v = z[j];
+            for k in 1..4.min(j + 1) {
+                v -= l[j - k][k] * z[j - k];
+            }
+            z[j] = v / l[j][0];
+        }
+        for j in (0..m).rev() {
+            let mut v = z[j];
+            for k in 1..4 {
+                if j + k < m {
+                    v -= l[j][k] * z[j + k];
+                }
+            }
+            z[j] = v / l[j][0];
+        }
+        if let Some((index, &value)) = z.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(SplineError::Overflow { index, value });
+        }
+        Ok(UniformBSpline {
+            t0,
+            h,
+            n: intervals,
+            coef: z,
+        })
+    }
+
+    /// `(s, s', s'')` at `t` [t]; outside the span the end value with zero derivatives.
+    pub fn eval(&self, t: f64) -> (f64, f64, f64) {
+        let span = self.n as f64;
+        let u = (t - self.t0) / self.h;
+        if !u.is_finite() {
+            return (f64::NAN, f64::NAN, f64::NAN);
+        }
+        let (uc, rest) = if u < 0.0 {
+            (0.0, true)
+        } else if u > span {
+            (span, true)
+        } else {
+            (u, false)
+        };
+        let i = (uc.floor() as usize).min(self.n - 1);
+        let (mut s, mut d, mut dd) = (0.0, 0.0, 0.0);
+        for k in 0..4 {
+            let (b, b1, b2) = beta(uc - (i as f64 + k as f64 - 1.0));
+            let c = self.coef[i + k];
+            s += c * b;
+            d += c * b1;
+            dd += c * b2;
+        }
+        if rest {
+            (s, 0.0, 0.0)
+        } else {
+            (s, d / self.h, dd / (self.h * self.h))
+        }
+    }
+
+    /// The value at `t` (see [`UniformBSpline::eval`]).
+    pub fn value(&self, t: f64) -> f64 {
+        self.eval(t).0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Cubic B-splines reproduce cubic polynomials: a least-squares fit to exact samples of
+    /// one is the polynomial itself, to the rounding of the banded solve and its 1e-12
+    /// ridge (1e-9 in value; the derivatives divide by h and h^2).
+    #[test]
+    fn reproduces_a_cubic_and_its_derivatives() {
+        let p = |t: f64| (0.3 - 1.2 * t + 0.7 * t * t - 0.2 * t * t * t, -1.2 + 1.4 * t - 0.6 * t * t, 1.4 - 1.2 * t);
+        let ts: Vec<f64> = (0..=400).map(|i| 0.01 * i as f64).collect();
+        let ys: Vec<f64> = ts.iter().map(|&t| p(t).0).collect();
+        let s = UniformBSpline::fit(0.0, 0.25, 16, &ts, &ys).unwrap();
+        for i in 0..=96 {
+            let t = 0.0413 * i as f64;
+            let (v, d, dd) = s.eval(t);
+            let (pv, pd, pdd) = p(t);
+            assert!((v - pv).abs() < 1e-9 && (d - pd).abs() < 1e-8 && (dd - pdd).abs() < 1e-7, "t {t}: {:?} vs {:?}", (v, d, dd), (pv, pd, pdd));
+        }
+    }
+
+    /// C2 at the knots: one-sided limits 1e-9 apart differ by the change of smooth pieces
+    /// over 2e-9 (second derivative < 100, third < 1e4 here), where a jump would be O(1).
+    #[test]
+    fn is_c2_and_bounded_at_a_kink() {
+        // |t - 1|: a slope jump of 2 at t = 1.
+        let ts: Vec<f64> = (0..=2000).map(|i| 0.001 * i as f64).collect();
+        let ys: Vec<f64> = ts.iter().map(|&t| (t - 1.0).abs()).collect();
+        let h = 0.05;
+        let s = UniformBSpline::fit(0.0, h, 40, &ts, &ys).unwrap();
+        for j in 1..40 {
+            let t = j as f64 * h;
+            let (a, b) = (s.eval(t - 1e-9), s.eval(t + 1e-9));
+            assert!((a.0 - b.0).abs() < 1e-8 && (a.1 - b.1).abs() < 1e-6 && (a.2 - b.2).abs() < 1e-4, "t {t}: {a:?} {b:?}");
+        }
+        // The kink is rounded over about a knot spacing: curvature of order jump / h, not
+        // jump / (sample spacing).
+        let worst = ts.iter().map(|&t| s.eval(t).2.abs()).fold(0.0, f64::max);
+        assert!(worst < 2.0 * 2.0 / h && worst > 0.5 / h, "{worst}");
+        // Away from the kink the fit follows the data.
+        assert!((s.value(0.5) - 0.5).abs() < 1e-3 && (s.value(1.6) - 0.6).abs() < 1e-3);
+    }
+
+    #[test]
+    fn bad_input_is_an_error() {
+        assert!(UniformBSpline::fit(0.0, 0.0, 4, &[0.0], &[0.0]).is_err());
+        assert!(UniformBSpline::fit(0.0, 0.1, 0, &[0.0], &[0.0]).is_err());
+        assert!(UniformBSpline::fit(0.0, 0.1, 4, &[0.0, 0.1], &[0.0]).is_err());
+        assert!(UniformBSpline::fit(0.0, 0.1, 4, &[0.0, 0.1], &[0.0, f64::NAN]).is_err());
+    }
+}
