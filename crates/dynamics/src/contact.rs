@@ -503,7 +503,10 @@ mod tests {
             for f in [1e-3, 1.0, 147.0, 600.0, 2e4] {
                 let d = law.static_depth(f);
                 assert!(d > 0.0);
-                assert!((law.normal_force(d, 0.0) - f).abs() < TOL_FORMULA * f, "{law:?} {f}");
+                assert!(
+                    (law.normal_force(d, 0.0) - f).abs() < TOL_FORMULA * f,
+                    "{law:?} {f}"
+                );
                 // F = K delta^p: doubling the depth multiplies the force by 2^p.
                 let ratio = law.normal_force(2.0 * d, 0.0) / f;
                 assert!((ratio - 2f64.powf(law.static_exponent())).abs() < 1e-9);

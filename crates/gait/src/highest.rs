@@ -8,8 +8,13 @@ use crate::{GaitError, WalkParams, plan};
 /// steps of the paper's sweeps (centimetres).
 const HEIGHT_TOL: f64 = 1e-4;
 
-/// Whether the walk with hip heights raised by `delta` [m] is planned with a positive margin
-/// and every knee bent by at least `min_knee_bend` [rad] at every sample.
+/// [m] The margin [`highest_hip`] requires of the walk (under the walk's rule, every
+/// sample): a walk planned to the very edge of its support cannot be walked.
+pub const HIGHEST_HIP_MARGIN: f64 = 0.01;
+
+/// Whether the walk with hip heights raised by `delta` [m] is planned with a margin of at
+/// least [`HIGHEST_HIP_MARGIN`] and every knee bent by at least `min_knee_bend` [rad] at
+/// every sample.
 fn feasible(
     biped: &Biped,
     params: &WalkParams,
@@ -21,8 +26,10 @@ fn feasible(
     p.hip_height_max += delta;
     let pattern = plan(biped, &p).map_err(|e| e.to_string())?;
     let m = pattern.search().margin.overall;
-    if m.is_nan() || m <= 0.0 {
-        return Err(format!("the best sole-hull margin is {m:.5} m, not > 0"));
+    if m.is_nan() || m < HIGHEST_HIP_MARGIN {
+        return Err(format!(
+            "the best margin is {m:.5} m, less than {HIGHEST_HIP_MARGIN} m"
+        ));
     }
     let (t0, t1) = (0.0, pattern.duration());
     let n = ((t1 - t0) * p.sample_rate).floor() as usize;
@@ -41,7 +48,8 @@ fn feasible(
 
 /// The same walk with the highest hip the legs reach: `H_hmin` and `H_hmax` raised together
 /// (their difference kept) by bisection, while every knee stays bent at least
-/// `min_knee_bend` [rad] at every sample and the searched sole-hull margin stays positive.
+/// `min_knee_bend` [rad] at every sample and the planned margin (under the walk's rule, start
+/// and stop included) stays at least [`HIGHEST_HIP_MARGIN`].
 ///
 /// If `params` itself fails these conditions, the hip is first lowered in 1 cm steps until
 /// they hold (down to `H_hmin` = `l_an` + 0.1 m). Feasibility is assumed monotone in the

@@ -27,11 +27,10 @@ mod timeline;
 mod transition;
 
 pub use error::GaitError;
-pub use highest::highest_hip;
+pub use highest::{HIGHEST_HIP_MARGIN, highest_hip};
 pub use params::{HeelToe, SearchSettings, WalkParams};
 pub use pattern::{
-    BodyMotion, Pattern, PatternState, Trajectory, TrajectorySample, plan, plan_with,
-    steady_margin,
+    BodyMotion, Pattern, PatternState, Trajectory, TrajectorySample, plan, plan_with, steady_margin,
 };
 pub use plan::{HipParams, TRANSITION_KNOTS, Transition};
 pub use search::SearchReport;

@@ -4,8 +4,8 @@ use walkspec_model::{Biped, Motion2, NQ};
 use walkspec_zmp::{FootContact, MarginReport, SupportRule, signed_margin};
 
 use crate::plan::{HipParams, WalkPlan, sample_times, zmp_of};
-use crate::timeline::ContactEvent;
 use crate::search::{SearchReport, evaluate, search, steady_report};
+use crate::timeline::ContactEvent;
 use crate::timeline::Phase;
 use crate::{GaitError, HeelToe, WalkParams};
 

@@ -395,7 +395,11 @@ impl Frame {
 
     /// Joint trajectories by leg IK of both legs for the hip-x coefficients `c`.
     #[inline]
-    pub(crate) fn kin(&self, biped: &Biped, c: &HipCoefficients) -> Result<Kin, (Side, ModelError)> {
+    pub(crate) fn kin(
+        &self,
+        biped: &Biped,
+        c: &HipCoefficients,
+    ) -> Result<Kin, (Side, ModelError)> {
         let hip = self.hip(c);
         let r = leg_ik(biped, &hip, &self.right).map_err(|e| (Side::Right, e))?;
         let l = leg_ik(biped, &hip, &self.left).map_err(|e| (Side::Left, e))?;

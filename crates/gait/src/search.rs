@@ -27,9 +27,7 @@ use std::ops::Range;
 use rayon::prelude::*;
 use walkspec_zmp::{MarginReport, SupportRule, signed_margin};
 
-use crate::plan::{
-    Frame, HipCoefficients, HipParams, WalkPlan, leg_failure, sample_times, zmp_of,
-};
+use crate::plan::{Frame, HipCoefficients, HipParams, WalkPlan, leg_failure, sample_times, zmp_of};
 use crate::{GaitError, WalkParams};
 
 /// What the search found (or, for [`crate::plan_with`], the margins of the given
@@ -252,7 +250,11 @@ impl<'a> Evaluator<'a> {
     /// Full margin reports of `hip` over every sample time of the walk: the search's rule
     /// (whole, steady, start, stop) and both rules (whole and steady). Errors when
     /// infeasible.
-    pub(crate) fn report(&self, hip: HipParams, params: &WalkParams) -> Result<SearchReport, GaitError> {
+    pub(crate) fn report(
+        &self,
+        hip: HipParams,
+        params: &WalkParams,
+    ) -> Result<SearchReport, GaitError> {
         let b = &self.plan.biped;
         let c = hip.coefficients();
         let tl = &self.plan.timeline;
@@ -615,14 +617,15 @@ fn search_transitions(
             Which::Start => "start",
             Which::Stop => "stop",
         };
-        let sol = problem
-            .solve(join)
-            .map_err(|(tried, reason)| GaitError::NoFeasibleTransition {
-                which: name,
-                range,
-                tried: counts.tried + tried,
-                reason,
-            })?;
+        let sol =
+            problem
+                .solve(join)
+                .map_err(|(tried, reason)| GaitError::NoFeasibleTransition {
+                    which: name,
+                    range,
+                    tried: counts.tried + tried,
+                    reason,
+                })?;
         counts.tried += sol.evaluations;
         match which {
             Which::Start => hip.start = sol.transition,
@@ -682,8 +685,8 @@ pub(crate) fn evaluate(
     // The steady steps first: an infeasible (x_sd, x_ed) is reported as such.
     let (ws, we) = plan.timeline.steady_window();
     ev.set_window(ws, we);
-    let c = HipParams::centred(x_sd, x_ed, params.step_length, params.hip_height_min)
-        .coefficients();
+    let c =
+        HipParams::centred(x_sd, x_ed, params.step_length, params.hip_height_min).coefficients();
     let cap = match ev.eval(&c, f64::NEG_INFINITY).0 {
         Outcome::Infeasible(time, reason) => {
             return Err(GaitError::Infeasible {
@@ -717,8 +720,8 @@ pub(crate) fn steady_report(
     let (ws, we) = plan.timeline.steady_window();
     ev.set_window(ws, we);
     let b = &plan.biped;
-    let c = HipParams::centred(x_sd, x_ed, params.step_length, params.hip_height_min)
-        .coefficients();
+    let c =
+        HipParams::centred(x_sd, x_ed, params.step_length, params.hip_height_min).coefficients();
     let mut r = MarginReport::new();
     for i in ev.window.clone() {
         let f = &ev.frames[i];

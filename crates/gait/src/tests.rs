@@ -335,9 +335,15 @@ fn phases_and_contacts() {
     let at = |t: f64| tl.contacts(t);
     assert_eq!(at(0.0), ([Flat, Flat], Phase::Stand));
     assert_eq!(at(tl.t0 + 0.5 * tf), ([Flat, Flat], Phase::Double));
-    assert_eq!(at(tl.t0 + 0.5 * (tf + td)), ([ToePivot, Flat], Phase::Double));
+    assert_eq!(
+        at(tl.t0 + 0.5 * (tf + td)),
+        ([ToePivot, Flat], Phase::Double)
+    );
     assert_eq!(at(tl.t0 + 0.5 * tc), ([Air, Flat], Phase::SingleLeft));
-    assert_eq!(at(tl.t0 + tc + 0.5 * tf), ([HeelPivot, Flat], Phase::Double));
+    assert_eq!(
+        at(tl.t0 + tc + 0.5 * tf),
+        ([HeelPivot, Flat], Phase::Double)
+    );
     assert_eq!(
         at(tl.t0 + tc + 0.5 * (tf + td)),
         ([Flat, ToePivot], Phase::Double)

@@ -185,13 +185,15 @@ impl Problem<'_, '_> {
             let (lo, hi) = ev.support[i];
             debug_assert!(signed_margin(x, (lo, hi)) == (x - lo).min(hi - x));
             let hip = f.hip(&c);
-            let dist = |a: &walkspec_model::Motion2| {
-                (hip.pos.x - a.pos.x).hypot(hip.pos.z - a.pos.z)
-            };
+            let dist =
+                |a: &walkspec_model::Motion2| (hip.pos.x - a.pos.x).hypot(hip.pos.z - a.pos.z);
             out.lo.push(x - lo);
             out.hi.push(hi - x);
-            out.reach.push([d_max - dist(&f.right), d_max - dist(&f.left)]);
-            out.acc.push([k.a[0], k.a[1], k.a[3], k.a[4], k.a[5], k.a[6], k.a[7], k.a[8]]);
+            out.reach
+                .push([d_max - dist(&f.right), d_max - dist(&f.left)]);
+            out.acc.push([
+                k.a[0], k.a[1], k.a[3], k.a[4], k.a[5], k.a[6], k.a[7], k.a[8],
+            ]);
         }
         Ok(())
     }
@@ -400,13 +402,7 @@ impl Problem<'_, '_> {
     }
 
     /// The step of the linearised problem inside the trust region (log-barrier Newton).
-    fn step(
-        &self,
-        v: &[f64; NV],
-        at: &Sampled,
-        jac: &[Sampled],
-        trust: f64,
-    ) -> Option<[f64; NV]> {
+    fn step(&self, v: &[f64; NV], at: &Sampled, jac: &[Sampled], trust: f64) -> Option<[f64; NV]> {
         // Constraints s = b + a . y >= 0 with y = (delta, m).
         let mut cons: Vec<([f64; NY], f64)> = Vec::with_capacity(4 * at.lo.len() + 4 * NV + 1);
         let m0 = at.margin().min(self.cap) - 1e-3;

@@ -3,8 +3,8 @@
 //! against a brute-force grid, determinism, and the highest hip.
 
 use walkspec_gait::{
-    EventKind, FootContact, HeelToe, Phase, SupportRule, WalkParams, highest_hip, plan,
-    steady_margin,
+    EventKind, FootContact, HIGHEST_HIP_MARGIN, HeelToe, Phase, SupportRule, WalkParams,
+    highest_hip, plan, steady_margin,
 };
 use walkspec_model::{Biped, NQ, Side, link_states};
 
@@ -32,12 +32,20 @@ fn default_walk_has_a_pivot_aware_margin_everywhere() {
             flat_time: 0.5 * p.double_support
         }
     );
-    assert!(s.margin.overall >= MIN_MARGIN, "whole-walk margin {}", s.margin.overall);
+    assert!(
+        s.margin.overall >= MIN_MARGIN,
+        "whole-walk margin {}",
+        s.margin.overall
+    );
     assert_eq!(s.margin, s.pivot_aware);
     // The whole walk is the start, the steady steps, the periodic steps between and the
     // stop: its minimum is theirs (the steady window repeats between them).
     let parts = s.start.overall.min(s.steady.overall).min(s.stop.overall);
-    assert!((s.margin.overall - parts).abs() < 1e-9, "{} vs {parts}", s.margin.overall);
+    assert!(
+        (s.margin.overall - parts).abs() < 1e-9,
+        "{} vs {parts}",
+        s.margin.overall
+    );
     // The sole hull contains the pivot-aware support: its margin is never smaller.
     assert!(s.sole_hull.overall >= s.pivot_aware.overall);
     assert!(s.x_sd > 0.0 && s.x_sd < p.step_length && s.x_ed > 0.0 && s.x_ed < p.step_length);
@@ -54,11 +62,16 @@ fn default_walk_has_a_pivot_aware_margin_everywhere() {
     // Recomputed independently from q, v, a of every sample with the zmp crate.
     for x in &tr.samples {
         let z = walkspec_zmp::zmp_x(&b, &x.q, &x.v, &x.a, 0.0).unwrap();
-        let region = walkspec_zmp::support_interval(&b, &x.q, x.contacts, SupportRule::PivotAware)
-            .unwrap();
+        let region =
+            walkspec_zmp::support_interval(&b, &x.q, x.contacts, SupportRule::PivotAware).unwrap();
         let m = walkspec_zmp::signed_margin(z, region);
         assert!(m >= MIN_MARGIN, "t {}: margin {m}", x.t);
-        assert!((m - x.margin).abs() < 1e-9, "t {}: {m} vs {}", x.t, x.margin);
+        assert!(
+            (m - x.margin).abs() < 1e-9,
+            "t {}: {m} vs {}",
+            x.t,
+            x.margin
+        );
     }
     let (ws, we) = pattern.steady_window();
     assert!((we - ws - 2.0 * p.step_period).abs() < 1e-12);
@@ -99,7 +112,11 @@ fn contact_events_follow_the_heel_toe_timing() {
         for (e, (t, kind)) in mine.iter().zip(expect) {
             assert_eq!(e.kind, kind);
             assert_eq!(e.side, side);
-            assert!((e.time - t).abs() < 1e-12, "step {k} {kind:?}: {} vs {t}", e.time);
+            assert!(
+                (e.time - t).abs() < 1e-12,
+                "step {k} {kind:?}: {} vs {t}",
+                e.time
+            );
         }
     }
     // Time order; at the same instant (foot flat of one foot = heel lift of the other) the
@@ -294,7 +311,10 @@ fn search_matches_a_brute_force_grid() {
     let (search, fine) = brute_force(&b, &p, 0.01);
     // The compass search refines to 1e-4 m on a smooth ridge: at least as good as a 1 mm
     // grid around the coarse optimum, up to the grid's resolution of the ridge (0.5 mm).
-    assert!(search.0 >= fine.0 - 5e-4, "search {search:?} vs fine grid {fine:?}");
+    assert!(
+        search.0 >= fine.0 - 5e-4,
+        "search {search:?} vs fine grid {fine:?}"
+    );
 }
 
 /// The issue's case (paper timing, sole-hull rule, 8 steps, T_d 0.18 s, T_o 0.54 s,
@@ -317,7 +337,10 @@ fn paper_timing_steady_margin_matches_a_fine_grid_and_high_hips_plan() {
     let b = robot();
     let p = issue_case();
     let (search, fine) = brute_force(&b, &p, 0.005);
-    assert!(search.0 >= fine.0 - 0.005, "search {search:?} vs fine grid {fine:?}");
+    assert!(
+        search.0 >= fine.0 - 0.005,
+        "search {search:?} vs fine grid {fine:?}"
+    );
     // The candidate the start-up used to veto (the issue's, 68 mm of steady margin here):
     // feasible, and the search does at least as well.
     let m = steady_margin(&b, &p, 0.1915, 0.1510).unwrap();
@@ -352,7 +375,7 @@ fn same_result_for_any_thread_count() {
 }
 
 #[test]
-fn highest_hip_keeps_the_knee_bent_and_the_margin_positive() {
+fn highest_hip_keeps_the_knee_bent_and_the_margin_above_its_floor() {
     let b = robot();
     let p = WalkParams::huang1999();
     let min_bend = 0.1;
@@ -365,7 +388,7 @@ fn highest_hip_keeps_the_knee_bent_and_the_margin_positive() {
         high.hip_height_min
     );
     let pattern = plan(&b, &high).unwrap();
-    assert!(pattern.search().margin.overall > 0.0);
+    assert!(pattern.search().margin.overall >= HIGHEST_HIP_MARGIN);
     let tr = pattern.sample(&b);
     let knee = tr
         .samples
@@ -384,7 +407,7 @@ fn highest_hip_keeps_the_knee_bent_and_the_margin_positive() {
     let broken = match plan(&b, &higher) {
         Err(_) => true,
         Ok(pt) => {
-            pt.search().margin.overall <= 0.0
+            pt.search().margin.overall < HIGHEST_HIP_MARGIN
                 || pt
                     .sample(&b)
                     .samples

@@ -8,7 +8,7 @@ use walkspec_gait::Pattern;
 
 use crate::error::{PipelineError, Stage};
 use crate::estimate::estimate_into;
-use crate::run::{Inputs, Workspace, joints, settled_start, simulate_pattern};
+use crate::run::{Inputs, Workspace, build_reference, joints, simulate_reference, start_state};
 
 /// What one joint's drive can deliver at the joint: a torque-speed envelope.
 ///
@@ -72,9 +72,12 @@ impl ActuatorLimit {
 /// Which torques feed the tracking controller forward.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FeedForward {
-    /// The inverse-dynamics estimate of the pattern (no extra simulation; default).
+    /// The inverse-dynamics estimate of the pattern (no extra simulation): sampled at the
+    /// walk's rate, it leaves the open-loop-unstable base drifting by centimetres.
     Estimate,
-    /// The motion-driven simulation's drive torques (one more simulation).
+    /// The motion-driven simulation's drive torques (one more simulation; default): with
+    /// the ground-compensated reference they are the torques that walk the plan, and the PD
+    /// only corrects what the limits take away.
     MotionDriven,
     /// None: PD alone.
     None,
@@ -87,7 +90,7 @@ pub struct CheckParams {
     pub kp: [f64; 3],
     /// [N m s/rad] Derivative gains `[hip, knee, ankle]` (default 30, 30, 5).
     pub kd: [f64; 3],
-    /// The feed-forward torques (default [`FeedForward::Estimate`]).
+    /// The feed-forward torques (default [`FeedForward::MotionDriven`]).
     pub feed_forward: FeedForward,
     /// [rad] Fallen when |phi_b| exceeds this (default 0.5).
     pub fall_pitch: f64,
@@ -108,7 +111,7 @@ impl Default for CheckParams {
         CheckParams {
             kp: [1000.0, 1000.0, 400.0],
             kd: [30.0, 30.0, 5.0],
-            feed_forward: FeedForward::Estimate,
+            feed_forward: FeedForward::MotionDriven,
             fall_pitch: 0.5,
             fall_height: 0.5,
             sim: None,
@@ -170,16 +173,18 @@ pub fn check_actuators_with(
         l.validate(j)?;
     }
     ws.ensure(inputs);
-    let q0 = settled_start(ws, inputs, pattern)?;
+    // The drives track the ground-compensated reference from its static equilibrium.
+    let reference = build_reference(ws, inputs, pattern)?;
+    let q0 = start_state(ws, inputs, &reference)?;
     // Feed-forward samples on a uniform grid.
     let (ff_t0, ff_dt, ff): (f64, f64, Vec<[f64; 6]>) = match params.feed_forward {
         FeedForward::Estimate => {
-            let e = estimate_into(ws, inputs, pattern)?;
+            let e = estimate_into(ws, inputs, &reference)?;
             let dt = 1.0 / inputs.walk.sample_rate;
             (0.0, dt, e.tau)
         }
         FeedForward::MotionDriven => {
-            let out = simulate_pattern(ws, pattern, &q0)?;
+            let out = simulate_reference(ws, &reference, &q0)?;
             (0.0, inputs.sim.output_interval, out.tau)
         }
         FeedForward::None => (0.0, 1.0, vec![[0.0; 6]]),
@@ -202,7 +207,7 @@ pub fn check_actuators_with(
     ];
     let duration = pattern.duration();
     let mut controller = |t: f64, q: &[f64; 9], v: &[f64; 9], tau: &mut [f64; 6]| {
-        let s = pattern.eval(t);
+        let s = reference.eval(t);
         let (qr, vr) = (joints(&s.q), joints(&s.v));
         let u = interpolate(&ff, ff_t0, ff_dt, t);
         for j in 0..6 {
@@ -262,7 +267,7 @@ pub fn check_actuators_with(
     let mut count = 0usize;
     let mut saturated = [0usize; 6];
     for (k, q) in used.iter().enumerate() {
-        let qr = joints(&pattern.eval(out.t[k]).q);
+        let qr = joints(&reference.eval(out.t[k]).q);
         for j in 0..6 {
             let e = q[3 + j] - qr[j];
             max_err = max_err.max(e.abs());

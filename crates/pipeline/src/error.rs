@@ -7,6 +7,7 @@
 use walkspec_actuator::ActuatorError;
 use walkspec_dynamics::DynamicsError;
 use walkspec_gait::GaitError;
+use walkspec_reaction::ReactionError;
 
 /// A pipeline stage that can fail, for [`PipelineError`]'s context.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -18,6 +19,8 @@ pub enum Stage {
     HighestHip,
     /// Settling the initial standing pose (the dynamics static-height helper).
     Settle,
+    /// Building the ground-compensated joint reference (`walkspec_reaction`).
+    Reference,
     /// The motion-driven simulation.
     Simulate,
     /// The inverse-dynamics estimate.
@@ -34,6 +37,7 @@ impl std::fmt::Display for Stage {
             Stage::Plan => "planning the walk",
             Stage::HighestHip => "finding the highest hip",
             Stage::Settle => "settling the standing pose",
+            Stage::Reference => "ground-compensated joint reference",
             Stage::Simulate => "motion-driven simulation",
             Stage::Estimate => "inverse-dynamics estimate",
             Stage::Specs => "actuator specifications",
@@ -61,6 +65,14 @@ pub enum PipelineError {
         stage: Stage,
         /// The dynamics' error (boxed: it carries a state snapshot).
         error: Box<DynamicsError>,
+    },
+    /// The planned reaction or the ground-compensated reference failed (bad settings).
+    #[error("{stage}: {error}")]
+    Reaction {
+        /// Which stage called the reaction crate.
+        stage: Stage,
+        /// The reaction crate's error.
+        error: Box<ReactionError>,
     },
     /// The specification arithmetic failed (window too short, non-finite sample).
     #[error("{stage}: {error}")]
@@ -196,6 +208,13 @@ impl PipelineError {
 
     pub(crate) fn dynamics(stage: Stage) -> impl FnOnce(DynamicsError) -> PipelineError {
         move |error| PipelineError::Dynamics {
+            stage,
+            error: Box::new(error),
+        }
+    }
+
+    pub(crate) fn reaction(stage: Stage) -> impl FnOnce(ReactionError) -> PipelineError {
+        move |error| PipelineError::Reaction {
             stage,
             error: Box::new(error),
         }

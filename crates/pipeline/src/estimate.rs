@@ -1,11 +1,12 @@
 //! The fast estimate without simulation: inverse dynamics along the planned motion with the
-//! ground reaction the motion itself requires (see `distribute` for the distribution rule).
+//! planned ground reaction (`walkspec_reaction::distribute` with the contact schedule's
+//! weights), the reaction the ground-compensated reference makes the simulated ground carry.
 
 use walkspec_actuator::Specs;
 use walkspec_dynamics::rnea_with_contacts;
-use walkspec_gait::{FootContact, Pattern};
+use walkspec_gait::Pattern;
+use walkspec_reaction::{GroundReference, ReferenceSettings, distribute};
 
-use crate::distribute::distribute;
 use crate::error::{PipelineError, Stage};
 use crate::run::{Inputs, Workspace, joints};
 
@@ -34,29 +35,56 @@ impl Estimate {
     pub fn max_residual_moment(&self) -> f64 {
         self.residual.iter().fold(0.0, |m, r| m.max(r[2].abs()))
     }
+
+    /// [N m] The estimated joint torques at `t` [s], linearly interpolated between samples
+    /// (held at the ends).
+    pub fn tau_at(&self, t: f64) -> [f64; 6] {
+        let n = self.t.len();
+        if n == 0 {
+            return [0.0; 6];
+        }
+        let k = self.t.partition_point(|&x| x <= t);
+        if k == 0 {
+            return self.tau[0];
+        }
+        if k >= n {
+            return self.tau[n - 1];
+        }
+        let (t0, t1) = (self.t[k - 1], self.t[k]);
+        let w = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
+        std::array::from_fn(|j| self.tau[k - 1][j] + w * (self.tau[k][j] - self.tau[k - 1][j]))
+    }
 }
 
 /// The inverse-dynamics estimate of `pattern` (planned for `inputs.walk` on `inputs.robot`).
 ///
-/// Per sample: the wrench the ground must supply is `rnea(q, v, a)[0..3]`; it is
-/// distributed over the contact points the pattern has in contact by the lever rule (the
-/// centre of pressure equals the ZMP, clipped to the contact hull); the joint torques are
-/// `rnea_with_contacts(q, v, a, forces)[3..9]`. Specifications over the pattern's steady
-/// window and the whole walk.
+/// Per sample: the wrench the ground must supply is `rnea(q, v, a)[0..3]`; it is shared
+/// over the contact points by the planned reaction (a rigid body on springs of the ground
+/// law's exponent, each point's share ramping in after touch-down and out before lift-off;
+/// `walkspec_reaction`); the joint torques are `rnea_with_contacts(q, v, a, forces)[3..9]`.
+/// Specifications over the pattern's steady window and the whole walk.
 pub fn estimate(
     ws: &mut Workspace,
     inputs: &Inputs,
     pattern: &Pattern,
 ) -> Result<Estimate, PipelineError> {
     ws.ensure(inputs);
-    estimate_into(ws, inputs, pattern)
+    let settings = ReferenceSettings {
+        compensate: false,
+        ..inputs.reference
+    };
+    let reference =
+        GroundReference::new(&ws.model, &mut ws.data, &inputs.ground, pattern, &settings)
+            .map_err(PipelineError::reaction(Stage::Estimate))?;
+    estimate_into(ws, inputs, &reference)
 }
 
 pub(crate) fn estimate_into(
     ws: &mut Workspace,
     inputs: &Inputs,
-    pattern: &Pattern,
+    reference: &GroundReference,
 ) -> Result<Estimate, PipelineError> {
+    let pattern = reference.pattern();
     let duration = pattern.duration();
     let rate = inputs.walk.sample_rate;
     if !(rate.is_finite() && rate > 0.0) {
@@ -76,14 +104,7 @@ pub(crate) fn estimate_into(
     for k in 0..n {
         let t = (k as f64 / rate).min(duration);
         let s = pattern.eval(t);
-        let r = distribute(
-            &ws.model,
-            &mut ws.data,
-            &s.q,
-            &s.v,
-            &s.a,
-            contact_points_of(s.contacts),
-        );
+        let r = reference.reaction(&ws.model, &mut ws.data, t);
         let tau = *rnea_with_contacts(&ws.model, &mut ws.data, &s.q, &s.v, &s.a, &r.forces);
         let tj = joints(&tau);
         t_out.push(t);
@@ -111,23 +132,6 @@ pub(crate) fn estimate_into(
     })
 }
 
-/// Which of `[heel_R, toe_R, heel_L, toe_L]` touch, from the pattern's foot contacts
-/// `[right, left]`: a flat foot on heel and toe, a toe (heel) pivot on its toe (heel) alone.
-pub(crate) fn contact_points_of(feet: [FootContact; 2]) -> [bool; 4] {
-    let mut out = [false; 4];
-    for (f, c) in feet.iter().enumerate() {
-        let (heel, toe) = match c {
-            FootContact::Flat => (true, true),
-            FootContact::ToePivot => (false, true),
-            FootContact::HeelPivot => (true, false),
-            FootContact::Air => (false, false),
-        };
-        out[2 * f] = heel;
-        out[2 * f + 1] = toe;
-    }
-    out
-}
-
 /// The estimate at one state: the distributed ground forces and the joint torques.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StateEstimate {
@@ -141,7 +145,7 @@ pub struct StateEstimate {
 
 /// The estimate's inverse dynamics at one state `q`, `v`, `a` (nine each: [m, m, rad x7]
 /// and their rates) with the contact points `contact` (`[heel_R, toe_R, heel_L, toe_L]`)
-/// able to carry load: the distribution rule of [`estimate`], then `rnea_with_contacts`.
+/// able to carry load, each fully weighted, as springs of the ground law's exponent.
 pub fn estimate_state(
     ws: &mut Workspace,
     q: &[f64; 9],
@@ -149,7 +153,10 @@ pub fn estimate_state(
     a: &[f64; 9],
     contact: [bool; 4],
 ) -> StateEstimate {
-    let r = distribute(&ws.model, &mut ws.data, q, v, a, contact);
+    use walkspec_dynamics::NormalLaw;
+    let w = contact.map(|c| if c { 1.0 } else { 0.0 });
+    let p = ws.ground.normal.static_exponent();
+    let r = distribute(&ws.model, &mut ws.data, q, v, a, w, p);
     let tau = *rnea_with_contacts(&ws.model, &mut ws.data, q, v, a, &r.forces);
     StateEstimate {
         tau: joints(&tau),

@@ -3,11 +3,16 @@
 //! Orchestration only (no physics or planning of its own, no file access):
 //! 1. plan the walk (`walkspec_gait::plan`: foot and hip trajectories, the (x_sd, x_ed)
 //!    search for the largest ZMP margin, joint motion);
-//! 2. settle the pattern's standing pose on the ground (the dynamics' static-height helper)
-//!    and simulate it with the six joints driven along the pattern and the base free
-//!    (`walkspec_dynamics`, eqs. 6-9);
+//! 2. build the ground-compensated joint reference (`walkspec_reaction`: each contact point
+//!    lowered by the penetration its planned load needs on the compliant ground) and
+//!    simulate it from its static equilibrium with the six joints driven along it and the
+//!    base free (`walkspec_dynamics`, eqs. 6-9);
 //! 3. extract the specifications from the simulated joint torques and the prescribed joint
 //!    motion, over the steady steps and the whole walk (`walkspec_actuator`).
+//!
+//! 4. measure whether the simulated robot walked the plan ([`Tracking`]: base deviation,
+//!    contact events, centre of pressure against the planned ZMP, torques against the
+//!    estimate).
 //!
 //! Every intermediate is kept in [`Results`]. Beside it: the fast inverse-dynamics
 //! [`estimate`] (no simulation), the torque-driven [`check_actuators`] of chosen motors and
@@ -23,12 +28,12 @@
 //! ```
 
 mod check;
-mod distribute;
 mod error;
 mod estimate;
 mod overrides;
 mod run;
 mod sweep;
+mod tracking;
 
 pub use check::{
     ActuatorCheck, ActuatorLimit, CheckParams, FeedForward, check_actuators, check_actuators_with,
@@ -36,9 +41,11 @@ pub use check::{
 pub use error::{PipelineError, Stage};
 pub use estimate::{Estimate, StateEstimate, estimate, estimate_state};
 pub use run::{
-    BaseDeviation, Inputs, KindSummary, PointSummary, Results, Workspace, run, run_with,
+    BaseDeviation, Inputs, KindSummary, PointSummary, Results, Workspace, run, run_pattern,
+    run_with,
 };
 pub use sweep::{
     FALL_PITCH, HipMode, PointOutcome, SweepPoint, SweepSeries, SweepSpec, expand, expand_for,
     run_point, run_sweep, sweep_parameters,
 };
+pub use tracking::{CONTACT_THRESHOLD, CopTracking, EventSeen, TorqueAgreement, Tracking};

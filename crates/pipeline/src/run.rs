@@ -5,9 +5,11 @@ use walkspec_actuator::{JointKind, JointName, JointSpec, Specs, specs_from_serie
 use walkspec_dynamics::{Data, Ground, Model, SimOutput, SimParams, Simulator};
 use walkspec_gait::{Pattern, Phase, Trajectory, WalkParams};
 use walkspec_model::Biped;
+use walkspec_reaction::{GroundReference, ReferenceSettings};
 
 use crate::error::{PipelineError, Stage};
 use crate::estimate::{Estimate, estimate_into};
+use crate::tracking::Tracking;
 
 /// Everything one pipeline run needs: the robot, the ground, the walk and the simulation
 /// settings.
@@ -21,18 +23,21 @@ pub struct Inputs {
     pub walk: WalkParams,
     /// The simulation settings (integrator, step [s], output rate).
     pub sim: SimParams,
+    /// The ground-compensated joint reference's settings (load ramps, smoothing).
+    pub reference: ReferenceSettings,
 }
 
 impl Inputs {
     /// The bundled defaults: `Biped::huang1999()`, `Ground::huang1999()`,
-    /// `WalkParams::huang1999()`, `SimParams::default()` (RK4, dt = 0.5 ms, output every
-    /// 1 ms).
+    /// `WalkParams::huang1999()`, `SimParams::default()` (Dormand-Prince, output every
+    /// 1 ms), `ReferenceSettings::default()`.
     pub fn huang1999() -> Inputs {
         Inputs {
             robot: Biped::huang1999(),
             ground: Ground::huang1999(),
             walk: WalkParams::huang1999(),
             sim: SimParams::default(),
+            reference: ReferenceSettings::default(),
         }
     }
 }
@@ -61,10 +66,15 @@ pub struct BaseDeviation {
 pub struct Results {
     /// The planned walk (foot and hip trajectories, joint motion, search report).
     pub pattern: Pattern,
+    /// The joint reference the drives follow: the pattern with each contact point lowered by
+    /// the penetration its planned load needs on the ground (`walkspec_reaction`).
+    pub reference: GroundReference,
     /// The planned walk sampled at the walk's sample rate (q, v, a, phase, ZMP, margin).
     pub trajectory: Trajectory,
-    /// [m, m, rad x7] The settled initial state the simulation starts from: the pattern's
-    /// standing pose at t = 0 with the base height from the static-height helper.
+    /// [m, m, rad x7] The initial state the simulation starts from: the reference at t = 0,
+    /// in static equilibrium (the base on the planned hip, each point sunk for its planned
+    /// load); without compensation, the pattern's pose with the base height from the
+    /// static-height helper.
     pub initial_q: [f64; 9],
     /// The motion-driven simulation (base free, joints driven along the pattern).
     pub simulation: SimOutput,
@@ -80,6 +90,9 @@ pub struct Results {
     /// The inverse-dynamics estimate of the same walk (always `Some` from [`run`] and
     /// [`run_with`]; an `Option` so callers may drop it to save memory).
     pub estimate: Option<Estimate>,
+    /// Whether the simulated robot walked the plan: contact events, centre of pressure
+    /// against the planned ZMP, simulated against estimated torques.
+    pub tracking: Tracking,
 }
 
 /// Reusable state of the pipeline for one (robot, ground, simulation settings): the
@@ -205,22 +218,34 @@ pub fn run(inputs: &Inputs) -> Result<Results, PipelineError> {
     run_with(&mut ws, inputs)
 }
 
-/// Runs the whole pipeline in `ws`: plan (`walkspec_gait::plan`), settle the standing pose,
-/// simulate with the joints driven along the pattern, extract the specifications from the
-/// simulated torques, compare the base with the planned hip, and compute the estimate.
+/// Runs the whole pipeline in `ws`: plan (`walkspec_gait::plan`), build the
+/// ground-compensated joint reference, simulate with the joints driven along it from its
+/// static equilibrium, extract the specifications from the simulated torques, compare the
+/// base with the planned hip, compute the estimate and measure the tracking.
 pub fn run_with(ws: &mut Workspace, inputs: &Inputs) -> Result<Results, PipelineError> {
     ws.ensure(inputs);
     let pattern = walkspec_gait::plan(&inputs.robot, &inputs.walk)
         .map_err(PipelineError::gait(Stage::Plan))?;
+    run_pattern(ws, inputs, pattern)
+}
+
+/// [`run_with`] for an already planned `pattern` (of `inputs.walk` on `inputs.robot`).
+pub fn run_pattern(
+    ws: &mut Workspace,
+    inputs: &Inputs,
+    pattern: Pattern,
+) -> Result<Results, PipelineError> {
+    ws.ensure(inputs);
     let trajectory = pattern.sample(&inputs.robot);
-    let initial_q = settled_start(ws, inputs, &pattern)?;
-    let simulation = simulate_pattern(ws, &pattern, &initial_q)?;
+    let reference = build_reference(ws, inputs, &pattern)?;
+    let initial_q = start_state(ws, inputs, &reference)?;
+    let simulation = simulate_reference(ws, &reference, &initial_q)?;
     let steady_window = pattern.steady_window();
     let whole_window = (0.0, pattern.duration());
     let step_period = inputs.walk.step_period;
     ws.clear_rows();
     for (k, &t) in simulation.t.iter().enumerate() {
-        let target = pattern.eval(t);
+        let target = reference.eval(t);
         ws.t.push(t);
         ws.angle.push(joints(&target.q));
         ws.speed.push(joints(&target.v));
@@ -229,9 +254,11 @@ pub fn run_with(ws: &mut Workspace, inputs: &Inputs) -> Result<Results, Pipeline
     }
     let specs = ws.specs(steady_window, whole_window, step_period, Stage::Specs)?;
     let base_deviation = base_deviation(&pattern, &simulation);
-    let estimate = Some(estimate_into(ws, inputs, &pattern)?);
+    let estimate = estimate_into(ws, inputs, &reference)?;
+    let tracking = Tracking::measure(ws, inputs, &reference, &simulation);
     Ok(Results {
         pattern,
+        reference,
         trajectory,
         initial_q,
         simulation,
@@ -239,7 +266,8 @@ pub fn run_with(ws: &mut Workspace, inputs: &Inputs) -> Result<Results, Pipeline
         whole_window,
         specs,
         base_deviation,
-        estimate,
+        estimate: Some(estimate),
+        tracking,
     })
 }
 
@@ -248,39 +276,54 @@ pub(crate) fn joints(x: &[f64; 9]) -> [f64; 6] {
     [x[3], x[4], x[5], x[6], x[7], x[8]]
 }
 
-/// The pattern's standing pose at t = 0 with the base lowered to where the ground holds it.
-pub(crate) fn settled_start(
+/// The ground-compensated reference of `pattern` with the inputs' ground and settings.
+pub(crate) fn build_reference(
     ws: &mut Workspace,
-    _inputs: &Inputs,
+    inputs: &Inputs,
     pattern: &Pattern,
+) -> Result<GroundReference, PipelineError> {
+    GroundReference::new(
+        &ws.model,
+        &mut ws.data,
+        &inputs.ground,
+        pattern,
+        &inputs.reference,
+    )
+    .map_err(PipelineError::reaction(Stage::Reference))
+}
+
+/// The simulation's initial state: the reference at t = 0 (static equilibrium on the
+/// compliant ground); without compensation the pattern's pose lowered to where the ground
+/// holds it.
+pub(crate) fn start_state(
+    ws: &mut Workspace,
+    inputs: &Inputs,
+    reference: &GroundReference,
 ) -> Result<[f64; 9], PipelineError> {
-    let mut q = pattern.eval(0.0).q;
-    let sim = ws.simulator(Stage::Settle)?;
-    q[1] = sim
-        .static_base_height(&q)
-        .map_err(PipelineError::dynamics(Stage::Settle))?;
+    let mut q = reference.eval(0.0).q;
+    if !inputs.reference.compensate {
+        let sim = ws.simulator(Stage::Settle)?;
+        q[1] = sim
+            .static_base_height(&q)
+            .map_err(PipelineError::dynamics(Stage::Settle))?;
+    }
     Ok(q)
 }
 
-pub(crate) fn simulate_pattern(
+pub(crate) fn simulate_reference(
     ws: &mut Workspace,
-    pattern: &Pattern,
+    reference: &GroundReference,
     q0: &[f64; 9],
 ) -> Result<SimOutput, PipelineError> {
     let sim = ws.simulator(Stage::Simulate)?;
-    let duration = pattern.duration();
+    let duration = reference.pattern().duration();
     let mut out = SimOutput::with_capacity(sim.sample_count(0.0, duration));
     sim.run_motion_driven(
         0.0,
         [q0[0], q0[1], q0[2]],
         [0.0; 3],
         duration,
-        |t, target| {
-            let s = pattern.eval(t);
-            target.q = joints(&s.q);
-            target.v = joints(&s.v);
-            target.a = joints(&s.a);
-        },
+        |t, target| *target = reference.joint_target(t),
         &mut out,
     )
     .map_err(PipelineError::dynamics(Stage::Simulate))?;
@@ -408,7 +451,7 @@ impl PointSummary {
         let estimate_steady = match &results.estimate {
             Some(e) => KindSummary::of(&e.specs.steady, &results.pattern),
             None => KindSummary::of(
-                &estimate_into(ws, inputs, &results.pattern)?.specs.steady,
+                &estimate_into(ws, inputs, &results.reference)?.specs.steady,
                 &results.pattern,
             ),
         };

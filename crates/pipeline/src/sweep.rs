@@ -400,10 +400,8 @@ pub fn run_point(
         }
     };
     let inputs = Inputs {
-        robot: base.robot,
-        ground: base.ground,
         walk,
-        sim: base.sim,
+        ..base.clone()
     };
     let results = run_with(ws, &inputs)?;
     let d = results.base_deviation;

@@ -29,13 +29,18 @@ fn generous_limits_walk_the_planned_distance() {
         c.saturated_fraction
     );
     assert!(!c.fell, "{:?}", c.fall_reason);
-    // A few cm: the free base drifts by what the pattern's ZMP inconsistency and the
-    // compliant contact give (the motion-driven base deviation is of the same size).
-    assert!((c.distance - c.planned_distance).abs() < 0.05);
-    // Stiff PD (1000 N m/rad) around an inverse-dynamics feed-forward: a centiradian RMS;
-    // heel strikes (a few hundred N m for a few ms) kick the joints by up to ~0.1 rad.
-    assert!(c.rms_tracking_error < 0.02, "{}", c.rms_tracking_error);
-    assert!(c.max_tracking_error < 0.1, "{}", c.max_tracking_error);
+    // The feed-forward is the motion-driven simulation's drive torques along the
+    // ground-compensated reference, so the torque-driven robot walks the plan: the distance
+    // to a couple of millimetres (the motion-driven base deviation is 1.5 mm), the joints to
+    // about a milliradian (measured 0.8 mrad max, 0.07 mrad RMS; the PD only corrects the
+    // integrator's differences between the two runs).
+    assert!(
+        (c.distance - c.planned_distance).abs() < 0.003,
+        "{}",
+        c.distance - c.planned_distance
+    );
+    assert!(c.rms_tracking_error < 5e-4, "{}", c.rms_tracking_error);
+    assert!(c.max_tracking_error < 5e-3, "{}", c.max_tracking_error);
     assert!(c.saturated_fraction.iter().all(|&s| s == 0.0));
 }
 

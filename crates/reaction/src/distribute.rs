@@ -101,9 +101,11 @@ fn shares(
     p: f64,
 ) -> ([f64; POINTS], [f64; POINTS]) {
     let on: Vec<usize> = (0..POINTS).filter(|&k| w[k] > 0.0).collect();
-    let (lo, hi) = on.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| {
-        (a.min(m[k]), b.max(m[k]))
-    });
+    let (lo, hi) = on
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| {
+            (a.min(m[k]), b.max(m[k]))
+        });
     let nearest = || {
         let k = on
             .iter()
@@ -166,7 +168,8 @@ fn shares(
         // Backtracking on the convex potential.
         let f0 = phi(alpha, beta);
         let mut t = 1.0;
-        while t > 1e-12 && phi(alpha - t * d0, beta - t * d1) > f0 - 1e-4 * t * (g0 * d0 + g1 * d1) {
+        while t > 1e-12 && phi(alpha - t * d0, beta - t * d1) > f0 - 1e-4 * t * (g0 * d0 + g1 * d1)
+        {
             t *= 0.5;
         }
         alpha -= t * d0;
@@ -225,35 +228,63 @@ mod tests {
         check_balance(&s, &m, 0.3);
         // Linear springs under a rigid body: shares linear in the arm.
         let slope = |i: usize, j: usize| (s[j] - s[i]) / (m[j] - m[i]);
-        assert!((slope(0, 1) - slope(1, 2)).abs() < 1e-9 && (slope(1, 2) - slope(2, 3)).abs() < 1e-9);
+        assert!(
+            (slope(0, 1) - slope(1, 2)).abs() < 1e-9 && (slope(1, 2) - slope(2, 3)).abs() < 1e-9
+        );
         // Hertz springs: the 2/3 power of the shares is linear (the penetrations are).
         let s = shares(&m, &[1.0; 4], 0.3, 1.5).0;
         check_balance(&s, &m, 0.3);
         let d = s.map(|x| x.powf(1.0 / 1.5));
         let slope = |i: usize, j: usize| (d[j] - d[i]) / (m[j] - m[i]);
-        assert!((slope(0, 1) - slope(1, 2)).abs() < 1e-9 && (slope(1, 2) - slope(2, 3)).abs() < 1e-9);
+        assert!(
+            (slope(0, 1) - slope(1, 2)).abs() < 1e-9 && (slope(1, 2) - slope(2, 3)).abs() < 1e-9
+        );
     }
 
     #[test]
     fn a_point_unloads_smoothly_as_the_target_moves_toward_the_far_end() {
         // As the target moves forward, the rear heel's share falls to zero and stays there;
-        // its penetration (share^(2/3)) falls linearly in the target, with a finite slope.
+        // its signed penetration (signed share^(2/3)) goes through zero with a finite slope,
+        // the same on both sides (no kink: the reference built from it needs no infinite
+        // rate).
         let m = [-0.1, 0.13, 0.4, 0.63];
+        let step = 0.001;
         let mut prev = f64::INFINITY;
         let mut depth = Vec::new();
-        for i in 0..100 {
-            let target = 0.1 + 0.005 * i as f64;
+        for i in 0..400 {
+            let target = 0.2 + step * i as f64;
             let (s, signed) = shares(&m, &[1.0; 4], target, 1.5);
             check_balance(&s, &m, target);
             assert!(s[0] <= prev + TOL);
             prev = s[0];
-            // The signed penetration goes through zero linearly.
             depth.push(signed[0].signum() * signed[0].abs().powf(2.0 / 3.0));
         }
         assert_eq!(prev, 0.0);
-        assert!(depth.iter().any(|&d| d < 0.0));
-        let slopes: Vec<f64> = depth.windows(2).map(|d| (d[1] - d[0]) / 0.005).collect();
-        assert!(slopes.iter().all(|s| s.abs() < 5.0), "{slopes:?}");
+        let cross = depth.iter().position(|&d| d < 0.0).expect("the heel lifts");
+        // Slopes just before and just after the crossing (located by bisection), over steps
+        // of 1e-6: for a C1 signed penetration they agree to O(sqrt(1e-6)) (the springs'
+        // stiffness d^0.5 makes the second derivative singular like d^-0.5, integrably).
+        let d = |target: f64| {
+            let (_, signed) = shares(&m, &[1.0; 4], target, 1.5);
+            signed[0].signum() * signed[0].abs().powf(2.0 / 3.0)
+        };
+        let (mut lo, mut hi) = (0.2 + step * (cross - 1) as f64, 0.2 + step * cross as f64);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if d(mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let h = 1e-6;
+        let before = (d(lo) - d(lo - h)) / h;
+        let after = (d(hi + h) - d(hi)) / h;
+        assert!(before < 0.0 && before.abs() < 10.0, "{before}");
+        assert!(
+            (after - before).abs() < 0.05 * before.abs(),
+            "{before} vs {after}"
+        );
     }
 
     #[test]
@@ -273,7 +304,13 @@ mod tests {
     fn a_target_beyond_the_points_goes_on_the_nearest() {
         let m = [-0.1, 0.13, 0.4, 0.63];
         assert_eq!(shares(&m, &[1.0; 4], -0.2, 1.5).0, [1.0, 0.0, 0.0, 0.0]);
-        assert_eq!(shares(&m, &[1.0, 1.0, 0.0, 0.0], 0.3, 1.5).0, [0.0, 1.0, 0.0, 0.0]);
-        assert_eq!(shares(&m, &[0.0, 0.0, 0.3, 0.0], 0.3, 1.5).0, [0.0, 0.0, 1.0, 0.0]);
+        assert_eq!(
+            shares(&m, &[1.0, 1.0, 0.0, 0.0], 0.3, 1.5).0,
+            [0.0, 1.0, 0.0, 0.0]
+        );
+        assert_eq!(
+            shares(&m, &[0.0, 0.0, 0.3, 0.0], 0.3, 1.5).0,
+            [0.0, 0.0, 1.0, 0.0]
+        );
     }
 }

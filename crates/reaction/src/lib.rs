@@ -36,5 +36,7 @@ mod schedule;
 
 pub use distribute::{Reaction, distribute};
 pub use error::ReactionError;
-pub use reference::{GroundReference, ReferenceSettings, ReferenceState};
+pub use reference::{
+    GroundReference, ReferenceSettings, ReferenceState, planned_schedule, touching,
+};
 pub use schedule::{ContactSchedule, POINTS};

@@ -17,13 +17,13 @@
 //! inverse kinematics analytically.
 
 use walkspec_dynamics::{Data, Ground, JointTarget, Model, NormalLaw};
-use walkspec_gait::Pattern;
+use walkspec_gait::{FootContact, Pattern};
 use walkspec_model::{Biped, Motion2, Pose2, leg_ik};
 use walkspec_spline::UniformBSpline;
 
+use crate::ReactionError;
 use crate::distribute::{Reaction, distribute};
 use crate::schedule::{ContactSchedule, POINTS};
-use crate::ReactionError;
 
 /// Settings of a [`GroundReference`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -159,8 +159,14 @@ fn foot_correction(
         return [0.0; 3];
     }
     let (rh, rt) = (rotated(a.pitch, heel), rotated(a.pitch, toe));
-    let ph = [a.x + rh[0] - depth[0] * normal[0], a.z + rh[1] - depth[0] * normal[1]];
-    let pt = [a.x + rt[0] - depth[1] * normal[0], a.z + rt[1] - depth[1] * normal[1]];
+    let ph = [
+        a.x + rh[0] - depth[0] * normal[0],
+        a.z + rh[1] - depth[0] * normal[1],
+    ];
+    let pt = [
+        a.x + rt[0] - depth[1] * normal[0],
+        a.z + rt[1] - depth[1] * normal[1],
+    ];
     // In the foot frame the toe is straight ahead of the heel, so the pitch is the angle of
     // the heel-to-toe line: (dx, dz) = L (cos th, -sin th).
     let d0 = [rt[0] - rh[0], rt[1] - rh[1]];
@@ -187,40 +193,8 @@ impl GroundReference {
         settings: &ReferenceSettings,
     ) -> Result<GroundReference, ReactionError> {
         settings.validate()?;
-        // Each ramp from the load its point carries (every point fully weighted) one
-        // shortest ramp inside its interval.
         let exponent = ground.normal.static_exponent();
-        let normal_dir = ground.normal_direction();
-        let mut load_depth = |i: usize, t: f64| {
-            let s = pattern.eval(t);
-            let mut w = [0.0; POINTS];
-            w[i] = 1.0;
-            let c = s.contacts;
-            for (j, wj) in w.iter_mut().enumerate() {
-                let foot = c[j / 2];
-                let touches = match foot {
-                    walkspec_gait::FootContact::Flat => true,
-                    walkspec_gait::FootContact::ToePivot => j % 2 == 1,
-                    walkspec_gait::FootContact::HeelPivot => j % 2 == 0,
-                    walkspec_gait::FootContact::Air => false,
-                };
-                if touches {
-                    *wj = 1.0;
-                }
-            }
-            let r = distribute(model, data, &s.q, &s.v, &s.a, w, exponent);
-            let f = r.forces[i];
-            ground
-                .normal
-                .static_depth(f[0] * normal_dir[0] + f[1] * normal_dir[1])
-        };
-        let (r0, rate, rmax) = (settings.ramp, settings.ramp_rate, settings.max_ramp);
-        let schedule = ContactSchedule::with_ramps(pattern, r0, |i, a, b| {
-            let mut len = |t: f64| (load_depth(i, t) / rate).clamp(r0, rmax);
-            let r_in = if a.is_finite() { len(a + r0) } else { r0 };
-            let r_out = if b.is_finite() { len(b - r0) } else { r0 };
-            (r_in, r_out)
-        })?;
+        let schedule = planned_schedule(model, data, ground, pattern, settings)?;
         let mut reference = GroundReference {
             pattern: pattern.clone(),
             schedule,
@@ -238,24 +212,27 @@ impl GroundReference {
         let (heel, toe) = (biped.heel_point(), biped.toe_point());
         let normal = ground.normal_direction();
         let mut times = Vec::with_capacity(n + 1);
-        let mut values: Vec<Vec<f64>> = vec![Vec::with_capacity(n + 1); 6];
+        let mut values: Vec<Vec<f64>> = (0..6).map(|_| Vec::with_capacity(n + 1)).collect();
         let mut deepest: f64 = 0.0;
         let mut depth = [0.0; POINTS];
         for k in 0..=n {
             let t = if k == n { duration } else { k as f64 * dt };
             let r = reference.reaction(model, data, t);
-            for i in 0..POINTS {
+            for (i, d) in depth.iter_mut().enumerate() {
                 let f = r.forces[i];
                 let fn_ = f[0] * normal[0] + f[1] * normal[1];
-                depth[i] = if fn_ <= 0.0 {
-                    // Unloaded: lifted by the body's tilt (negative), smoothly through zero.
+                *d = if fn_ <= 0.0 {
+                    // Unloaded: lifted by the body's tilt (negative), smoothly through zero
+                    // and saturating at MAX_LIFT (the tilt's extrapolation grows without
+                    // bound as the ZMP nears the last loaded point).
                     let l = r.spring_load[i];
-                    -ground.normal.static_depth(-l)
+                    let lift = ground.normal.static_depth(-l);
+                    -MAX_LIFT * (lift / MAX_LIFT).tanh()
                 } else if k == 0 {
                     // The walk starts at rest: the static depth.
                     ground.normal.static_depth(fn_)
                 } else {
-                    depth_for(&ground.normal, fn_, depth[i].max(0.0), dt)
+                    depth_for(&ground.normal, fn_, d.max(0.0), dt)
                 };
             }
             deepest = depth.iter().copied().fold(deepest, f64::max);
@@ -369,9 +346,39 @@ impl GroundReference {
         let ankles = self.ankles(t);
         let biped = self.pattern.biped();
         let hip = body.hip;
-        let mut q = [hip.pos.x, hip.pos.z, hip.pos.pitch, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-        let mut v = [hip.vel.x, hip.vel.z, hip.vel.pitch, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-        let mut a = [hip.acc.x, hip.acc.z, hip.acc.pitch, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let mut q = [
+            hip.pos.x,
+            hip.pos.z,
+            hip.pos.pitch,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ];
+        let mut v = [
+            hip.vel.x,
+            hip.vel.z,
+            hip.vel.pitch,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ];
+        let mut a = [
+            hip.acc.x,
+            hip.acc.z,
+            hip.acc.pitch,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ];
         for (foot, ankle) in ankles.iter().enumerate() {
             let j = leg(biped, &hip, ankle);
             let o = 3 + 3 * foot;
@@ -393,6 +400,58 @@ impl GroundReference {
         }
     }
 }
+
+/// The contact schedule of `pattern` on `ground` with load-dependent ramps: each ramp
+/// lasts `max(ramp, delta / ramp_rate)` (at most `max_ramp`), `delta` the penetration of the
+/// point's load one shortest ramp inside its contact interval with every touching point fully
+/// weighted (see [`ReferenceSettings`]).
+///
+/// Errors: invalid settings; a shortest ramp longer than half a contact interval.
+pub fn planned_schedule(
+    model: &Model,
+    data: &mut Data,
+    ground: &Ground,
+    pattern: &Pattern,
+    settings: &ReferenceSettings,
+) -> Result<ContactSchedule, ReactionError> {
+    settings.validate()?;
+    let exponent = ground.normal.static_exponent();
+    let normal = ground.normal_direction();
+    let mut load_depth = |i: usize, t: f64| {
+        let s = pattern.eval(t);
+        let w = touching(s.contacts);
+        let r = distribute(model, data, &s.q, &s.v, &s.a, w, exponent);
+        let f = r.forces[i];
+        ground
+            .normal
+            .static_depth(f[0] * normal[0] + f[1] * normal[1])
+    };
+    let (r0, rate, rmax) = (settings.ramp, settings.ramp_rate, settings.max_ramp);
+    ContactSchedule::with_ramps(pattern, r0, |i, a, b| {
+        let mut len = |t: f64| (load_depth(i, t) / rate).clamp(r0, rmax);
+        let r_in = if a.is_finite() { len(a + r0) } else { r0 };
+        let r_out = if b.is_finite() { len(b - r0) } else { r0 };
+        (r_in, r_out)
+    })
+}
+
+/// Weights 1 for the points `[heel_R, toe_R, heel_L, toe_L]` that touch under the feet's
+/// contacts `[right, left]`, 0 for the others.
+pub fn touching(feet: [FootContact; 2]) -> [f64; POINTS] {
+    std::array::from_fn(|j| {
+        let on = match feet[j / 2] {
+            FootContact::Flat => true,
+            FootContact::ToePivot => j % 2 == 1,
+            FootContact::HeelPivot => j % 2 == 0,
+            FootContact::Air => false,
+        };
+        if on { 1.0 } else { 0.0 }
+    })
+}
+
+/// [m] A weighted point the body's tilt lifts off is raised at most about this much (a
+/// smooth saturation, `tanh`): enough to keep its correction smooth through zero.
+const MAX_LIFT: f64 = 5e-4;
 
 /// [m] Bisection steps of [`depth_for`]: the bracket (at most a few centimetres) shrinks
 /// below 1e-14 m.

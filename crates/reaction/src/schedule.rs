@@ -62,7 +62,11 @@ impl ContactSchedule {
         mut ramps: impl FnMut(usize, f64, f64) -> (f64, f64),
     ) -> Result<ContactSchedule, ReactionError> {
         if !(ramp.is_finite() && ramp > 0.0 && ramp <= 0.5) {
-            return Err(ReactionError::invalid("ramp", ramp, "finite and in (0, 0.5] s"));
+            return Err(ReactionError::invalid(
+                "ramp",
+                ramp,
+                "finite and in (0, 0.5] s",
+            ));
         }
         let mut intervals: [Vec<(f64, f64)>; POINTS] = Default::default();
         let mut start = [f64::NEG_INFINITY; POINTS];
@@ -98,7 +102,13 @@ impl ContactSchedule {
                 .map(|&(a, b)| {
                     let (r_in, r_out) = ramps(i, a, b);
                     let half = 0.5 * (b - a);
-                    let clamp = |r: f64| if r.is_finite() { r.clamp(ramp, half.max(ramp)) } else { ramp };
+                    let clamp = |r: f64| {
+                        if r.is_finite() {
+                            r.clamp(ramp, half.max(ramp))
+                        } else {
+                            ramp
+                        }
+                    };
                     (clamp(r_in), clamp(r_out))
                 })
                 .collect()

@@ -207,7 +207,13 @@ mod tests {
     /// ridge (1e-9 in value; the derivatives divide by h and h^2).
     #[test]
     fn reproduces_a_cubic_and_its_derivatives() {
-        let p = |t: f64| (0.3 - 1.2 * t + 0.7 * t * t - 0.2 * t * t * t, -1.2 + 1.4 * t - 0.6 * t * t, 1.4 - 1.2 * t);
+        let p = |t: f64| {
+            (
+                0.3 - 1.2 * t + 0.7 * t * t - 0.2 * t * t * t,
+                -1.2 + 1.4 * t - 0.6 * t * t,
+                1.4 - 1.2 * t,
+            )
+        };
         let ts: Vec<f64> = (0..=400).map(|i| 0.01 * i as f64).collect();
         let ys: Vec<f64> = ts.iter().map(|&t| p(t).0).collect();
         let s = UniformBSpline::fit(0.0, 0.25, 16, &ts, &ys).unwrap();
@@ -215,7 +221,12 @@ mod tests {
             let t = 0.0413 * i as f64;
             let (v, d, dd) = s.eval(t);
             let (pv, pd, pdd) = p(t);
-            assert!((v - pv).abs() < 1e-9 && (d - pd).abs() < 1e-8 && (dd - pdd).abs() < 1e-7, "t {t}: {:?} vs {:?}", (v, d, dd), (pv, pd, pdd));
+            assert!(
+                (v - pv).abs() < 1e-9 && (d - pd).abs() < 1e-8 && (dd - pdd).abs() < 1e-7,
+                "t {t}: {:?} vs {:?}",
+                (v, d, dd),
+                (pv, pd, pdd)
+            );
         }
     }
 
@@ -231,7 +242,10 @@ mod tests {
         for j in 1..40 {
             let t = j as f64 * h;
             let (a, b) = (s.eval(t - 1e-9), s.eval(t + 1e-9));
-            assert!((a.0 - b.0).abs() < 1e-8 && (a.1 - b.1).abs() < 1e-6 && (a.2 - b.2).abs() < 1e-4, "t {t}: {a:?} {b:?}");
+            assert!(
+                (a.0 - b.0).abs() < 1e-8 && (a.1 - b.1).abs() < 1e-6 && (a.2 - b.2).abs() < 1e-4,
+                "t {t}: {a:?} {b:?}"
+            );
         }
         // The kink is rounded over about a knot spacing: curvature of order jump / h, not
         // jump / (sample spacing).

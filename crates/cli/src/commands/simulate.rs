@@ -37,6 +37,7 @@ fn inputs(args: &SimulateArgs) -> CliResult<Inputs> {
         ground,
         walk,
         sim,
+        reference: Default::default(),
     })
 }
 

@@ -201,6 +201,7 @@ pub(crate) fn run(args: &SweepArgs, stdout: &mut dyn Write) -> CliResult<()> {
         ground,
         walk: points[0].walk.clone(),
         sim,
+        reference: Default::default(),
     };
     let bar =
         ProgressBar::with_draw_target(Some(points.len() as u64), ProgressDrawTarget::stderr());

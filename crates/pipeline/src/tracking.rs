@@ -1,0 +1,243 @@
+//! Whether the simulated robot walked the plan: its contact events against the planned ones,
+//! its centre of pressure against the planned ZMP, its drive torques against the inverse
+//! dynamics of the plan.
+
+use walkspec_dynamics::{SimOutput, rnea_with_contacts};
+use walkspec_gait::{ContactEvent, Phase};
+use walkspec_model::Side;
+use walkspec_reaction::GroundReference;
+use walkspec_zmp::zmp_x;
+
+use crate::run::{Inputs, Workspace};
+
+/// [-] A contact point is seen in contact while its normal force exceeds this fraction of
+/// the robot's weight (0.3 %, 1.8 N for the 60 kg robot, below a force plate's usual
+/// detection threshold of a few to 20 N: the planned loads ramp in from zero, so a higher
+/// threshold is crossed later by design; below ~1 N the simulated force of a point a few
+/// micrometres into the ground would count).
+pub const CONTACT_THRESHOLD: f64 = 0.003;
+
+/// [s] A simulated crossing is matched to a planned event only within this of it.
+const EVENT_WINDOW: f64 = 0.15;
+
+/// [s] Centre-of-pressure samples count only this far from a phase change.
+const COP_CLEARANCE: f64 = 0.02;
+
+/// [m] The centre of pressure counts as on the planned ZMP within this.
+const COP_TOLERANCE: f64 = 0.01;
+
+/// How one planned contact event was seen in the simulation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EventSeen {
+    /// The planned event.
+    pub event: ContactEvent,
+    /// The contact point, `[heel_R, toe_R, heel_L, toe_L]` index.
+    pub point: usize,
+    /// [s] When the simulated point's normal force crossed the threshold the event's way
+    /// (rising for a touch-down, falling for a lift-off), nearest the planned time within
+    /// 0.15 s; `None` if it did not.
+    pub seen: Option<f64>,
+}
+
+impl EventSeen {
+    /// [s] `seen - planned` (NaN when not seen).
+    pub fn offset(&self) -> f64 {
+        self.seen.map_or(f64::NAN, |s| s - self.event.time)
+    }
+}
+
+/// The simulated centre of pressure against the planned ZMP in single support.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CopTracking {
+    /// Single-support output samples at least 20 ms from a phase change.
+    pub samples: usize,
+    /// Of them, those with the centre of pressure within 1 cm of the planned ZMP.
+    pub within: usize,
+    /// [m] The largest |CoP - ZMP| over them.
+    pub worst: f64,
+}
+
+impl CopTracking {
+    /// [-] `within / samples` (1 without samples).
+    pub fn fraction(&self) -> f64 {
+        if self.samples == 0 {
+            1.0
+        } else {
+            self.within as f64 / self.samples as f64
+        }
+    }
+}
+
+/// One joint's simulated torques against the inverse dynamics of the plan (with the planned
+/// reaction), both at the simulation's output times.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TorqueAgreement {
+    /// [N m] `(simulated, estimated)` peak |torque| over the single-support samples.
+    pub single_peak: (f64, f64),
+    /// [N m] `(simulated, estimated)` peak |torque| over the whole walk.
+    pub whole_peak: (f64, f64),
+    /// [N m] `(simulated, estimated)` RMS torque over the steady window.
+    pub steady_rms: (f64, f64),
+}
+
+impl TorqueAgreement {
+    fn ratio(p: (f64, f64)) -> f64 {
+        if p.1 == 0.0 {
+            if p.0 == 0.0 { 1.0 } else { f64::INFINITY }
+        } else {
+            p.0 / p.1
+        }
+    }
+
+    /// [-] Simulated over estimated single-support peak.
+    pub fn single_ratio(&self) -> f64 {
+        Self::ratio(self.single_peak)
+    }
+
+    /// [-] Simulated over estimated whole-walk peak.
+    pub fn whole_ratio(&self) -> f64 {
+        Self::ratio(self.whole_peak)
+    }
+
+    /// [-] Simulated over estimated steady RMS.
+    pub fn rms_ratio(&self) -> f64 {
+        Self::ratio(self.steady_rms)
+    }
+}
+
+/// Whether the simulated robot walked the plan (see the module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tracking {
+    /// [N] The contact threshold used for the events ([`CONTACT_THRESHOLD`] of the weight).
+    pub contact_threshold: f64,
+    /// Every planned contact event, as seen.
+    pub events: Vec<EventSeen>,
+    /// The centre of pressure against the planned ZMP.
+    pub cop: CopTracking,
+    /// Per joint `[hip_R, knee_R, ankle_R, hip_L, knee_L, ankle_L]`.
+    pub torques: [TorqueAgreement; 6],
+}
+
+impl Tracking {
+    /// [s] The largest |seen - planned| over the events (infinite if one was not seen).
+    pub fn worst_event_offset(&self) -> f64 {
+        self.events.iter().fold(0.0, |m, e| {
+            if e.seen.is_none() {
+                f64::INFINITY
+            } else {
+                m.max(e.offset().abs())
+            }
+        })
+    }
+
+    /// Measures the simulation `sim` of `reference` (see the module docs).
+    pub(crate) fn measure(
+        ws: &mut Workspace,
+        inputs: &Inputs,
+        reference: &GroundReference,
+        sim: &SimOutput,
+    ) -> Tracking {
+        let pattern = reference.pattern();
+        let biped = &inputs.robot;
+        let threshold = CONTACT_THRESHOLD * biped.total_mass() * biped.gravity;
+        let n = inputs.ground.normal_direction();
+        let normal = |k: usize, i: usize| {
+            let f = sim.contact_force[k][i];
+            f[0] * n[0] + f[1] * n[1]
+        };
+        let events = pattern
+            .contact_events()
+            .into_iter()
+            .map(|event| {
+                let point = match event.side {
+                    Side::Right => 0,
+                    Side::Left => 2,
+                } + if event.kind.is_heel() { 0 } else { 1 };
+                let starts = event.kind.starts_contact();
+                let mut seen: Option<f64> = None;
+                for k in 1..sim.len() {
+                    let t = sim.t[k];
+                    if (t - event.time).abs() > EVENT_WINDOW {
+                        continue;
+                    }
+                    let (was, is) = (
+                        normal(k - 1, point) > threshold,
+                        normal(k, point) > threshold,
+                    );
+                    if was != is
+                        && is == starts
+                        && seen.is_none_or(|s| (t - event.time).abs() < (s - event.time).abs())
+                    {
+                        seen = Some(t);
+                    }
+                }
+                EventSeen { event, point, seen }
+            })
+            .collect();
+        // Centre of pressure in single support, away from phase changes.
+        let mut cop = CopTracking {
+            samples: 0,
+            within: 0,
+            worst: 0.0,
+        };
+        let single = |p: Phase| matches!(p, Phase::SingleLeft | Phase::SingleRight);
+        let h = inputs.ground.height;
+        for (k, &t) in sim.t.iter().enumerate() {
+            let s = pattern.eval(t);
+            if !single(s.phase)
+                || pattern.eval(t - COP_CLEARANCE).phase != s.phase
+                || pattern.eval(t + COP_CLEARANCE).phase != s.phase
+            {
+                continue;
+            }
+            let (Some(c), Ok(z)) = (sim.cop_x[k], zmp_x(biped, &s.q, &s.v, &s.a, h)) else {
+                continue;
+            };
+            let d = (c - z).abs();
+            cop.samples += 1;
+            cop.worst = cop.worst.max(d);
+            if d <= COP_TOLERANCE {
+                cop.within += 1;
+            }
+        }
+        // Torques against the plan's inverse dynamics at the same times.
+        let (ws0, we) = pattern.steady_window();
+        let mut acc = [[0.0f64; 6]; 6]; // single sim, single est, whole sim, whole est, rms sim, rms est
+        let mut steady = 0usize;
+        for (k, &t) in sim.t.iter().enumerate() {
+            let s = pattern.eval(t);
+            let r = reference.reaction(&ws.model, &mut ws.data, t);
+            let tau = *rnea_with_contacts(&ws.model, &mut ws.data, &s.q, &s.v, &s.a, &r.forces);
+            let in_single = single(s.phase);
+            let in_steady = t >= ws0 && t < we;
+            if in_steady {
+                steady += 1;
+            }
+            for j in 0..6 {
+                let (a, e) = (sim.tau[k][j], tau[3 + j]);
+                if in_single {
+                    acc[0][j] = acc[0][j].max(a.abs());
+                    acc[1][j] = acc[1][j].max(e.abs());
+                }
+                acc[2][j] = acc[2][j].max(a.abs());
+                acc[3][j] = acc[3][j].max(e.abs());
+                if in_steady {
+                    acc[4][j] += a * a;
+                    acc[5][j] += e * e;
+                }
+            }
+        }
+        let m = steady.max(1) as f64;
+        let torques = std::array::from_fn(|j| TorqueAgreement {
+            single_peak: (acc[0][j], acc[1][j]),
+            whole_peak: (acc[2][j], acc[3][j]),
+            steady_rms: ((acc[4][j] / m).sqrt(), (acc[5][j] / m).sqrt()),
+        });
+        Tracking {
+            contact_threshold: threshold,
+            events,
+            cop,
+            torques,
+        }
+    }
+}
