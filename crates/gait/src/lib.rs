@@ -19,6 +19,7 @@ mod curve;
 mod error;
 mod foot;
 mod highest;
+mod hip;
 mod params;
 mod pattern;
 mod plan;

@@ -5,11 +5,10 @@
 use walkspec_model::{
     Biped, LinkState, ModelError, Motion2, NLINKS, NQ, Pose2, Side, leg_ik, link_states,
 };
-use walkspec_spline::CubicSpline;
 use walkspec_zmp::{FootContact, SupportRule, support_interval_from_points, zmp_x_from_states};
 
-use crate::curve::{Condition, spline_with_conditions};
 use crate::foot::{SwingShape, still};
+use crate::hip::{HipCurve, Ramp, StepKnots};
 use crate::timeline::{FootPhase, Phase, Timeline};
 use crate::{GaitError, WalkParams};
 
@@ -21,10 +20,10 @@ pub(crate) struct WalkPlan {
     pub(crate) swing: SwingShape,
     /// z_h(t) = Z0 + z_start Z1 + z_stop Z2, eq. (4) with the standing heights of the start
     /// and the stop, at rest at both ends.
-    pub(crate) hip_z: [CubicSpline; HIP_Z_BASIS],
+    pub(crate) hip_z: [HipCurve; HIP_Z_BASIS],
     /// x_h(t) = sum_j c_j B_j(t) with `c = HipParams::coefficients()`, eq. (5) and the start
     /// and stop, at rest at both ends.
-    pub(crate) hip_x: [CubicSpline; HIP_BASIS],
+    pub(crate) hip_x: [HipCurve; HIP_BASIS],
 }
 
 /// Inner hip-x knots of each transition (the start's ramp and the stop's).
@@ -163,138 +162,111 @@ impl WalkPlan {
         let swing = SwingShape::new(biped, p)?;
         let n = p.steps;
         let (tc, td, ds) = (tl.tc, tl.td, tl.ds);
-        // Eq. (4): H_hmin at kT_c + T_d/2 (k = 0..=N), H_hmax at kT_c + (T_c + T_d)/2; the
-        // start and the stop stand at heights of their own (z_h = Z0 + z_start Z1 + z_stop Z2).
-        // Two free knots in each ramp make z at rest at both ends (zero acceleration) and
-        // exactly periodic from the first knot on (speed and acceleration there equal those
-        // one step later), so a standing height changes only its own ramp.
+        // Eq. (4): H_hmin at kT_c + T_d/2, H_hmax at kT_c + (T_c + T_d)/2, periodic from the
+        // first H_hmin knot (z1) to the last (zn); the start and the stop stand at heights of
+        // their own (z_h = Z0 + z_start Z1 + z_stop Z2), their ramps joined to the periodic
+        // piece with equal value, slope and curvature (see `hip`).
         let z1 = tl.t0 + 0.5 * td;
         let zn = tl.t0 + n as f64 * tc + 0.5 * td;
-        let mut zk = vec![tl.t_a];
-        let mut zrows = vec![[0.0, 1.0, 0.0]];
-        let mut zfree = vec![];
-        for f in [1.0 / 3.0, 2.0 / 3.0] {
-            zfree.push(zk.len());
-            zk.push(tl.t_a + f * (z1 - tl.t_a));
-            zrows.push([0.0; 3]);
-        }
-        for k in 0..=n {
-            let s = tl.t0 + k as f64 * tc;
-            zk.push(s + 0.5 * td);
-            zrows.push([p.hip_height_min, 0.0, 0.0]);
-            if k < n {
-                zk.push(s + 0.5 * (tc + td));
-                zrows.push([p.hip_height_max, 0.0, 0.0]);
-            }
-        }
-        for f in [1.0 / 3.0, 2.0 / 3.0] {
-            zfree.push(zk.len());
-            zk.push(zn + f * (tl.t_b - zn));
-            zrows.push([0.0; 3]);
-        }
-        zk.push(tl.t_b);
-        zrows.push([0.0, 0.0, 1.0]);
-        let zder = |t: f64, t_ref: Option<f64>, order: u8| Condition {
-            t,
-            t_ref,
-            order,
-            target: 0.0,
-        };
-        let zconds = [
-            zder(tl.t_a, None, 2),
-            zder(z1, Some(z1 + tc), 1),
-            zder(z1, Some(z1 + tc), 2),
-            zder(tl.t_b, None, 2),
+        let zstart = [
+            tl.t_a,
+            tl.t_a + (z1 - tl.t_a) / 3.0,
+            tl.t_a + 2.0 * (z1 - tl.t_a) / 3.0,
+            z1,
         ];
-        let zbasis = |j: usize| {
-            let v: Vec<f64> = zrows.iter().map(|r| r[j]).collect();
-            spline_with_conditions(&zk, &v, 0.0, 0.0, &zfree, &zconds)
+        let zstop = [
+            zn,
+            zn + (tl.t_b - zn) / 3.0,
+            zn + 2.0 * (tl.t_b - zn) / 3.0,
+            tl.t_b,
+        ];
+        let zcurve = |j: usize| {
+            let step: StepKnots = if j == 0 {
+                vec![
+                    (0.5 * td, p.hip_height_min),
+                    (0.5 * (tc + td), p.hip_height_max),
+                ]
+            } else {
+                vec![(0.5 * td, 0.0), (0.5 * (tc + td), 0.0)]
+            };
+            let rest_start = if j == 1 { 1.0 } else { 0.0 };
+            let rest_stop = if j == 2 { 1.0 } else { 0.0 };
+            HipCurve::new(
+                &step,
+                0.0,
+                tl.t0,
+                tc,
+                Ramp {
+                    knots: &zstart,
+                    values: &[rest_start, 0.0, 0.0, 0.0],
+                    free: &[1, 2],
+                },
+                Ramp {
+                    knots: &zstop,
+                    values: &[0.0, 0.0, 0.0, rest_stop],
+                    free: &[1, 2],
+                },
+            )
         };
-        let hip_z = [zbasis(0)?, zbasis(1)?, zbasis(2)?];
-        // Eq. (5): (k+1)D_s - x_sd at kT_c + T_d, (k+1)D_s + x_ed at (k+1)T_c, k = 0..N; the
-        // start and the stop each carry two knots of their own (see `HipParams`), and two
-        // free knots in each ramp carry the four conditions: zero acceleration at both ends,
-        // and the hip's speed and acceleration at the first single support's start equal to
-        // those at the same instant two steps later, so every step from the first single
-        // support on is the steady, periodic one whatever the start and stop knots (see
-        // docs/method/gait.md).
-        let t1 = tl.t0 + td;
-        // Knot rows: time, then the value's coefficients on [1, x_sd, x_ed, s0, s1, e0, e1].
-        let mut xk: Vec<f64> = Vec::new();
-        let mut rows: Vec<[f64; HIP_BASIS]> = Vec::new();
-        let mut free = vec![];
-        let unit = |i: usize, c: f64| {
-            let mut r = [0.0; HIP_BASIS];
-            r[0] = c;
-            if i > 0 {
-                r[i] = 1.0;
-            }
-            r
-        };
-        // Start ramp [t_a, t1): the rest knot, a solved knot, the transition's inner knots,
-        // a solved knot next to the periodic join at t1 (see `ramp_knots`).
-        let ramp = ramp_knots(&tl, true);
-        xk.push(ramp[0]);
-        rows.push(unit(START, 0.0));
-        free.push(xk.len());
-        xk.push(ramp[1]);
-        rows.push([0.0; HIP_BASIS]);
-        for j in 0..TRANSITION_KNOTS {
-            xk.push(ramp[2 + j]);
-            rows.push(unit(START + 1 + j, 0.0));
-        }
-        free.push(xk.len());
-        xk.push(ramp[TRANSITION_KNOTS + 2]);
-        rows.push([0.0; HIP_BASIS]);
-        for k in 0..n {
-            let s = tl.t0 + k as f64 * tc;
-            let stance = (k + 1) as f64 * ds;
-            xk.push(s + td);
-            let mut r = unit(0, stance);
-            r[1] = -1.0;
-            rows.push(r);
-            xk.push(s + tc);
-            let mut r = unit(0, stance);
-            r[2] = 1.0;
-            rows.push(r);
-        }
-        // Stop ramp (t_n, t_b], mirrored: a solved knot next to the join at t_n, the inner
-        // knots, a solved knot, the rest knot.
-        let ramp = ramp_knots(&tl, false);
+        let hip_z = [zcurve(0)?, zcurve(1)?, zcurve(2)?];
+        // Eq. (5): (k+1)D_s - x_sd at kT_c + T_d, (k+1)D_s + x_ed at (k+1)T_c: periodic with
+        // a drift of D_s per step from the first single support's start (t1) to the last
+        // heel strike (tn); the start's and the stop's own knots (`HipParams`) in ramps
+        // joined to it (see `hip` and `ramp_knots`), each with two knots solved for zero
+        // acceleration at rest and the periodic curvature at the join.
+        let start_knots = ramp_knots(&tl, true);
+        let stop_knots = ramp_knots(&tl, false);
         let last = n as f64 * ds;
-        free.push(xk.len());
-        xk.push(ramp[1]);
-        rows.push([0.0; HIP_BASIS]);
-        for j in 0..TRANSITION_KNOTS {
-            xk.push(ramp[2 + j]);
-            rows.push(unit(STOP + 1 + j, last));
-        }
-        free.push(xk.len());
-        xk.push(ramp[TRANSITION_KNOTS + 2]);
-        rows.push([0.0; HIP_BASIS]);
-        xk.push(ramp[TRANSITION_KNOTS + 3]);
-        rows.push(unit(STOP, last));
-        let der = |t: f64, t_ref: Option<f64>, order: u8| Condition {
-            t,
-            t_ref,
-            order,
-            target: 0.0,
-        };
-        let conds = [
-            der(tl.t_a, None, 2),
-            der(t1, Some(t1 + 2.0 * tc), 1),
-            der(t1, Some(t1 + 2.0 * tc), 2),
-            der(tl.t_b, None, 2),
-        ];
-        let build = |j: usize| {
-            let v: Vec<f64> = rows.iter().map(|r| r[j]).collect();
-            spline_with_conditions(&xk, &v, 0.0, 0.0, &free, &conds)
+        let free = [1, TRANSITION_KNOTS + 2];
+        let xcurve = |j: usize| {
+            let (step, drift): (StepKnots, f64) = match j {
+                0 => (vec![(0.0, 0.0), (td, ds)], ds),
+                1 => (vec![(0.0, 0.0), (td, -1.0)], 0.0),
+                2 => (vec![(0.0, 1.0), (td, 0.0)], 0.0),
+                _ => (vec![(0.0, 0.0), (td, 0.0)], 0.0),
+            };
+            let mut sv = vec![0.0; TRANSITION_KNOTS + 4];
+            let mut ev = vec![0.0; TRANSITION_KNOTS + 4];
+            if j == START {
+                sv[0] = 1.0;
+            }
+            if (START + 1..START + 1 + TRANSITION_KNOTS).contains(&j) {
+                sv[2 + j - START - 1] = 1.0;
+            }
+            if j == 0 {
+                for v in ev.iter_mut().skip(2).take(TRANSITION_KNOTS) {
+                    *v = last;
+                }
+                ev[TRANSITION_KNOTS + 3] = last;
+            }
+            if j == STOP {
+                ev[TRANSITION_KNOTS + 3] = 1.0;
+            }
+            if (STOP + 1..STOP + 1 + TRANSITION_KNOTS).contains(&j) {
+                ev[2 + j - STOP - 1] = 1.0;
+            }
+            HipCurve::new(
+                &step,
+                drift,
+                tl.t0,
+                tc,
+                Ramp {
+                    knots: &start_knots,
+                    values: &sv,
+                    free: &free,
+                },
+                Ramp {
+                    knots: &stop_knots,
+                    values: &ev,
+                    free: &free,
+                },
+            )
         };
         let mut hip_x = Vec::with_capacity(HIP_BASIS);
         for j in 0..HIP_BASIS {
-            hip_x.push(build(j)?);
+            hip_x.push(xcurve(j)?);
         }
-        let hip_x: [CubicSpline; HIP_BASIS] = hip_x.try_into().expect("HIP_BASIS splines");
+        let hip_x: [HipCurve; HIP_BASIS] = hip_x.try_into().expect("HIP_BASIS curves");
         Ok(WalkPlan {
             biped: *biped,
             timeline: tl,
@@ -335,7 +307,7 @@ impl WalkPlan {
         let tl = &self.timeline;
         let rest = t <= tl.t_a || t >= tl.t_b;
         let th = t.clamp(tl.t_a, tl.t_b);
-        let at = |s: &CubicSpline| {
+        let at = |s: &HipCurve| {
             let (p, v, a) = s.eval(th);
             if rest { (p, 0.0, 0.0) } else { (p, v, a) }
         };

@@ -640,8 +640,10 @@ pub(crate) fn search(plan: &WalkPlan, params: &WalkParams) -> Result<SearchRepor
     let s = &params.search;
     let (ds, h) = (params.step_length, params.hip_height_min);
     let mut ev = Evaluator::new(plan, params);
-    let (ws, we) = plan.timeline.steady_window();
-    ev.set_window(ws, we);
+    // The hip is exactly periodic over the steady window: one two-step cycle of it is the
+    // objective whatever the number of steps.
+    let (ws, _) = plan.timeline.steady_window();
+    ev.set_window(ws, ws + 2.0 * plan.timeline.tc);
     let mut counts = Counts::default();
     let centre = |(lo, hi): (f64, f64)| 0.5 * (lo + hi);
     let space = Space {

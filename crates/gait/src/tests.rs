@@ -224,8 +224,9 @@ fn continuity_at_every_breakpoint() {
             times.push(s + dt);
         }
     }
-    times.extend_from_slice(plan.hip_x[0].knots());
-    times.extend_from_slice(plan.hip_z[0].knots());
+    for c in plan.hip_x.iter().chain(plan.hip_z.iter()) {
+        times.extend(c.knots());
+    }
     let (x_sd, x_ed) = (0.18, 0.15);
     for &t in &times {
         let (a, c) = (plan.frame(t - EPS), plan.frame(t + EPS));
