@@ -103,19 +103,86 @@ fn default_specs_are_finite_and_plausible() {
 }
 
 #[test]
-fn simulated_base_stays_near_the_planned_hip() {
+fn the_simulated_robot_walks_the_plan() {
+    // The acceptance figures for the default walk: the free base on the planned hip,
+    // every contact event when planned, the centre of pressure on the planned ZMP, the drive
+    // torques those of the plan's inverse dynamics.
     let (_, r) = default_run();
     let d = r.base_deviation;
+    let tr = &r.tracking;
     println!("base deviation: {d:?}");
-    // Not driven: the base is free. The walk stays up (trunk within 0.1 rad, hip height
-    // within 2 cm of the plan); along x it drifts back by centimetres over the 2.3 m walk,
-    // the cost of double-support phases whose ZMP lies outside the pivot-aware support
-    // (the gait's pivot-aware margin is negative): the rear foot rolls on its toe early.
-    assert!(d.x < 0.15 && d.z < 0.02 && d.pitch < 0.1, "{d:?}");
-    // The settled start: the planned pose, only z changed.
+    println!(
+        "events: worst {:.4} s over {}; CoP within 1 cm on {}/{} single-support samples (worst {:.4} m)",
+        tr.worst_event_offset(),
+        tr.events.len(),
+        tr.cop.within,
+        tr.cop.samples,
+        tr.cop.worst
+    );
+    assert!(d.x <= 0.01 && d.z <= 0.01 && d.pitch <= 0.01, "{d:?}");
+    assert_eq!(tr.events.len(), 4 * r.pattern.params().steps);
+    for e in &tr.events {
+        assert!(
+            e.seen.is_some_and(|s| (s - e.event.time).abs() <= 0.010),
+            "{e:?} seen {:?}",
+            e.offset()
+        );
+    }
+    assert!(
+        tr.cop.samples > 400 && tr.cop.fraction() >= 0.95,
+        "{:?}",
+        tr.cop
+    );
+    for (j, a) in tr.torques.iter().enumerate() {
+        println!(
+            "joint {j}: single-support peak {:.1} / {:.1} N m ({:+.1} %), whole {:.1} / {:.1} N m ({:+.1} %), steady RMS {:.2} / {:.2} N m ({:+.1} %)",
+            a.single_peak.0,
+            a.single_peak.1,
+            100.0 * (a.single_ratio() - 1.0),
+            a.whole_peak.0,
+            a.whole_peak.1,
+            100.0 * (a.whole_ratio() - 1.0),
+            a.steady_rms.0,
+            a.steady_rms.1,
+            100.0 * (a.rms_ratio() - 1.0)
+        );
+        assert!((a.single_ratio() - 1.0).abs() <= 0.10, "joint {j}: {a:?}");
+        assert!((a.whole_ratio() - 1.0).abs() <= 0.30, "joint {j}: {a:?}");
+        assert!((a.rms_ratio() - 1.0).abs() <= 0.05, "joint {j}: {a:?}");
+    }
+}
+
+#[test]
+fn the_simulation_starts_in_static_equilibrium() {
+    // The first state is the reference at t = 0: the base on the planned hip, each contact
+    // point sunk for its planned load. The ground then carries the weight and its moment
+    // from the first sample: the base barely moves over the initial standing.
+    let (inputs, r) = default_run();
     let q0 = r.pattern.eval(0.0).q;
-    assert_eq!(r.initial_q[0], q0[0]);
-    assert!((r.initial_q[1] - q0[1]).abs() < 0.01);
+    assert_eq!(&r.initial_q[..3], &q0[..3]);
+    let w = inputs.robot.total_mass() * inputs.robot.gravity;
+    let fz0: f64 = r.simulation.contact_force[0].iter().map(|f| f[1]).sum();
+    assert!((fz0 - w).abs() < 1e-6 * w, "{fz0} vs {w}");
+    let stand = inputs.walk.stand;
+    for (k, &t) in r
+        .simulation
+        .t
+        .iter()
+        .enumerate()
+        .filter(|(_, t)| **t <= stand)
+    {
+        let q = r.simulation.q[k];
+        // Micrometres and microradians: at rest the contact forces balance the weight and
+        // its moment; the friction law has no stiction, so the standing robot creeps by the
+        // micrometres the tiny horizontal residuals of the fitted corrections ask for.
+        assert!(
+            (q[0] - q0[0]).abs() < 1e-5
+                && (q[1] - q0[1]).abs() < 1e-6
+                && (q[2] - q0[2]).abs() < 1e-5,
+            "t {t}: {:?}",
+            &q[..3]
+        );
+    }
 }
 
 fn leg_differences(specs: &[walkspec_actuator::JointSpec; 6], what: &str) -> [f64; 3] {
@@ -258,49 +325,6 @@ fn estimate_inverse_dynamics_reproduces_the_simulated_torques() {
         samples.len()
     );
     assert!(worst < TOL_SAME_EQUATIONS, "{worst}");
-}
-
-#[test]
-fn estimate_of_the_plan_against_the_simulation_in_single_support() {
-    // Along the *planned* motion the estimate differs from the simulation by what the free
-    // base and the compliant ground do differently: the simulated stance foot rocks onto its
-    // heel or toe instead of staying flat, which moves the centre of pressure by
-    // decimetres (ankle) and pitches the trunk by up to ~0.04 rad (hip). Reported; asserted
-    // only on the knee, which carries the weight in both (a stance/swing or sign mix-up
-    // would differ by about 100 %).
-    let (_, r) = default_run();
-    let e = r.estimate.as_ref().expect("filled by run");
-    let dt = e.t[1] - e.t[0];
-    let mut sq = [0.0_f64; 3];
-    let mut mag = [0.0_f64; 3];
-    let mut worst = [0.0_f64; 3];
-    let mut n = 0usize;
-    for (k, stance) in single_support(r) {
-        let t = r.simulation.t[k];
-        let i = (t / dt).round() as usize;
-        if (e.t[i] - t).abs() > 1e-9 {
-            continue;
-        }
-        for j in 0..3 {
-            let (sim, est) = (r.simulation.tau[k][stance + j], e.tau[i][stance + j]);
-            sq[j] += (sim - est).powi(2);
-            mag[j] += est.powi(2);
-            worst[j] = worst[j].max((sim - est).abs());
-        }
-        n += 1;
-    }
-    assert!(n > 20, "{n} samples");
-    let mut rel = [0.0; 3];
-    for (j, name) in ["hip", "knee", "ankle"].iter().enumerate() {
-        rel[j] = (sq[j] / mag[j]).sqrt();
-        println!(
-            "stance {name}: RMS diff {:.2} N m ({:.1} % of the estimate's RMS), max diff {:.2} N m, {n} samples",
-            (sq[j] / n as f64).sqrt(),
-            100.0 * rel[j],
-            worst[j]
-        );
-    }
-    assert!(rel[1] < 0.5, "{rel:?}");
 }
 
 #[test]

@@ -45,7 +45,7 @@ pub struct ReferenceSettings {
     /// interpolated, in `[50, 1e5]` (default 500 Hz).
     pub rate: f64,
     /// [s] Knot spacing of the least-squares cubic B-spline through the corrections, in
-    /// `[2 / rate, 0.1]` (default 0.01 s). The planned reaction has kinks (a cubic spline's
+    /// `[2 / rate, 0.1]` (default 0.005 s). The planned reaction has kinks (a cubic spline's
     /// jerk jumps at its knots; a point unloading): interpolated, a kink becomes an
     /// acceleration spike that grows with the sampling rate and that the stiff contact turns
     /// into force spikes; the fit rounds it over about one spacing (the free base of the real
@@ -63,7 +63,7 @@ impl Default for ReferenceSettings {
             ramp_rate: 0.02,
             max_ramp: 0.12,
             rate: 500.0,
-            smoothing: 0.01,
+            smoothing: 0.005,
             compensate: true,
         }
     }
