@@ -51,6 +51,7 @@ fn motor(rated: f64, peak: f64) -> Motor {
             min: 30.0,
             max: 160.0,
         }),
+        gear_peak_torque: None,
     }
 }
 

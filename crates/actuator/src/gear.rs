@@ -16,6 +16,9 @@ pub enum Limit {
     Thermal,
     /// The ratio within the available gearboxes' limits.
     Gearbox,
+    /// Every joint torque within the gearbox's repeated peak torque
+    /// ([`Motor::gear_peak_torque`]), whatever the ratio.
+    GearTorque,
 }
 
 /// What sets one end of a feasible range.
@@ -62,19 +65,21 @@ pub enum GearRange {
         limit: Limit,
         /// [s] Time of the worst operating point at `ratio` (Envelope: the largest envelope
         /// utilisation; Thermal: the largest |tau_m|; Gearbox: whichever of the two fails
-        /// more at the nearest available ratio).
+        /// more at the nearest available ratio; GearTorque: the largest joint torque).
         time: f64,
         /// [-] The ratio at which the motor comes closest (Envelope: minimiser of the
         /// worst utilisation; Thermal: minimiser of the RMS torque among the ratios the
-        /// envelope allows; Gearbox: the nearest available ratio).
+        /// envelope allows; Gearbox: the nearest available ratio; GearTorque: the
+        /// envelope's best ratio, though no ratio helps).
         ratio: f64,
         /// [-] By how much (> 1). Envelope: the factor by which peak torque and no-load
         /// speed would both have to grow; Thermal: RMS torque / rated torque; Gearbox: the
-        /// factor between the needed and the nearest available ratio.
+        /// factor between the needed and the nearest available ratio; GearTorque: peak
+        /// joint torque / the gearbox's repeated peak torque.
         factor: f64,
         /// [N m] Motor-side torque shortfall at `ratio`: Envelope: |tau_m| minus the
         /// envelope at the worst point; Thermal: RMS minus rated torque; Gearbox: the
-        /// larger of the two.
+        /// larger of the two. GearTorque: JOINT-side torque over the gearbox's limit.
         excess: f64,
         /// [-] For Gearbox: the ratios the motor would need, `(min, max)`.
         needed: Option<(f64, f64)>,
@@ -436,6 +441,26 @@ pub fn gear_range(
 ) -> Result<GearRange, ActuatorError> {
     let d = Demand::new(motor, series, window)?;
     let gear = gear_limits(motor);
+
+    // 0. The gearbox's repeated peak torque: independent of the ratio.
+    if let Some(limit) = motor.gear_peak_torque {
+        let (first, last) = window_indices(series.t(), window)?;
+        let torque = series.torque();
+        let i = (first..=last)
+            .max_by(|&a, &b| torque[a].abs().total_cmp(&torque[b].abs()))
+            .expect("a window has samples");
+        let peak = torque[i].abs();
+        if peak > limit {
+            return Ok(GearRange::Empty {
+                limit: Limit::GearTorque,
+                time: series.t()[i],
+                ratio: d.envelope_optimum(),
+                factor: peak / limit,
+                excess: peak - limit,
+                needed: None,
+            });
+        }
+    }
 
     // 1. The envelope alone.
     let Some(env) = d.envelope_interval(1.0) else {

@@ -30,6 +30,7 @@
 //!     rotor_inertia: 1e-5,
 //!     gear_efficiency: 0.8,
 //!     gear_ratios: Some(RatioLimits { min: 50.0, max: 160.0 }),
+//!     gear_peak_torque: None,
 //! };
 //! // Thermal: 20 / (0.8 n) <= 0.2 needs n >= 125; the gearboxes stop at 160.
 //! let range = gear_range(&motor, &s, (0.0, 1.0))?.range().unwrap();

@@ -40,6 +40,12 @@ pub struct Motor {
     /// Available gearbox ratios, if restricted (`None`: any ratio > 0).
     #[serde(default)]
     pub gear_ratios: Option<RatioLimits>,
+    /// [N m] The gearbox's torque limit at its output (the joint) for the peak of every
+    /// cycle (a harmonic drive's "repeated peak torque", not its momentary shock limit), if
+    /// the catalogue gives one (`None`: not checked): no joint torque in the window may
+    /// exceed it, whatever the ratio. > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gear_peak_torque: Option<f64>,
 }
 
 impl Motor {
@@ -113,6 +119,11 @@ impl Motor {
         }
         if !(self.gear_efficiency > 0.0 && self.gear_efficiency <= 1.0) {
             return bad("gear_efficiency", self.gear_efficiency, "in (0, 1]".into());
+        }
+        if let Some(t) = self.gear_peak_torque
+            && !positive(t)
+        {
+            return bad("gear_peak_torque", t, "finite and > 0 N m".into());
         }
         if let Some(limits) = self.gear_ratios {
             if !positive(limits.min) {

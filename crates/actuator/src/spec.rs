@@ -15,6 +15,11 @@ pub struct Peak {
     pub signed: f64,
     /// [s] Time of the peak (the earliest sample if several tie).
     pub time: f64,
+    /// [s] How long `|x|` stays at or above 90 % of the peak around it: the contiguous
+    /// stretch of samples containing the peak, its ends interpolated linearly between
+    /// samples and cut at the window. A short duration (a few ms) is a transient a drive's
+    /// momentary rating covers; a long one sizes its continuous torque.
+    pub duration: f64,
 }
 
 /// One joint's actuator specification over a window: what its drive must deliver.
@@ -110,6 +115,13 @@ pub fn joint_spec(
         negative += weight * p.min(0.0);
         operating_points.push((w, tau));
     }
+    for (peak, x) in [
+        (&mut peak_torque, torque),
+        (&mut peak_speed, speed),
+        (&mut peak_power, &power_of(torque, speed, first, last)),
+    ] {
+        peak.duration = above_fraction(t, x, first, last, peak, PEAK_FRACTION);
+    }
     let duration = t[last] - t[first];
     let steps = duration / step_period;
     Ok(JointSpec {
@@ -133,7 +145,69 @@ fn peak_at(x: f64, time: f64) -> Peak {
         value: x.abs(),
         signed: x,
         time,
+        duration: 0.0,
     }
+}
+
+/// [-] A peak lasts while the signal stays at or above this fraction of it.
+const PEAK_FRACTION: f64 = 0.9;
+
+/// Power `torque * speed` over the whole series (zero outside `first..=last`).
+fn power_of(torque: &[f64], speed: &[f64], first: usize, last: usize) -> Vec<f64> {
+    (0..torque.len())
+        .map(|i| {
+            if (first..=last).contains(&i) {
+                torque[i] * speed[i]
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
+/// [s] The span around `peak` (within samples `first..=last`) where `|x| >= fraction *
+/// peak.value`, its ends interpolated linearly to the crossings.
+fn above_fraction(
+    t: &[f64],
+    x: &[f64],
+    first: usize,
+    last: usize,
+    peak: &Peak,
+    fraction: f64,
+) -> f64 {
+    let level = fraction * peak.value;
+    let Some(ip) = (first..=last).find(|&i| t[i] == peak.time && x[i].abs() == peak.value) else {
+        return 0.0;
+    };
+    let cross = |a: usize, b: usize| {
+        // |x| crosses `level` between samples a (above) and b (below).
+        let (xa, xb) = (x[a].abs(), x[b].abs());
+        let f = if xa > xb {
+            (xa - level) / (xa - xb)
+        } else {
+            0.0
+        };
+        t[a] + f * (t[b] - t[a])
+    };
+    let mut lo = ip;
+    while lo > first && x[lo - 1].abs() >= level {
+        lo -= 1;
+    }
+    let left = if lo > first {
+        cross(lo, lo - 1)
+    } else {
+        t[first]
+    };
+    let mut hi = ip;
+    while hi < last && x[hi + 1].abs() >= level {
+        hi += 1;
+    }
+    let right = if hi < last {
+        cross(hi, hi + 1)
+    } else {
+        t[last]
+    };
+    right - left
 }
 
 /// Replaces `peak` when `|x|` is strictly larger (so ties keep the earliest sample).

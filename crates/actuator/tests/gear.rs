@@ -25,6 +25,7 @@ fn motor(rated: f64, peak: f64, no_load: f64, inertia: f64, eta: f64) -> Motor {
         rotor_inertia: inertia,
         gear_efficiency: eta,
         gear_ratios: None,
+        gear_peak_torque: None,
     }
 }
 
@@ -96,6 +97,7 @@ fn constant_torque_hold() {
             min: 50.0,
             max: 160.0,
         }),
+        gear_peak_torque: None,
         ..m
     };
     let GearRange::Feasible {
@@ -367,6 +369,7 @@ fn empty_gearbox_on_either_side() {
             min: 30.0,
             max: 100.0,
         }),
+        gear_peak_torque: None,
         ..motor(0.2, 2.0, 800.0, 1e-5, 0.8)
     };
     let GearRange::Empty {
@@ -400,6 +403,7 @@ fn empty_gearbox_on_either_side() {
             min: 100.0,
             max: 160.0,
         }),
+        gear_peak_torque: None,
         ..motor(0.2, 2.0, 800.0, 1e-5, 0.8)
     };
     let GearRange::Empty {
@@ -417,6 +421,54 @@ fn empty_gearbox_on_either_side() {
     close(factor, 1.25, TOL_EXACT, "factor");
     close(excess, 0.5, TOL_EXACT, "excess");
     close(needed.unwrap().1, 80.0, TOL_EXACT, "needed max");
+}
+
+#[test]
+fn empty_gear_torque_whatever_the_ratio() {
+    // A torque ramp 0..40 N m over [0, 1] s at rest: the motor alone meets it over a range
+    // of ratios, but a gearbox rated 30 N m repeated peak fails at the peak, t = 1 s, by
+    // 10 N m (x4/3), whatever the ratio.
+    let n = 11;
+    let case = Case {
+        t: (0..n).map(|i| i as f64 / (n - 1) as f64).collect(),
+        zero: vec![0.0; n],
+        speed: vec![0.0; n],
+        accel: vec![0.0; n],
+        torque: (0..n).map(|i| 40.0 * i as f64 / (n - 1) as f64).collect(),
+    };
+    let free = motor(1.0, 10.0, 800.0, 1e-5, 0.8);
+    assert!(
+        case.range(&free).range().is_some(),
+        "without the gearbox limit the ratio range is not empty"
+    );
+    let within = Motor {
+        gear_peak_torque: Some(40.0),
+        ..free.clone()
+    };
+    assert_eq!(
+        case.range(&within),
+        case.range(&free),
+        "a limit met changes nothing"
+    );
+    let m = Motor {
+        gear_peak_torque: Some(30.0),
+        ..free
+    };
+    let GearRange::Empty {
+        limit,
+        time,
+        ratio,
+        factor,
+        excess,
+        needed,
+    } = case.range(&m)
+    else {
+        panic!("must be empty")
+    };
+    assert_eq!((limit, time, needed), (Limit::GearTorque, 1.0, None));
+    assert!(ratio.is_finite() && ratio > 0.0, "ratio {ratio}");
+    close(factor, 40.0 / 30.0, TOL_EXACT, "factor");
+    close(excess, 10.0, TOL_EXACT, "excess (joint side)");
 }
 
 #[test]

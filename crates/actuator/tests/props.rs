@@ -105,6 +105,7 @@ fn fitting_motor(s: &Series, n0: f64, f: (f64, f64, f64), gear: Option<(f64, f64
         rotor_inertia: inertia,
         gear_efficiency: 0.75,
         gear_ratios: None,
+        gear_peak_torque: None,
     };
     let w_max = s.speed.iter().fold(0.0f64, |a, w| a.max(w.abs())).max(1e-3);
     m.no_load_speed = n0 * w_max * f.0;
@@ -169,6 +170,7 @@ proptest! {
             rotor_inertia: inertia,
             gear_efficiency: 0.7,
             gear_ratios: gear.map(|(lo, f)| RatioLimits { min: lo, max: lo * f }),
+            gear_peak_torque: None,
         };
         match gear_range(&m, &s.view(), s.window()).unwrap() {
             GearRange::Empty { factor, ratio, .. } => {

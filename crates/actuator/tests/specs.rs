@@ -364,3 +364,34 @@ fn joint_labels_and_kinds() {
     );
     assert_eq!(JointKind::Hip.name(), "hip");
 }
+
+#[test]
+fn a_peak_lasts_while_the_signal_stays_above_ninety_percent_of_it() {
+    // torque = A sin(w t) over one period: |torque| >= 0.9 A from asin(0.9) / w to
+    // (pi - asin(0.9)) / w, i.e. (pi - 2 asin 0.9) / w; linear interpolation between 2,000
+    // samples per period resolves the crossings to (h^2 / 8) |x''| / |x'| ~ 1e-7 s.
+    let period = 1.0;
+    let s = sine(40.0, 3.0, period, 2000, 1);
+    let spec = joint_spec(&s.series(), (0.0, period), period).unwrap();
+    let w = 2.0 * PI / period;
+    let expect = (PI - 2.0 * 0.9_f64.asin()) / w;
+    assert!(
+        (spec.peak_torque.duration - expect).abs() < 1e-6,
+        "{} vs {expect}",
+        spec.peak_torque.duration
+    );
+    // Speed = B cos(w t) peaks at t = 0 (window start): the stretch is cut at the window,
+    // acos(0.9) / w long.
+    let cut = 0.9_f64.acos() / w;
+    assert!(
+        (spec.peak_speed.duration - cut).abs() < 1e-6,
+        "{}",
+        spec.peak_speed.duration
+    );
+    // A one-sample spike lasts about one sample.
+    let mut spike = sine(1.0, 1.0, period, 2000, 1);
+    spike.torque[700] = 100.0;
+    let spec = joint_spec(&spike.series(), (0.0, period), period).unwrap();
+    let h = period / 2000.0;
+    assert!(spec.peak_torque.duration > 0.1 * h && spec.peak_torque.duration < 2.0 * h);
+}

@@ -136,6 +136,7 @@ fn motor_round_trips_through_ron() {
     }
     let none = Motor {
         gear_ratios: None,
+        gear_peak_torque: None,
         ..load_motors_ron(CATALOGUE).unwrap()[0].clone()
     };
     assert_eq!(Motor::from_ron_str(&none.to_ron_string()).unwrap(), none);
@@ -193,6 +194,11 @@ fn bad_motor_fields() {
         &["`gear_efficiency` = 0"],
     );
     check_motor("min: 50.0", "min: -5.0", &["`gear_ratios.min` = -5"]);
+    check_motor(
+        "gear_efficiency: 0.8,",
+        "gear_efficiency: 0.8, gear_peak_torque: Some(0.0),",
+        &["`gear_peak_torque` = 0", "> 0 N m"],
+    );
     check_motor(
         "max: 160.0",
         "max: 40.0",

@@ -3,6 +3,9 @@
 
 use walkspec_actuator::{Bound, GearRange, JointName, Limit, SPECS_CSV_HEADER, SpecWindow, Specs};
 use walkspec_dynamics::SimOutput;
+use walkspec_gait::Pattern;
+use walkspec_model::Side;
+use walkspec_pipeline::PeakContext;
 
 use crate::output::{Csv, num};
 
@@ -258,6 +261,90 @@ pub(crate) fn specs_table(specs: &Specs, which: SpecWindow) -> String {
     )
 }
 
+/// The simulated specifications beside the inverse-dynamics estimate's (the plan's
+/// torques under its planned ground reaction), with their ratio simulated / estimated.
+pub(crate) fn specs_against_estimate(sim: &Specs, est: &Specs, which: SpecWindow) -> String {
+    let (s, e) = (sim.csv_rows(which), est.csv_rows(which));
+    let ratio = |a: f64, b: f64| if b > 0.0 { sig(a / b) } else { "-".into() };
+    let rows: Vec<Vec<String>> = s
+        .iter()
+        .zip(&e)
+        .map(|(s, e)| {
+            let mut cells = vec![s.joint.clone()];
+            for (a, b) in [
+                (s.peak_torque, e.peak_torque),
+                (s.rms_torque, e.rms_torque),
+                (s.peak_power, e.peak_power),
+            ] {
+                cells.extend([sig(a), sig(b), ratio(a, b)]);
+            }
+            cells
+        })
+        .collect();
+    console_table(
+        &[
+            "joint",
+            "peak torque [N m]",
+            "estimate",
+            "ratio",
+            "RMS torque [N m]",
+            "estimate",
+            "ratio",
+            "peak power [W]",
+            "estimate",
+            "ratio",
+        ],
+        &rows,
+    )
+}
+
+/// Each joint's peak torque: when, how long it lasts (above 90 % of it), the planned phase
+/// and the nearest planned contact event.
+pub(crate) fn peaks_table(specs: &Specs, which: SpecWindow, pattern: &Pattern) -> String {
+    let rows: Vec<Vec<String>> = JointName::ALL
+        .iter()
+        .map(|&j| {
+            let p = specs.window(which)[j.index()].peak_torque;
+            let c = PeakContext::at(pattern, p.time);
+            let event = c.event.map_or_else(
+                || "-".to_string(),
+                |e| {
+                    let side = match e.side {
+                        Side::Right => "right",
+                        Side::Left => "left",
+                    };
+                    format!(
+                        "{side} {} at {} s ({:+.0} ms)",
+                        e.kind.name(),
+                        sig(e.time),
+                        1e3 * c.since_event()
+                    )
+                },
+            );
+            vec![
+                j.name().to_string(),
+                sig(p.value),
+                sig(p.time),
+                format!("{:.0}", 1e3 * p.duration),
+                c.phase.name().to_string(),
+                event,
+            ]
+        })
+        .collect();
+    aligned_table(
+        &[
+            "joint",
+            "peak torque [N m]",
+            "at t [s]",
+            "above 90 % [ms]",
+            "planned phase",
+            "nearest planned contact event",
+        ],
+        &rows,
+        &[0, 4, 5],
+    )
+}
+
 /// One (motor, joint) gear range, for the table and `gears.csv`.
 pub(crate) struct GearRow {
     /// The motor's name.
@@ -287,6 +374,7 @@ fn limit_name(l: Limit) -> &'static str {
         Limit::Envelope => "envelope",
         Limit::Thermal => "thermal",
         Limit::Gearbox => "gearbox",
+        Limit::GearTorque => "gear-torque",
         #[allow(unreachable_patterns)]
         _ => "other",
     }
@@ -332,6 +420,12 @@ pub(crate) fn empty_reason(range: &GearRange) -> Option<String> {
                 sig(*time)
             )
         }
+        Limit::GearTorque => format!(
+            "gearbox torque: the joint needs {} N m at t = {} s, x{} the gearbox's repeated peak torque, whatever the ratio",
+            sig(*excess + (*excess / (*factor - 1.0))),
+            sig(*time),
+            sig(*factor)
+        ),
         #[allow(unreachable_patterns)]
         _ => format!("{range:?}"),
     };

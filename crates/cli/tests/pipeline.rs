@@ -68,6 +68,9 @@ fn specs_writes_csv_and_ron_and_prints_the_table() {
         "steady steps",
         "whole walk",
         "knee_l",
+        "above 90 % [ms]",
+        "nearest planned contact event",
+        "inverse-dynamics estimate",
     ] {
         assert!(
             o.stdout.contains(needle),
@@ -93,7 +96,21 @@ fn specs_writes_csv_and_ron_and_prints_the_table() {
         assert_eq!(parse(&r[5]), s.positive_work);
         assert_eq!(parse(&r[6]), s.negative_work);
         assert!(s.peak_torque.value > 0.0 && s.negative_work <= 0.0);
+        // A peak lasts a positive time, no longer than the window.
+        assert!(s.peak_torque.duration > 0.0 && s.peak_torque.duration <= s.end - s.start);
     }
+    // The comparison table: the simulated knee's steady peak within 10 % of the estimate
+    // (simulated / estimated, the fourth column of the knee_r line after the first table).
+    let knee = o
+        .stdout
+        .lines()
+        .filter(|l| l.starts_with("knee_r"))
+        .nth(3)
+        .expect("knee_r in the comparison table");
+    let cells: Vec<f64> = knee.split_whitespace().skip(1).map(parse).collect();
+    assert_eq!(cells.len(), 9, "{knee}");
+    assert!((cells[2] - cells[0] / cells[1]).abs() < 1e-3, "{knee}");
+    assert!((cells[2] - 1.0).abs() < 0.10, "{knee}");
     for f in ["trajectory.csv", "simulation.csv"] {
         assert!(d.path().join("res").join(f).exists(), "{f}");
     }
@@ -163,6 +180,25 @@ fn gears_prints_ranges_and_explains_empty_ones() {
         );
         assert!(parse(&r[11]) > 1.0, "fails by a factor > 1: {r:?}");
     }
+    // The default walk fits at least one bundled motor at every joint (the issue-11
+    // criterion), and the size-20 gearbox's repeated peak torque rules it out at the knee.
+    for joint in ["hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"] {
+        let fits: Vec<&str> = rows
+            .iter()
+            .filter(|r| r[1] == joint && r[2] == "true")
+            .map(|r| r[0].as_str())
+            .collect();
+        assert!(!fits.is_empty(), "no bundled motor fits {joint}");
+    }
+    let small_knee = rows
+        .iter()
+        .find(|r| r[0] == "brushless-180w-eci52-csg20-class" && r[1] == "knee_r")
+        .expect("row");
+    assert_eq!(
+        (small_knee[2].as_str(), small_knee[8].as_str()),
+        ("false", "gear-torque"),
+        "{small_knee:?}"
+    );
     let tiny_lines: Vec<&str> = o.stdout.lines().filter(|l| l.starts_with("tiny")).collect();
     assert_eq!(tiny_lines.len(), 6);
     for l in tiny_lines {

@@ -3,7 +3,7 @@
 
 use walkspec_actuator::{JointKind, JointName, JointSpec, Specs, specs_from_series};
 use walkspec_dynamics::{Data, Ground, Model, SimOutput, SimParams, Simulator};
-use walkspec_gait::{Pattern, Phase, Trajectory, WalkParams};
+use walkspec_gait::{ContactEvent, Pattern, Phase, Trajectory, WalkParams};
 use walkspec_model::Biped;
 use walkspec_reaction::{GroundReference, ReferenceSettings};
 
@@ -354,6 +354,36 @@ fn base_deviation(pattern: &Pattern, sim: &SimOutput) -> BaseDeviation {
     d
 }
 
+/// Where in the walk a peak sits: the planned phase and the nearest planned contact event.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeakContext {
+    /// [s] The peak's time.
+    pub time: f64,
+    /// The planned phase at that time.
+    pub phase: Phase,
+    /// The planned contact event nearest in time (`None` for a walk without events).
+    pub event: Option<ContactEvent>,
+}
+
+impl PeakContext {
+    /// The context of a peak at `time` [s] in `pattern`.
+    pub fn at(pattern: &Pattern, time: f64) -> PeakContext {
+        PeakContext {
+            time,
+            phase: pattern.eval(time).phase,
+            event: pattern
+                .contact_events()
+                .into_iter()
+                .min_by(|a, b| (a.time - time).abs().total_cmp(&(b.time - time).abs())),
+        }
+    }
+
+    /// [s] The peak's time minus the nearest event's (> 0: after it); 0 without events.
+    pub fn since_event(&self) -> f64 {
+        self.event.map_or(0.0, |e| self.time - e.time)
+    }
+}
+
 /// Per joint kind, the larger-of-the-two-legs figures of one window.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KindSummary {
@@ -368,6 +398,10 @@ pub struct KindSummary {
     /// The planned phase at the peak torque (a simulated heel strike can come before the
     /// planned landing, so a single-support phase here may hold an impact).
     pub peak_torque_phase: Phase,
+    /// [s] How long the torque stays above 90 % of that peak ([`walkspec_actuator::Peak`]).
+    pub peak_torque_duration: f64,
+    /// The planned contact event nearest the peak torque.
+    pub peak_torque_event: Option<ContactEvent>,
     /// [rad/s] Peak |speed|, max over the two legs.
     pub peak_speed: f64,
     /// [s] When that peak speed occurs.
@@ -403,6 +437,8 @@ impl KindSummary {
                 peak_torque_time: tq.time,
                 peak_torque_joint: tq_joint,
                 peak_torque_phase: pattern.eval(tq.time).phase,
+                peak_torque_duration: tq.duration,
+                peak_torque_event: PeakContext::at(pattern, tq.time).event,
                 peak_speed: sp.value,
                 peak_speed_time: sp.time,
                 peak_power: r.peak_power.value.max(l.peak_power.value),

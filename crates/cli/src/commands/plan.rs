@@ -2,7 +2,7 @@
 
 use std::io::Write;
 
-use walkspec_gait::{Pattern, Trajectory, plan};
+use walkspec_gait::{HeelToe, Pattern, SupportRule, Trajectory, plan};
 
 use crate::args::PlanArgs;
 use crate::error::{CliError, CliResult};
@@ -45,41 +45,86 @@ pub(crate) fn print_plan(out: &mut dyn Write, pattern: &Pattern) {
         sig(s0),
         sig(s1)
     );
+    let timing = match pattern.heel_toe() {
+        HeelToe::Simultaneous => {
+            "the paper's: both feet pivot over the whole double support".to_string()
+        }
+        HeelToe::Sequential { flat_time } => format!(
+            "sequential: the landing foot is flat {} s after heel strike, then the rear heel lifts",
+            sig(flat_time)
+        ),
+    };
+    let _ = writeln!(out, "heel-toe timing: {timing}");
+    let objective = r.rule;
     let _ = writeln!(
         out,
-        "x_h search: optimum x_sd = {} m, x_ed = {} m ({} candidates tried: {} on the coarse grid, {} infeasible)",
+        "x_h search: optimum x_sd = {} m, x_ed = {} m for the steady steps' {} margin; start and stop shaped for their own ({} candidates tried: {} on the coarse grids, {} infeasible)",
         sig(r.x_sd),
         sig(r.x_ed),
+        rule_name(objective),
         r.candidates,
         r.grid_candidates,
         r.infeasible
+    );
+    let (start, stop) = (&r.hip.start, &r.hip.stop);
+    let _ = writeln!(
+        out,
+        "standing hip: x = {} m ahead of the rear ankle and z = {} m at the start, x = {} m and z = {} m at the stop",
+        sig(start.rest_x),
+        sig(start.rest_z),
+        sig(stop.rest_x),
+        sig(stop.rest_z)
     );
     let _ = writeln!(
         out,
         "ZMP stability margin [m] (distance to the nearer edge of the support interval, negative outside):"
     );
+    let tag = |rule: SupportRule| {
+        if rule == objective {
+            "objective"
+        } else {
+            "reported"
+        }
+    };
     let rows = [
-        ("sole hull, steady steps", &r.steady),
-        ("sole hull, whole walk", &r.margin),
         (
-            "pivot-aware, steady steps (diagnostic)",
-            &r.pivot_aware_steady,
+            format!(
+                "{}, steady steps ({})",
+                rule_name(objective),
+                tag(objective)
+            ),
+            &r.steady,
         ),
-        ("pivot-aware, whole walk (diagnostic)", &r.pivot_aware),
+        (format!("{}, start", rule_name(objective)), &r.start),
+        (format!("{}, stop", rule_name(objective)), &r.stop),
+        (
+            format!("pivot-aware, whole walk ({})", tag(SupportRule::PivotAware)),
+            &r.pivot_aware,
+        ),
+        (
+            format!("sole hull, steady steps ({})", tag(SupportRule::SoleHull)),
+            &r.sole_hull_steady,
+        ),
+        (
+            format!("sole hull, whole walk ({})", tag(SupportRule::SoleHull)),
+            &r.sole_hull,
+        ),
     ];
     let cells: Vec<Vec<String>> = rows
         .iter()
         .map(|(name, m)| {
+            // A window without single (double) support has an infinite margin there.
+            let cell = |x: f64| if x.is_finite() { sig(x) } else { "-".into() };
             vec![
-                (*name).to_string(),
-                sig(m.overall),
-                sig(m.single),
-                sig(m.double),
+                name.clone(),
+                cell(m.overall),
+                cell(m.single),
+                cell(m.double),
                 sig(m.time_of_min),
             ]
         })
         .collect();
-    let table = crate::tables::console_table(
+    let table = crate::tables::aligned_table(
         &[
             "",
             "overall",
@@ -88,9 +133,20 @@ pub(crate) fn print_plan(out: &mut dyn Write, pattern: &Pattern) {
             "at t [s]",
         ],
         &cells,
+        &[0],
     );
     for line in table.lines() {
         let _ = writeln!(out, "  {line}");
+    }
+}
+
+/// The rule's name in tables.
+fn rule_name(rule: SupportRule) -> &'static str {
+    match rule {
+        SupportRule::SoleHull => "sole hull",
+        SupportRule::PivotAware => "pivot-aware",
+        #[allow(unreachable_patterns)]
+        _ => "other rule",
     }
 }
 

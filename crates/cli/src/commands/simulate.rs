@@ -10,7 +10,8 @@ use crate::args::{GearsArgs, SimulateArgs};
 use crate::error::{CliError, CliResult};
 use crate::output::{OutFile, write_all};
 use crate::tables::{
-    GearRow, gears_csv, gears_table, sig, simulation_csv, specs_csv, specs_ron, specs_table,
+    GearRow, gears_csv, gears_table, peaks_table, sig, simulation_csv, specs_against_estimate,
+    specs_csv, specs_ron, specs_table,
 };
 
 /// What the command writes besides the simulation.
@@ -109,6 +110,32 @@ pub(crate) fn run(args: &SimulateArgs, stage: Stage, out: &mut dyn Write) -> Cli
             sig(r.whole_window.1)
         );
         let _ = write!(out, "{}", specs_table(&r.specs, SpecWindow::Whole));
+        let _ = writeln!(
+            out,
+            "\npeak torques over the steady steps: when, how long (above 90 % of the peak), where in the planned walk:"
+        );
+        let _ = write!(
+            out,
+            "{}",
+            peaks_table(&r.specs, SpecWindow::Steady, &r.pattern)
+        );
+        if let Some(e) = &r.estimate {
+            let _ = writeln!(
+                out,
+                "\nsimulation against the inverse-dynamics estimate along the plan (its planned ground reaction), steady steps; ratio = simulated / estimated:"
+            );
+            let _ = write!(
+                out,
+                "{}",
+                specs_against_estimate(&r.specs, &e.specs, SpecWindow::Steady)
+            );
+            let _ = writeln!(out, "\nthe same over the whole walk:");
+            let _ = write!(
+                out,
+                "{}",
+                specs_against_estimate(&r.specs, &e.specs, SpecWindow::Whole)
+            );
+        }
     }
     let written = write_all(&args.out.out, files)?;
     super::print_written(out, &written);
@@ -151,7 +178,7 @@ pub(crate) fn gears(args: &GearsArgs, out: &mut dyn Write) -> CliResult<()> {
     }
     let _ = writeln!(
         out,
-        "reduction-ratio ranges over the steady steps ({} .. {} s): envelope, thermal (RMS) and gearbox limits",
+        "reduction-ratio ranges over the steady steps ({} .. {} s): envelope, thermal (RMS), gearbox ratio and gearbox torque limits",
         sig(r.steady_window.0),
         sig(r.steady_window.1)
     );
