@@ -2,34 +2,34 @@
 
 use walkspec_model::Biped;
 
+use crate::plan::WalkPlan;
+use crate::search::best_steady_margin;
 use crate::{GaitError, WalkParams, plan};
 
-/// [m] Bisection stops when the bracket is narrower than this: well below the hip-height
-/// steps of the paper's sweeps (centimetres).
-const HEIGHT_TOL: f64 = 1e-4;
+/// [m] Bisection stops when the bracket is narrower than this: a millimetre, well below the
+/// hip-height steps of the paper's sweeps (centimetres).
+const HEIGHT_TOL: f64 = 1e-3;
 
 /// [m] The margin [`highest_hip`] requires of the walk (under the walk's rule, every
 /// sample): a walk planned to the very edge of its support cannot be walked.
 pub const HIGHEST_HIP_MARGIN: f64 = 0.01;
 
-/// Whether the walk with hip heights raised by `delta` [m] is planned with a margin of at
-/// least [`HIGHEST_HIP_MARGIN`] and every knee bent by at least `min_knee_bend` [rad] at
-/// every sample.
-fn feasible(
+/// The walk with hip heights raised by `delta` [m] planned: its whole-walk margin minus
+/// [`HIGHEST_HIP_MARGIN`] [m] (>= 0: feasible), or why it is infeasible whatever the margin
+/// (it does not plan, or a knee is bent less than `min_knee_bend` [rad] at a sample).
+fn excess(
     biped: &Biped,
     params: &WalkParams,
     delta: f64,
     min_knee_bend: f64,
-) -> Result<(), String> {
+) -> Result<f64, String> {
     let mut p = params.clone();
     p.hip_height_min += delta;
     p.hip_height_max += delta;
     let pattern = plan(biped, &p).map_err(|e| e.to_string())?;
     let m = pattern.search().margin.overall;
-    if m.is_nan() || m < HIGHEST_HIP_MARGIN {
-        return Err(format!(
-            "the best margin is {m:.5} m, less than {HIGHEST_HIP_MARGIN} m"
-        ));
+    if m.is_nan() {
+        return Err("the margin is NaN".into());
     }
     let (t0, t1) = (0.0, pattern.duration());
     let n = ((t1 - t0) * p.sample_rate).floor() as usize;
@@ -43,7 +43,83 @@ fn feasible(
             ));
         }
     }
-    Ok(())
+    Ok(m - HIGHEST_HIP_MARGIN)
+}
+
+/// Why `excess` makes a height infeasible, in words.
+fn infeasible(e: Result<f64, String>) -> Option<String> {
+    match e {
+        Ok(x) if x >= 0.0 => None,
+        Ok(x) => Some(format!(
+            "the best margin is {:.5} m, less than {HIGHEST_HIP_MARGIN} m",
+            x + HIGHEST_HIP_MARGIN
+        )),
+        Err(why) => Some(why),
+    }
+}
+
+/// The steady steps alone with hip heights raised by `delta` [m]: their best margin (knees
+/// bent at least `min_knee_bend` there) minus [`HIGHEST_HIP_MARGIN`] [m], `None` if they do
+/// not plan. An upper bound of [`excess`] (the whole walk contains the steady steps, and its
+/// steady optimum is a candidate here) at about a tenth of its cost (no start or stop).
+fn steady_excess(
+    biped: &Biped,
+    params: &WalkParams,
+    delta: f64,
+    min_knee_bend: f64,
+) -> Option<f64> {
+    let mut p = params.clone();
+    p.hip_height_min += delta;
+    p.hip_height_max += delta;
+    p.search.min_knee_bend = p.search.min_knee_bend.max(min_knee_bend);
+    p.validate(biped).ok()?;
+    let plan = WalkPlan::new(biped, &p).ok()?;
+    best_steady_margin(&plan, &p)
+        .ok()
+        .map(|m| m - HIGHEST_HIP_MARGIN)
+}
+
+/// The largest `delta` in `[lo, hi)` passing `f` (`f(delta) >= 0`, `None` failing outright),
+/// to [`HEIGHT_TOL`], given `f(lo) = f_lo >= 0` and `f(hi) = f_hi` failing. Regula falsi
+/// with the Illinois modification (Dowell & Jarratt 1971) on the bracket, kept at least
+/// `HEIGHT_TOL / 2` inside it so that it closes; a bisection step where `f` has no value.
+/// A smooth margin needs three or four evaluations instead of bisection's seven.
+fn last_feasible(
+    mut lo: f64,
+    mut f_lo: f64,
+    mut hi: f64,
+    mut f_hi: Option<f64>,
+    f: impl Fn(f64) -> Option<f64>,
+) -> f64 {
+    // Which end moved last: an end kept twice has its value halved (Illinois).
+    let mut kept = 0i8;
+    while hi - lo > HEIGHT_TOL {
+        let pad = 0.5 * HEIGHT_TOL;
+        let x = match f_hi {
+            Some(fh) if fh < 0.0 && f_lo > fh => lo + (hi - lo) * f_lo / (f_lo - fh),
+            _ => 0.5 * (lo + hi),
+        }
+        .clamp(lo + pad, hi - pad);
+        match f(x) {
+            Some(v) if v >= 0.0 => {
+                lo = x;
+                f_lo = v;
+                if kept == 1 {
+                    f_hi = f_hi.map(|h| 0.5 * h);
+                }
+                kept = 1;
+            }
+            v => {
+                hi = x;
+                f_hi = v;
+                if kept == -1 {
+                    f_lo *= 0.5;
+                }
+                kept = -1;
+            }
+        }
+    }
+    lo
 }
 
 /// The same walk with the highest hip the legs reach: `H_hmin` and `H_hmax` raised together
@@ -53,7 +129,7 @@ fn feasible(
 ///
 /// If `params` itself fails these conditions, the hip is first lowered in 1 cm steps until
 /// they hold (down to `H_hmin` = `l_an` + 0.1 m). Feasibility is assumed monotone in the
-/// height (a higher hip stretches the legs more). Result to within 1e-4 m.
+/// height (a higher hip stretches the legs more). Result to within 1e-3 m.
 ///
 /// Errors: `min_knee_bend` not finite or outside `[0, 1]` rad; no height works.
 pub fn highest_hip(
@@ -70,9 +146,10 @@ pub fn highest_hip(
     }
     params.validate_fields(biped)?;
     let floor = biped.foot.ankle_height + 0.1;
+    let full = |d: f64| excess(biped, params, d, min_knee_bend);
     let mut lo = 0.0;
-    let mut why = feasible(biped, params, lo, min_knee_bend).err();
-    while let Some(w) = &why {
+    let mut at_lo = full(lo);
+    while let Some(w) = infeasible(at_lo.clone()) {
         lo -= 0.01;
         if params.hip_height_min + lo < floor {
             return Err(GaitError::NoHipHeight {
@@ -82,19 +159,23 @@ pub fn highest_hip(
                 ),
             });
         }
-        why = feasible(biped, params, lo, min_knee_bend).err();
+        at_lo = full(lo);
     }
-    let mut hi = biped.standing_hip_height() - params.hip_height_max;
-    if feasible(biped, params, hi, min_knee_bend).is_ok() {
-        lo = hi;
-    }
-    while hi - lo > HEIGHT_TOL {
-        let mid = 0.5 * (lo + hi);
-        if feasible(biped, params, mid, min_knee_bend).is_ok() {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
+    let f_lo = at_lo.unwrap_or(0.0);
+    let hi = biped.standing_hip_height() - params.hip_height_max;
+    // The steady steps alone (cheap) bound the height from above; then the whole walk,
+    // which the start or the stop may limit lower.
+    let steady = |d: f64| steady_excess(biped, params, d, min_knee_bend);
+    let top = match steady(hi) {
+        Some(v) if v >= 0.0 => hi,
+        v => last_feasible(lo, steady(lo).unwrap_or(f_lo).max(0.0), hi, v, steady),
+    };
+    if top > lo {
+        let at_top = full(top);
+        lo = match at_top {
+            Ok(v) if v >= 0.0 => top,
+            v => last_feasible(lo, f_lo, top, v.ok(), |d| full(d).ok()),
+        };
     }
     let mut p = params.clone();
     p.hip_height_min += lo;

@@ -128,6 +128,27 @@ impl HipCurve {
         Ok(curve)
     }
 
+    /// The curve `sum_i w_i C_i` of `terms = [(w_i, C_i)]`, curves of the same walk (same
+    /// clock and knots): every piece is linear in its data, so the combination is exact.
+    /// What the pattern evaluates once the search has fixed the coefficients (one curve
+    /// instead of a basis).
+    pub(crate) fn combination(terms: &[(f64, &HipCurve)]) -> Result<HipCurve, GaitError> {
+        let piece = |f: fn(&HipCurve) -> &CubicSpline| {
+            let parts: Vec<(f64, &CubicSpline)> = terms.iter().map(|&(w, c)| (w, f(c))).collect();
+            CubicSpline::combination(&parts)
+        };
+        let Some(&(_, first)) = terms.first() else {
+            return Err(walkspec_spline::SplineError::KnotsDiffer { index: 0 }.into());
+        };
+        Ok(HipCurve {
+            start: piece(|c| &c.start)?,
+            periodic: piece(|c| &c.periodic)?,
+            stop: piece(|c| &c.stop)?,
+            drift: terms.iter().map(|&(w, c)| w * c.drift).sum(),
+            ..*first
+        })
+    }
+
     /// The periodic piece's `(value, rate, acceleration)` at `t` [s] (any time).
     #[inline]
     fn periodic_eval(&self, t: f64) -> (f64, f64, f64) {

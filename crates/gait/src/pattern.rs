@@ -3,7 +3,7 @@
 use walkspec_model::{Biped, Motion2, NQ};
 use walkspec_zmp::{FootContact, MarginReport, SupportRule, signed_margin};
 
-use crate::plan::{HipParams, WalkPlan, sample_times, zmp_of};
+use crate::plan::{BakedHip, HipParams, WalkPlan, kin_of, sample_times, zmp_of};
 use crate::search::{SearchReport, evaluate, search, steady_report};
 use crate::timeline::ContactEvent;
 use crate::timeline::Phase;
@@ -80,6 +80,8 @@ pub struct Pattern {
     plan: WalkPlan,
     params: WalkParams,
     report: SearchReport,
+    /// The searched hip as one curve per coordinate (what `eval` and `body` evaluate).
+    hip: BakedHip,
 }
 
 /// Validates `params`, searches the hip x for the largest margin under the walk's rule
@@ -91,10 +93,12 @@ pub fn plan(biped: &Biped, params: &WalkParams) -> Result<Pattern, GaitError> {
     params.validate(biped)?;
     let plan = WalkPlan::new(biped, params)?;
     let report = search(&plan, params)?;
+    let hip = plan.bake(&report.hip.coefficients())?;
     Ok(Pattern {
         plan,
         params: params.clone(),
         report,
+        hip,
     })
 }
 
@@ -114,10 +118,12 @@ pub fn plan_with(
     check_offsets(params, x_sd, x_ed)?;
     let plan = WalkPlan::new(biped, params)?;
     let report = evaluate(&plan, params, x_sd, x_ed)?;
+    let hip = plan.bake(&report.hip.coefficients())?;
     Ok(Pattern {
         plan,
         params: params.clone(),
         report,
+        hip,
     })
 }
 
@@ -161,30 +167,29 @@ impl Pattern {
     /// checked; between them only for a leg within ~1e-5 rad of straight), the hip-ankle
     /// vector is shortened to just within reach for that leg.
     pub fn eval(&self, t: f64) -> PatternState {
-        let f = self.plan.frame_without_points(t);
-        let c = self.report.hip.coefficients();
-        let k = match f.kin(&self.plan.biped, &c) {
+        let b = self.plan.body(&self.hip, t);
+        let k = match kin_of(&self.plan.biped, &b.hip, &b.right, &b.left) {
             Ok(k) => k,
-            Err(_) => self.plan.kin_within_reach(&f, &c),
+            Err(_) => self.plan.kin_within_reach(&b.hip, &b.right, &b.left),
         };
         PatternState {
             q: k.q,
             v: k.v,
             a: k.a,
-            phase: f.phase,
-            contacts: f.contacts,
+            phase: b.phase,
+            contacts: b.contacts,
         }
     }
 
     /// The hip and ankle motions at `t` [s] (see [`BodyMotion`]); outside `[0, duration]`
     /// the standing poses at rest.
     pub fn body(&self, t: f64) -> BodyMotion {
-        let f = self.plan.frame_without_points(t);
+        let b = self.plan.body(&self.hip, t);
         BodyMotion {
-            hip: f.hip(&self.report.hip.coefficients()),
-            ankles: [f.right, f.left],
-            phase: f.phase,
-            contacts: f.contacts,
+            hip: b.hip,
+            ankles: [b.right, b.left],
+            phase: b.phase,
+            contacts: b.contacts,
         }
     }
 
@@ -260,7 +265,7 @@ impl Pattern {
                 let f = self.plan.frame(t);
                 let k = match f.kin(&self.plan.biped, &c) {
                     Ok(k) => k,
-                    Err(_) => self.plan.kin_within_reach(&f, &c),
+                    Err(_) => self.plan.kin_within_reach(&f.hip(&c), &f.right, &f.left),
                 };
                 let zmp = zmp_of(biped, &k).unwrap_or(f64::NAN);
                 let support = f.support(rule).expect("a foot always touches");

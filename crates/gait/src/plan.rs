@@ -147,6 +147,52 @@ pub(crate) struct Frame {
     pub(crate) points_x: [f64; 4],
 }
 
+/// The joint kinematics of a hip motion and two ankle motions (each leg's inverse
+/// kinematics).
+#[inline]
+pub(crate) fn kin_of(
+    biped: &Biped,
+    hip: &Motion2,
+    right: &Motion2,
+    left: &Motion2,
+) -> Result<Kin, (Side, ModelError)> {
+    let r = leg_ik(biped, hip, right).map_err(|e| (Side::Right, e))?;
+    let l = leg_ik(biped, hip, left).map_err(|e| (Side::Left, e))?;
+    Ok(Kin {
+        q: [
+            hip.pos.x, hip.pos.z, 0.0, r.angle[0], r.angle[1], r.angle[2], l.angle[0], l.angle[1],
+            l.angle[2],
+        ],
+        v: [
+            hip.vel.x, hip.vel.z, 0.0, r.speed[0], r.speed[1], r.speed[2], l.speed[0], l.speed[1],
+            l.speed[2],
+        ],
+        a: [
+            hip.acc.x, hip.acc.z, 0.0, r.accel[0], r.accel[1], r.accel[2], l.accel[0], l.accel[1],
+            l.accel[2],
+        ],
+    })
+}
+
+/// The walk's hip once the search has fixed its coefficients: one curve for x and one for
+/// z (the basis combined, [`HipCurve::combination`]), so evaluating the pattern costs two
+/// curve evaluations instead of the whole basis.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct BakedHip {
+    x: HipCurve,
+    z: HipCurve,
+}
+
+/// The planned bodies at one time from a [`BakedHip`]: hip, ankles, contacts and phase.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Body {
+    pub(crate) hip: Motion2,
+    pub(crate) right: Motion2,
+    pub(crate) left: Motion2,
+    pub(crate) contacts: [FootContact; 2],
+    pub(crate) phase: Phase,
+}
+
 /// Kinematics of one candidate at one frame.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Kin {
@@ -372,23 +418,7 @@ impl Frame {
         biped: &Biped,
         c: &HipCoefficients,
     ) -> Result<Kin, (Side, ModelError)> {
-        let hip = self.hip(c);
-        let r = leg_ik(biped, &hip, &self.right).map_err(|e| (Side::Right, e))?;
-        let l = leg_ik(biped, &hip, &self.left).map_err(|e| (Side::Left, e))?;
-        Ok(Kin {
-            q: [
-                hip.pos.x, hip.pos.z, 0.0, r.angle[0], r.angle[1], r.angle[2], l.angle[0],
-                l.angle[1], l.angle[2],
-            ],
-            v: [
-                hip.vel.x, hip.vel.z, 0.0, r.speed[0], r.speed[1], r.speed[2], l.speed[0],
-                l.speed[1], l.speed[2],
-            ],
-            a: [
-                hip.acc.x, hip.acc.z, 0.0, r.accel[0], r.accel[1], r.accel[2], l.accel[0],
-                l.accel[1], l.accel[2],
-            ],
-        })
+        kin_of(biped, &self.hip(c), &self.right, &self.left)
     }
 
     /// Support interval [m] under `rule`.
@@ -516,9 +546,8 @@ pub(crate) fn min_max_distance(z: f64, r: &Motion2, l: &Motion2) -> (f64, &'stat
 impl WalkPlan {
     /// Fallback kinematics for a time where a leg cannot reach (see [`crate::Pattern::eval`]):
     /// that leg's ankle target is pulled toward the hip to just within reach.
-    pub(crate) fn kin_within_reach(&self, f: &Frame, c: &HipCoefficients) -> Kin {
+    pub(crate) fn kin_within_reach(&self, hip: &Motion2, right: &Motion2, left: &Motion2) -> Kin {
         let b = &self.biped;
-        let hip = f.hip(c);
         let reach = b.leg_length() - 1e-6;
         let pull = |a: &Motion2| {
             let (dx, dz) = (a.pos.x - hip.pos.x, a.pos.z - hip.pos.z);
@@ -530,14 +559,59 @@ impl WalkPlan {
             }
             m
         };
-        let mut g = *f;
-        g.right = pull(&f.right);
-        g.left = pull(&f.left);
-        g.kin(b, c).unwrap_or(Kin {
+        kin_of(b, hip, &pull(right), &pull(left)).unwrap_or(Kin {
             q: [hip.pos.x, hip.pos.z, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
             v: [0.0; NQ],
             a: [0.0; NQ],
         })
+    }
+
+    /// The hip of coefficients `c` as one curve per coordinate.
+    pub(crate) fn bake(&self, c: &HipCoefficients) -> Result<BakedHip, GaitError> {
+        let x: Vec<(f64, &HipCurve)> = c.x.iter().copied().zip(&self.hip_x).collect();
+        let z: Vec<(f64, &HipCurve)> = c.z.iter().copied().zip(&self.hip_z).collect();
+        Ok(BakedHip {
+            x: HipCurve::combination(&x)?,
+            z: HipCurve::combination(&z)?,
+        })
+    }
+
+    /// The planned bodies at `t` [s] with the baked hip (at rest outside `[t_a, t_b]`),
+    /// equal to [`WalkPlan::frame_without_points`] with [`Frame::hip`] to rounding.
+    #[inline]
+    pub(crate) fn body(&self, hip: &BakedHip, t: f64) -> Body {
+        let tl = &self.timeline;
+        let rest = t <= tl.t_a || t >= tl.t_b;
+        let th = t.clamp(tl.t_a, tl.t_b);
+        let at = |s: &HipCurve| {
+            let (p, v, a) = s.eval(th);
+            if rest { (p, 0.0, 0.0) } else { (p, v, a) }
+        };
+        let (x, z) = (at(&hip.x), at(&hip.z));
+        let (contacts, phase) = tl.contacts(t);
+        Body {
+            hip: Motion2 {
+                pos: Pose2 {
+                    x: x.0,
+                    z: z.0,
+                    pitch: 0.0,
+                },
+                vel: Pose2 {
+                    x: x.1,
+                    z: z.1,
+                    pitch: 0.0,
+                },
+                acc: Pose2 {
+                    x: x.2,
+                    z: z.2,
+                    pitch: 0.0,
+                },
+            },
+            right: self.ankle(Side::Right, t),
+            left: self.ankle(Side::Left, t),
+            contacts,
+            phase,
+        }
     }
 }
 

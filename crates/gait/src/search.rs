@@ -636,15 +636,19 @@ fn search_transitions(
 }
 
 /// Runs the search on a validated walk; returns the report of the optimum.
-pub(crate) fn search(plan: &WalkPlan, params: &WalkParams) -> Result<SearchReport, GaitError> {
+/// The steady steps' search alone: the best `(x_sd, x_ed)` over one two-step cycle of the
+/// steady window and its margin [m], with the evaluator left on that window.
+fn search_steady_with(
+    ev: &mut Evaluator<'_>,
+    plan: &WalkPlan,
+    params: &WalkParams,
+) -> Result<Found<2>, GaitError> {
     let s = &params.search;
     let (ds, h) = (params.step_length, params.hip_height_min);
-    let mut ev = Evaluator::new(plan, params);
     // The hip is exactly periodic over the steady window: one two-step cycle of it is the
     // objective whatever the number of steps.
     let (ws, _) = plan.timeline.steady_window();
     ev.set_window(ws, ws + 2.0 * plan.timeline.tc);
-    let mut counts = Counts::default();
     let centre = |(lo, hi): (f64, f64)| 0.5 * (lo + hi);
     let space = Space {
         range: [s.x_sd, s.x_ed],
@@ -652,7 +656,7 @@ pub(crate) fn search(plan: &WalkPlan, params: &WalkParams) -> Result<SearchRepor
         preferred: [centre(s.x_sd), centre(s.x_ed)],
         names: ["x_sd", "x_ed"],
     };
-    let steady = search_box(&mut ev, &space, s, |x| {
+    search_box(ev, &space, s, |x| {
         HipParams::centred(x[0], x[1], ds, h).coefficients()
     })
     .map_err(|nf| GaitError::NoFeasibleCandidate {
@@ -660,7 +664,22 @@ pub(crate) fn search(plan: &WalkPlan, params: &WalkParams) -> Result<SearchRepor
         x_ed: s.x_ed,
         tried: nf.tried,
         reason: nf.reason,
-    })?;
+    })
+}
+
+/// [m] The best steady-step margin under the walk's rule (the `(x_sd, x_ed)` search without
+/// the start and the stop): what [`crate::highest_hip`] bisects on before checking whole
+/// walks.
+pub(crate) fn best_steady_margin(plan: &WalkPlan, params: &WalkParams) -> Result<f64, GaitError> {
+    let mut ev = Evaluator::new(plan, params);
+    Ok(search_steady_with(&mut ev, plan, params)?.margin)
+}
+
+pub(crate) fn search(plan: &WalkPlan, params: &WalkParams) -> Result<SearchReport, GaitError> {
+    let s = &params.search;
+    let mut ev = Evaluator::new(plan, params);
+    let mut counts = Counts::default();
+    let steady = search_steady_with(&mut ev, plan, params)?;
     counts.add(&steady);
     let [x_sd, x_ed] = steady.best;
     let cap = steady.margin.min(s.transition_margin);

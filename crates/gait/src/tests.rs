@@ -451,7 +451,7 @@ fn eval_fallback_pulls_an_unreachable_ankle_within_reach() {
     f.right.pos.x = hip.pos.x;
     f.right.pos.z = hip.pos.z - 0.9;
     assert!(f.kin(&b, &hc(0.18, 0.15)).is_err());
-    let k = plan.kin_within_reach(&f, &hc(0.18, 0.15));
+    let k = plan.kin_within_reach(&hip, &f.right, &f.left);
     assert!(
         k.q.iter()
             .chain(k.v.iter())
@@ -460,4 +460,29 @@ fn eval_fallback_pulls_an_unreachable_ankle_within_reach() {
     );
     // The leg is then straight to within the 1e-6 m pull: knee bend ~ sqrt(8e-6 / 0.32).
     assert!(k.q[4] > 0.0 && k.q[4] < 0.01, "knee {}", k.q[4]);
+}
+
+/// The baked hip (the basis combined into one curve per coordinate) equals the basis
+/// evaluation to rounding: the combined coefficients sum 13 terms of up to ~1 m, 1e-12.
+#[test]
+fn baked_hip_equals_the_basis() {
+    for p in variants() {
+        let (_, _, plan) = setup_with(p);
+        let c = hc(0.18, 0.15);
+        let hip = plan.bake(&c).unwrap();
+        let end = plan.timeline.duration;
+        for i in 0..=2000 {
+            let t = -0.1 + (end + 0.2) * i as f64 / 2000.0;
+            let f = plan.frame_without_points(t);
+            let b = plan.body(&hip, t);
+            let (want, got) = (comps(&f.hip(&c)), comps(&b.hip));
+            for (w, g) in want.iter().flatten().zip(got.iter().flatten()) {
+                assert!((w - g).abs() < TOL_KNOT, "t = {t}: {want:?} vs {got:?}");
+            }
+            assert_eq!(
+                (b.right, b.left, b.contacts, b.phase),
+                (f.right, f.left, f.contacts, f.phase)
+            );
+        }
+    }
 }

@@ -14,8 +14,10 @@
 //! Sequential linear programming: at the current parameters the margins and knee angles are
 //! linearised by forward differences (the ZMP is close to linear in the hip knots); the
 //! linearised max-min problem with the quadratic smoothness term, inside a trust region, is
-//! solved by a log-barrier Newton method; the step is kept if the true objective improves,
-//! and the trust region grows or shrinks accordingly. Everything is sequential arithmetic
+//! a convex QP, solved by Mehrotra's primal-dual interior-point method; the step is kept
+//! if the true objective improves, and the trust region grows or shrinks accordingly (a
+//! rejected step keeps the linearisation). The iteration stops when an accepted step gains
+//! less than `CONVERGED`, the trust region falls below `TRUST_MIN`, or after `MAX_ITER`. Everything is sequential arithmetic
 //! in a fixed order (the difference columns are evaluated in parallel but combined in
 //! order), so the result does not depend on the thread count.
 
@@ -302,12 +304,12 @@ impl Problem<'_, '_> {
     /// periodic steps.
     pub(crate) fn solve(&self, join: Join) -> Result<Solution, (usize, String)> {
         let mut evaluations = 0;
-        let mut cur = Sampled::default();
+        let mut w = Work::default();
         let mut first_failure = None;
         let mut v = None;
         for g in self.guesses(join) {
             evaluations += 1;
-            match self.sample(&g, &mut cur) {
+            match self.sample(&g, &mut w.cur) {
                 Ok(()) => {
                     v = Some(g);
                     break;
@@ -326,32 +328,45 @@ impl Problem<'_, '_> {
                 first_failure.unwrap_or_else(|| "no guess".into()),
             ));
         };
-        let mut j = self.objective(&cur, &v);
+        let mut j = self.objective(&w.cur, &v);
         let mut trust = TRUST_START;
-        let mut trial = Sampled::default();
+        // Whether `w.jac` holds the linearisation at `v` (a rejected step keeps it).
+        let mut linearised = false;
         for _ in 0..MAX_ITER {
             if trust < TRUST_MIN {
                 break;
             }
-            let lin = self.linearise(&v, &cur);
-            evaluations += NV;
-            let Some(step) = lin.and_then(|l| self.step(&v, &cur, &l, trust)) else {
+            if !linearised {
+                evaluations += NV;
+                linearised = self.linearise(&v, &w.cur, &mut w.jac);
+            }
+            let step = if linearised {
+                self.step(&v, &w.cur, &w.jac, trust, &mut w.qp)
+            } else {
+                None
+            };
+            let Some(step) = step else {
                 trust *= 0.25;
                 continue;
             };
-            let mut w = v;
+            let mut u = v;
             for k in 0..NV {
-                w[k] = (v[k] + step[k]).clamp(self.bounds[k].0, self.bounds[k].1);
+                u[k] = (v[k] + step[k]).clamp(self.bounds[k].0, self.bounds[k].1);
             }
             evaluations += 1;
-            let jw = match self.sample(&w, &mut trial) {
-                Ok(()) => self.objective(&trial, &w),
+            let ju = match self.sample(&u, &mut w.trial) {
+                Ok(()) => self.objective(&w.trial, &u),
                 Err(_) => f64::NEG_INFINITY,
             };
-            if jw > j + 1e-9 {
-                v = w;
-                j = jw;
-                std::mem::swap(&mut cur, &mut trial);
+            if ju > j + 1e-9 {
+                let gain = ju - j;
+                v = u;
+                j = ju;
+                std::mem::swap(&mut w.cur, &mut w.trial);
+                linearised = false;
+                if gain < CONVERGED {
+                    break;
+                }
                 trust = (2.0 * trust).min(TRUST_MAX);
             } else {
                 trust *= 0.25;
@@ -363,12 +378,14 @@ impl Problem<'_, '_> {
         })
     }
 
-    /// Forward-difference Jacobian columns of the ZMP margins and knees; `None` if a
-    /// perturbed candidate is infeasible (the trust region then shrinks).
-    fn linearise(&self, v: &[f64; NV], at: &Sampled) -> Option<Vec<Sampled>> {
-        let cols: Vec<Option<Sampled>> = (0..NV)
-            .into_par_iter()
-            .map(|k| {
+    /// Forward-difference Jacobian columns of the ZMP margins, reach and accelerations at
+    /// `v` into `jac` (its buffers reused); `false` if a perturbed candidate is infeasible
+    /// (the trust region then shrinks).
+    fn linearise(&self, v: &[f64; NV], at: &Sampled, jac: &mut [Sampled; NV]) -> bool {
+        let ok: Vec<bool> = jac
+            .par_iter_mut()
+            .enumerate()
+            .map(|(k, s)| {
                 let mut w = *v;
                 // Step away from an upper bound.
                 let h = if w[k] + FD_STEP > self.bounds[k].1 {
@@ -377,8 +394,9 @@ impl Problem<'_, '_> {
                     FD_STEP
                 };
                 w[k] += h;
-                let mut s = Sampled::default();
-                self.sample(&w, &mut s).ok()?;
+                if self.sample(&w, s).is_err() {
+                    return false;
+                }
                 // Store the derivative in place of the values.
                 for (d, a) in s.lo.iter_mut().zip(&at.lo) {
                     *d = (*d - a) / h;
@@ -395,16 +413,54 @@ impl Problem<'_, '_> {
                         d[c] = (d[c] - a[c]) / h;
                     }
                 }
-                Some(s)
+                true
             })
             .collect();
-        cols.into_iter().collect()
+        ok.iter().all(|&x| x)
     }
 
-    /// The step of the linearised problem inside the trust region (log-barrier Newton).
-    fn step(&self, v: &[f64; NV], at: &Sampled, jac: &[Sampled], trust: f64) -> Option<[f64; NV]> {
-        // Constraints s = b + a . y >= 0 with y = (delta, m).
-        let mut cons: Vec<([f64; NY], f64)> = Vec::with_capacity(4 * at.lo.len() + 4 * NV + 1);
+    /// The step of the linearised problem inside the trust region: the convex QP
+    /// `max m - Q(delta) + CROUCH_COST delta_z` over `y = (delta, m)` subject to the
+    /// linearised margins `>= m`, `m <= cap`, the reach bounds and the box, solved by
+    /// [`solve_qp`] from the strictly feasible `(0, margin - 1 mm)`.
+    fn step(
+        &self,
+        v: &[f64; NV],
+        at: &Sampled,
+        jac: &[Sampled; NV],
+        trust: f64,
+        qp: &mut QpWork,
+    ) -> Option<[f64; NV]> {
+        // Constraints s = b + a . y >= 0 with y = (delta, m), over the box
+        // -down_k <= delta_k <= up_k and m <= cap. A constraint whose smallest slack over
+        // the box is positive can never be active: it is left out (the box and the cap are
+        // constraints themselves, so the QP's optimum is unchanged).
+        let box_: [(f64, f64); NV] = std::array::from_fn(|k| {
+            let (lo, hi) = self.bounds[k];
+            (
+                trust.min(v[k] - lo).max(0.0) + 1e-12,
+                trust.min(hi - v[k]).max(0.0) + 1e-12,
+            )
+        });
+        let cons = &mut qp.cons;
+        cons.clear();
+        let cap = self.cap;
+        let mut push = |a: [f64; NY], b: f64| {
+            // The least of a[NV] m over m <= cap (a[NV] is -1 or 0 here).
+            let mut least = b + if a[NV] < 0.0 {
+                a[NV] * cap
+            } else if a[NV] > 0.0 {
+                f64::NEG_INFINITY
+            } else {
+                0.0
+            };
+            for k in 0..NV {
+                least += (-a[k] * box_[k].0).min(a[k] * box_[k].1);
+            }
+            if least <= 0.0 {
+                cons.push((a, b));
+            }
+        };
         let m0 = at.margin().min(self.cap) - 1e-3;
         for i in 0..at.lo.len() {
             let mut a = [0.0; NY];
@@ -412,13 +468,13 @@ impl Problem<'_, '_> {
                 a[k] = jac[k].lo[i];
             }
             a[NV] = -1.0;
-            cons.push((a, at.lo[i]));
+            push(a, at.lo[i]);
             let mut a = [0.0; NY];
             for k in 0..NV {
                 a[k] = jac[k].hi[i];
             }
             a[NV] = -1.0;
-            cons.push((a, at.hi[i]));
+            push(a, at.hi[i]);
             for side in 0..2 {
                 let slack = at.reach[i][side];
                 if slack < REACH_BAND {
@@ -428,7 +484,7 @@ impl Problem<'_, '_> {
                     }
                     // Inside the true bound but past the conservative one: do not go
                     // farther past it.
-                    cons.push((a, slack.max(1e-9)));
+                    push(a, slack.max(1e-9));
                 }
             }
         }
@@ -436,15 +492,12 @@ impl Problem<'_, '_> {
         a[NV] = -1.0;
         cons.push((a, self.cap));
         for k in 0..NV {
-            let (lo, hi) = self.bounds[k];
-            let up = trust.min(hi - v[k]);
-            let down = trust.min(v[k] - lo);
             let mut a = [0.0; NY];
             a[k] = -1.0;
-            cons.push((a, up.max(0.0) + 1e-12));
+            cons.push((a, box_[k].1));
             let mut a = [0.0; NY];
             a[k] = 1.0;
-            cons.push((a, down.max(0.0) + 1e-12));
+            cons.push((a, box_[k].0));
         }
         // Quadratic smoothness: RHO dt sum_i |acc_i + A_i delta|^2, and the crouch cost
         // (linear in delta_z): maximise m - Q(delta) + CROUCH_COST delta_z.
@@ -465,70 +518,192 @@ impl Problem<'_, '_> {
         lin[NV] = 1.0;
         lin[NV - 1] += CROUCH_COST;
         lin -= qg;
-        let phi0 = |y: &SVector<f64, NY>| lin.dot(y) - 0.5 * (y.transpose() * qh * y)[0];
         let mut y = SVector::<f64, NY>::zeros();
         y[NV] = m0;
-        let slack = |y: &SVector<f64, NY>, c: &([f64; NY], f64)| {
-            c.1 + (0..NY).map(|k| c.0[k] * y[k]).sum::<f64>()
-        };
-        if cons.iter().any(|c| slack(&y, c) <= 0.0) {
-            return None;
-        }
-        let mut mu = 1e-4;
-        for _stage in 0..8 {
-            for _newton in 0..50 {
-                let mut g = lin - qh * y;
-                let mut h = -qh;
-                for c in &cons {
-                    let s = slack(&y, c);
-                    let a = SVector::<f64, NY>::from_row_slice(&c.0);
-                    g += (mu / s) * a;
-                    h -= (mu / (s * s)) * a * a.transpose();
-                }
-                let neg = -h;
-                let chol = neg.cholesky()?;
-                let d = chol.solve(&g);
-                let decrement = g.dot(&d);
-                if decrement < 1e-14 {
-                    break;
-                }
-                // Fraction to the boundary, then backtracking on the barrier objective.
-                let mut alpha: f64 = 1.0;
-                for c in &cons {
-                    let ad: f64 = (0..NY).map(|k| c.0[k] * d[k]).sum();
-                    if ad < 0.0 {
-                        alpha = alpha.min(-0.99 * slack(&y, c) / ad);
-                    }
-                }
-                let barrier = |y: &SVector<f64, NY>| {
-                    phi0(y) + mu * cons.iter().map(|c| slack(y, c).ln()).sum::<f64>()
-                };
-                let f0 = barrier(&y);
-                let mut accepted = false;
-                for _ in 0..40 {
-                    let yn = y + alpha * d;
-                    if cons.iter().all(|c| slack(&yn, c) > 0.0)
-                        && barrier(&yn) >= f0 + 1e-4 * alpha * decrement
-                    {
-                        y = yn;
-                        accepted = true;
-                        break;
-                    }
-                    alpha *= 0.5;
-                }
-                if !accepted {
-                    break;
-                }
-            }
-            mu *= 0.1;
-        }
+        let y = solve_qp(&qh, &lin, y, qp)?;
         let mut out = [0.0; NV];
         out.copy_from_slice(&y.as_slice()[..NV]);
         Some(out)
     }
 }
 
+/// [-] The SLP stops once an accepted step gains less than this in `J` [m]: a hundredth of
+/// a millimetre of margin (or its worth in smoothness).
+const CONVERGED: f64 = 1e-5;
+
+/// Buffers of one transition search, allocated once and reused by every iteration.
+#[derive(Default)]
+struct Work {
+    cur: Sampled,
+    trial: Sampled,
+    jac: [Sampled; NV],
+    qp: QpWork,
+}
+
+/// Buffers of [`solve_qp`]: the constraints `(a_i, b_i)` and per-constraint slacks,
+/// multipliers and the steps of both (affine predictor and corrected).
+#[derive(Default)]
+pub(crate) struct QpWork {
+    cons: Vec<([f64; NY], f64)>,
+    s: Vec<f64>,
+    lam: Vec<f64>,
+    ds_aff: Vec<f64>,
+    dlam_aff: Vec<f64>,
+    ds: Vec<f64>,
+    dlam: Vec<f64>,
+}
+
+/// [m] Interior-point stopping tolerance on the mean complementarity `s . lambda / m` and
+/// on the dual residual: far below what a trust-region step needs.
+const QP_TOL: f64 = 1e-12;
+const QP_MAX_ITER: usize = 60;
+
+/// Maximises `lin . y - y^T Q y / 2` subject to `b_i + a_i . y >= 0` (`qp.cons`) from the
+/// strictly feasible `y0`, by Mehrotra's predictor-corrector primal-dual interior-point
+/// method (Nocedal & Wright, Numerical Optimization, 2nd ed., Algorithm 16.4 for convex
+/// QPs): each iteration solves the 7x7 normal equations `(Q + A^T S^-1 Lambda A) dy = r`
+/// by one Cholesky factorisation, for the affine direction and for the centred, corrected
+/// one, and takes one step length for primal and dual (fraction 0.99 to the boundary), so
+/// the iterates stay feasible. `None` if `y0` is not strictly feasible or the normal
+/// matrix is not positive definite. 10-25 iterations; no allocation once `qp` has grown
+/// to the problem's size.
+fn solve_qp(
+    q: &SMatrix<f64, NY, NY>,
+    lin: &SVector<f64, NY>,
+    mut y: SVector<f64, NY>,
+    qp: &mut QpWork,
+) -> Option<SVector<f64, NY>> {
+    let QpWork {
+        cons,
+        s,
+        lam,
+        ds_aff,
+        dlam_aff,
+        ds,
+        dlam,
+    } = qp;
+    let m = cons.len();
+    let dot = |a: &[f64; NY], y: &SVector<f64, NY>| (0..NY).map(|k| a[k] * y[k]).sum::<f64>();
+    s.clear();
+    s.extend(cons.iter().map(|c| c.1 + dot(&c.0, &y)));
+    if s.iter().any(|&x| x.is_nan() || x <= 0.0) {
+        return None;
+    }
+    // Multipliers on the central path of mu0 [m].
+    let mu0 = 1e-4;
+    lam.clear();
+    lam.extend(s.iter().map(|&x| mu0 / x));
+    for b in [&mut *ds_aff, &mut *dlam_aff, &mut *ds, &mut *dlam] {
+        b.clear();
+        b.resize(m, 0.0);
+    }
+    // The longest step in (0, 1] along (ds, dlam) keeping s, lambda >= (1 - frac) of theirs.
+    let max_step = |s: &[f64], lam: &[f64], ds: &[f64], dlam: &[f64], frac: f64| {
+        let mut alpha: f64 = 1.0;
+        for i in 0..s.len() {
+            if ds[i] < 0.0 {
+                alpha = alpha.min(-frac * s[i] / ds[i]);
+            }
+            if dlam[i] < 0.0 {
+                alpha = alpha.min(-frac * lam[i] / dlam[i]);
+            }
+        }
+        alpha
+    };
+    for _ in 0..QP_MAX_ITER {
+        // Minimise f = y^T Q y / 2 - lin . y: dual residual r_d = Q y - lin - A^T lambda.
+        let mut rd = q * y - lin;
+        let mut n = *q;
+        for (i, c) in cons.iter().enumerate() {
+            let a = SVector::<f64, NY>::from_row_slice(&c.0);
+            rd -= lam[i] * a;
+            n += (lam[i] / s[i]) * a * a.transpose();
+        }
+        let mu = s.iter().zip(lam.iter()).map(|(a, b)| a * b).sum::<f64>() / m as f64;
+        if mu < QP_TOL && rd.amax() < QP_TOL {
+            break;
+        }
+        let chol = n.cholesky()?;
+        // The Newton direction for complementarity targets `s_i lambda_i + r_c(i)`: dy from
+        // the normal equations, then ds = A dy and dlambda = (r_c - lambda ds) / s.
+        let direction = |rc: &dyn Fn(usize) -> f64, ds: &mut [f64], dlam: &mut [f64]| {
+            let mut r = -rd;
+            for (i, c) in cons.iter().enumerate() {
+                let a = SVector::<f64, NY>::from_row_slice(&c.0);
+                r += (rc(i) / s[i]) * a;
+            }
+            let dy = chol.solve(&r);
+            for (i, c) in cons.iter().enumerate() {
+                ds[i] = dot(&c.0, &dy);
+                dlam[i] = (rc(i) - lam[i] * ds[i]) / s[i];
+            }
+            dy
+        };
+        // Predictor (affine scaling): drive every s_i lambda_i to zero.
+        direction(&|i| -s[i] * lam[i], ds_aff, dlam_aff);
+        let alpha_aff = max_step(s, lam, ds_aff, dlam_aff, 1.0);
+        let mu_aff = (0..m)
+            .map(|i| (s[i] + alpha_aff * ds_aff[i]) * (lam[i] + alpha_aff * dlam_aff[i]))
+            .sum::<f64>()
+            / m as f64;
+        let sigma = (mu_aff / mu).powi(3).min(1.0);
+        // Corrector: centre on sigma mu and cancel the predictor's second-order term.
+        let dy = direction(
+            &|i| sigma * mu - s[i] * lam[i] - ds_aff[i] * dlam_aff[i],
+            ds,
+            dlam,
+        );
+        let alpha = max_step(s, lam, ds, dlam, 0.99);
+        y += alpha * dy;
+        for i in 0..m {
+            s[i] += alpha * ds[i];
+            lam[i] += alpha * dlam[i];
+        }
+    }
+    Some(y)
+}
+
 fn describe(v: &[f64; NV]) -> String {
     let parts: Vec<String> = v.iter().map(|x| format!("{x:.4}")).collect();
     format!("rest_x, knots_x, rest_z = {} m", parts.join(", "))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A separable QP with a known optimum: maximise `sum_k l_k y_k - q_k y_k^2 / 2` over
+    /// the box `|y_k| <= 1`, the last unknown (q = 0, l = 1) capped at 0.5: `y_k =
+    /// clamp(l_k / q_k, -1, 1)`, `y_m = 0.5`. The interior-point iterate approaches the
+    /// optimum to ~sqrt(QP_TOL) on active bounds; 1e-6 tests it.
+    #[test]
+    fn solve_qp_finds_the_optimum_of_a_separable_qp() {
+        let qk = [2.0, 1.0, 4.0, 0.5, 3.0, 1.0];
+        let lk = [1.0, -3.0, 0.4, 2.0, -0.9, 0.0];
+        let mut q = SMatrix::<f64, NY, NY>::zeros();
+        let mut lin = SVector::<f64, NY>::zeros();
+        for k in 0..NV {
+            q[(k, k)] = qk[k];
+            lin[k] = lk[k];
+        }
+        lin[NV] = 1.0;
+        let mut qp = QpWork::default();
+        for k in 0..NY {
+            let mut a = [0.0; NY];
+            a[k] = 1.0;
+            qp.cons.push((a, 1.0));
+            a[k] = -1.0;
+            qp.cons.push((a, if k == NV { 0.5 } else { 1.0 }));
+        }
+        let y = solve_qp(&q, &lin, SVector::zeros(), &mut qp).expect("solves");
+        for k in 0..NV {
+            let want = (lk[k] / qk[k]).clamp(-1.0, 1.0);
+            assert!((y[k] - want).abs() < 1e-6, "y[{k}] = {} vs {want}", y[k]);
+        }
+        assert!((y[NV] - 0.5).abs() < 1e-6, "m = {}", y[NV]);
+        // Not strictly feasible at the start: refused.
+        let mut y0 = SVector::<f64, NY>::zeros();
+        y0[0] = 1.0;
+        assert!(solve_qp(&q, &lin, y0, &mut qp).is_none());
+    }
 }

@@ -400,10 +400,10 @@ fn highest_hip_keeps_the_knee_bent_and_the_margin_above_its_floor() {
         "highest hip: H_hmin {:.4} H_hmax {:.4}, min knee {knee:.4}",
         high.hip_height_min, high.hip_height_max
     );
-    // 1 mm higher breaks a condition (the bisection's resolution is 0.1 mm).
+    // 2 mm higher breaks a condition (the bisection's resolution is 1 mm).
     let mut higher = high.clone();
-    higher.hip_height_min += 1e-3;
-    higher.hip_height_max += 1e-3;
+    higher.hip_height_min += 2e-3;
+    higher.hip_height_max += 2e-3;
     let broken = match plan(&b, &higher) {
         Err(_) => true,
         Ok(pt) => {

@@ -91,6 +91,21 @@ pub fn distribute(
     out
 }
 
+/// `d^p` for `d >= 0`, exact shortcuts for the exponents of linear (1), Hertz (1.5) and
+/// quadratic (2) springs (`powf` costs several times a square root).
+#[inline]
+fn power(d: f64, p: f64) -> f64 {
+    if p == 1.5 {
+        d * d.sqrt()
+    } else if p == 1.0 {
+        d
+    } else if p == 2.0 {
+        d * d
+    } else {
+        d.powf(p)
+    }
+}
+
 /// The shares `w_i (alpha + beta m_i)_+^p` for moment arms `m` [m], weights `w`, required
 /// arm `target` [m] (see the module docs), and the signed shares (negative for a lifted
 /// weighted point: `-w_i |alpha + beta m_i|^p`, same normalisation).
@@ -100,7 +115,16 @@ fn shares(
     target: f64,
     p: f64,
 ) -> ([f64; POINTS], [f64; POINTS]) {
-    let on: Vec<usize> = (0..POINTS).filter(|&k| w[k] > 0.0).collect();
+    let mut idx = [0usize; POINTS];
+    let mut count = 0;
+    for (k, &wk) in w.iter().enumerate() {
+        if wk > 0.0 {
+            idx[count] = k;
+            count += 1;
+        }
+    }
+    let on = &idx[..count];
+    let pow = |d: f64| power(d, p);
     let (lo, hi) = on
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| {
@@ -126,7 +150,7 @@ fn shares(
     let ut = (target - c) / half;
     // Start: the linear rule without positivity, made positive.
     let (mut sw, mut swu, mut swu2) = (0.0, 0.0, 0.0);
-    for &k in &on {
+    for &k in on {
         sw += w[k];
         swu += w[k] * u[k];
         swu2 += w[k] * u[k] * u[k];
@@ -136,7 +160,10 @@ fn shares(
     let mut beta = (sw * ut - swu) / spread;
     let phi = |al: f64, be: f64| -> f64 {
         on.iter()
-            .map(|&k| w[k] * (al + be * u[k]).max(0.0).powf(p + 1.0) / (p + 1.0))
+            .map(|&k| {
+                let d = (al + be * u[k]).max(0.0);
+                w[k] * d * pow(d) / (p + 1.0)
+            })
             .sum::<f64>()
             - al
             - be * ut
@@ -144,11 +171,11 @@ fn shares(
     for _ in 0..NEWTON_ITERATIONS {
         let (mut g0, mut g1) = (-1.0, -ut);
         let (mut h00, mut h01, mut h11) = (0.0, 0.0, 0.0);
-        for &k in &on {
+        for &k in on {
             let d = alpha + beta * u[k];
             if d > 0.0 {
-                let f = w[k] * d.powf(p);
-                let df = p * w[k] * d.powf(p - 1.0);
+                let f = w[k] * pow(d);
+                let df = p * f / d;
                 g0 += f;
                 g1 += f * u[k];
                 h00 += df;
@@ -165,10 +192,15 @@ fn shares(
         } else {
             (g0, g1)
         };
-        // Backtracking on the convex potential.
+        // Backtracking on the convex potential; near the solution (gradient below 1e-8, where
+        // Newton converges quadratically and the potential's decrease is below its rounding)
+        // the full step.
         let f0 = phi(alpha, beta);
         let mut t = 1.0;
-        while t > 1e-12 && phi(alpha - t * d0, beta - t * d1) > f0 - 1e-4 * t * (g0 * d0 + g1 * d1)
+        let near = g0.abs().max(g1.abs()) < 1e-8;
+        while !near
+            && t > 1e-12
+            && phi(alpha - t * d0, beta - t * d1) > f0 - 1e-4 * t * (g0 * d0 + g1 * d1)
         {
             t *= 0.5;
         }
@@ -178,7 +210,7 @@ fn shares(
     let signed: [f64; POINTS] = std::array::from_fn(|k| {
         if w[k] > 0.0 {
             let d = alpha + beta * u[k];
-            d.signum() * w[k] * d.abs().powf(p)
+            d.signum() * w[k] * pow(d.abs())
         } else {
             0.0
         }

@@ -313,8 +313,13 @@ impl GroundReference {
 
     /// The ankles `[right, left]` at `t` [s], lowered by the planned penetrations.
     pub fn ankles(&self, t: f64) -> [Motion2; 2] {
-        let body = self.pattern.body(t);
-        let mut out = body.ankles;
+        self.lowered(t, self.pattern.body(t).ankles)
+    }
+
+    /// The planned `ankles` at `t` [s] lowered by the corrections.
+    #[inline]
+    fn lowered(&self, t: f64, ankles: [Motion2; 2]) -> [Motion2; 2] {
+        let mut out = ankles;
         if let Some(c) = &self.corrections {
             let tt = t.clamp(0.0, self.pattern.duration());
             let rest = t != tt;
@@ -343,7 +348,7 @@ impl GroundReference {
     /// within the penetration of straight) is pulled to just within reach.
     pub fn eval(&self, t: f64) -> ReferenceState {
         let body = self.pattern.body(t);
-        let ankles = self.ankles(t);
+        let ankles = self.lowered(t, body.ankles);
         let biped = self.pattern.biped();
         let hip = body.hip;
         let mut q = [

@@ -177,13 +177,30 @@ impl UniformBSpline {
             (u, false)
         };
         let i = (uc.floor() as usize).min(self.n - 1);
+        // The four basis functions on the interval, at f = u - i in [0, 1] (beta at
+        // f + 1, f, f - 1, f - 2), expanded: no branches.
+        let f = uc - i as f64;
+        let g = 1.0 - f;
+        let (f2, f3) = (f * f, f * f * f);
+        let b = [
+            g * g * g / 6.0,
+            (3.0 * f3 - 6.0 * f2 + 4.0) / 6.0,
+            (-3.0 * f3 + 3.0 * f2 + 3.0 * f + 1.0) / 6.0,
+            f3 / 6.0,
+        ];
+        let b1 = [
+            -0.5 * g * g,
+            1.5 * f2 - 2.0 * f,
+            -1.5 * f2 + f + 0.5,
+            0.5 * f2,
+        ];
+        let b2 = [g, 3.0 * f - 2.0, 1.0 - 3.0 * f, f];
+        let c = &self.coef[i..i + 4];
         let (mut s, mut d, mut dd) = (0.0, 0.0, 0.0);
         for k in 0..4 {
-            let (b, b1, b2) = beta(uc - (i as f64 + k as f64 - 1.0));
-            let c = self.coef[i + k];
-            s += c * b;
-            d += c * b1;
-            dd += c * b2;
+            s += c[k] * b[k];
+            d += c[k] * b1[k];
+            dd += c[k] * b2[k];
         }
         if rest {
             (s, 0.0, 0.0)

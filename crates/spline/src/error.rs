@@ -68,4 +68,13 @@ pub enum SplineError {
         /// The non-finite coefficient.
         value: f64,
     },
+    /// A linear combination of splines was asked for splines on different knots (or of no
+    /// spline at all).
+    #[error(
+        "spline {index} of a linear combination has other knots than spline 0: a combination needs splines on the same knots"
+    )]
+    KnotsDiffer {
+        /// Index of the first spline whose knots differ (0: no spline given).
+        index: usize,
+    },
 }

@@ -119,6 +119,45 @@ impl CubicSpline {
         Self::with_end_conditions(knots, values, start.into(), end.into())
     }
 
+    /// The spline `sum_i w_i S_i` of `terms = [(w_i, S_i)]`, all on the same knots: a cubic
+    /// spline is linear in its data, so the combination is the spline of the combined
+    /// values and second derivatives (it interpolates `sum_i w_i f_ij` with the combined end
+    /// conditions). `w_i` [-] finite.
+    ///
+    /// Errors: no term or splines on different knots ([`SplineError::KnotsDiffer`]); a
+    /// non-finite weight or combined coefficient ([`SplineError::NonFinite`] on `values`).
+    pub fn combination(terms: &[(f64, &CubicSpline)]) -> Result<Self, SplineError> {
+        let Some(&(_, first)) = terms.first() else {
+            return Err(SplineError::KnotsDiffer { index: 0 });
+        };
+        if let Some(index) = terms.iter().position(|(_, s)| s.knots != first.knots) {
+            return Err(SplineError::KnotsDiffer { index });
+        }
+        let n = first.knots.len();
+        let mut values = vec![0.0; n];
+        let mut m = vec![0.0; n];
+        for &(w, s) in terms {
+            for j in 0..n {
+                values[j] += w * s.values[j];
+                m[j] += w * s.m[j];
+            }
+        }
+        for (j, (&v, &mj)) in values.iter().zip(&m).enumerate() {
+            if !(v.is_finite() && mj.is_finite()) {
+                return Err(SplineError::NonFinite {
+                    array: "values",
+                    index: j,
+                    value: if v.is_finite() { mj } else { v },
+                });
+            }
+        }
+        Ok(CubicSpline {
+            knots: first.knots.clone(),
+            values,
+            m,
+        })
+    }
+
     /// Spline through `(knots[j], values[j])` with a prescribed first ([`EndCondition::Slope`],
     /// [f/t]) or second ([`EndCondition::Curvature`], [f/t^2]) derivative at each end.
     ///

@@ -410,3 +410,81 @@ proptest! {
         check_reproduces(&s, [a, b, 0.0, 0.0]);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+
+    /// A linear combination of splines on the same knots is the spline of the combined data
+    /// and end conditions (the spline is linear in them): same values, slopes and
+    /// curvatures as building it from the combined data, to the solve's rounding.
+    #[test]
+    fn a_combination_is_the_spline_of_the_combined_data(
+        t in knots_strategy(2),
+        fa in prop::collection::vec(-10.0..10.0f64, 16),
+        fb in prop::collection::vec(-10.0..10.0f64, 16),
+        wa in -3.0..3.0f64,
+        wb in -3.0..3.0f64,
+        sa in -5.0..5.0f64,
+        sb in -5.0..5.0f64,
+    ) {
+        let n = t.len();
+        let (fa, fb) = (&fa[..n], &fb[..n]);
+        let a = CubicSpline::with_end_conditions(
+            &t, fa, EndCondition::Slope(sa), EndCondition::Curvature(0.0)).unwrap();
+        let b = CubicSpline::with_end_conditions(
+            &t, fb, EndCondition::Slope(sb), EndCondition::Curvature(0.0)).unwrap();
+        let c = CubicSpline::combination(&[(wa, &a), (wb, &b)]).unwrap();
+        let f: Vec<f64> = fa.iter().zip(fb).map(|(x, y)| wa * x + wb * y).collect();
+        let direct = CubicSpline::with_end_conditions(
+            &t, &f, EndCondition::Slope(wa * sa + wb * sb), EndCondition::Curvature(0.0)).unwrap();
+        // The natural scales of the combination's terms (the combined data may cancel).
+        let (sa_, sb_) = (scales(&a), scales(&b));
+        let p = wa.abs() * sa_.0 + wb.abs() * sb_.0;
+        let d = wa.abs() * sa_.1 + wb.abs() * sb_.1;
+        let dd = wa.abs() * sa_.2 + wb.abs() * sb_.2;
+        let (span0, span1) = (t[0], t[n - 1]);
+        for k in 0..=20 {
+            let x = span0 + (span1 - span0) * k as f64 / 20.0;
+            let (u, v) = (c.eval(x), direct.eval(x));
+            // Both are solves of the same system up to rounding: SOLVE_REL of the terms'
+            // natural scales.
+            prop_assert!((u.0 - v.0).abs() <= SOLVE_REL * p, "S at {x}: {u:?} {v:?}");
+            prop_assert!((u.1 - v.1).abs() <= SOLVE_REL * d, "S' at {x}: {u:?} {v:?}");
+            prop_assert!((u.2 - v.2).abs() <= SOLVE_REL * dd, "S'' at {x}: {u:?} {v:?}");
+        }
+    }
+}
+
+#[test]
+fn a_combination_needs_the_same_knots() {
+    use walkspec_spline::SplineError;
+    let a = CubicSpline::new(
+        &[0.0, 1.0, 2.0],
+        &[0.0, 1.0, 0.0],
+        Boundary::Natural,
+        Boundary::Natural,
+    )
+    .unwrap();
+    let b = CubicSpline::new(
+        &[0.0, 1.5, 2.0],
+        &[0.0, 1.0, 0.0],
+        Boundary::Natural,
+        Boundary::Natural,
+    )
+    .unwrap();
+    assert_eq!(
+        CubicSpline::combination(&[(1.0, &a), (2.0, &b)]),
+        Err(SplineError::KnotsDiffer { index: 1 })
+    );
+    assert_eq!(
+        CubicSpline::combination(&[]),
+        Err(SplineError::KnotsDiffer { index: 0 })
+    );
+    assert!(matches!(
+        CubicSpline::combination(&[(f64::NAN, &a)]),
+        Err(SplineError::NonFinite {
+            array: "values",
+            ..
+        })
+    ));
+}
