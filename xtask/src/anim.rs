@@ -1,6 +1,8 @@
 //! The default walk as a moving stick figure (the paper's Fig. 6 made to move): an animated
-//! GIF drawn with plotters' `bitmap_gif` from the simulated coordinates, with the ground
-//! reaction forces as arrows at the contact points.
+//! GIF of frames drawn with plotters from the simulated coordinates, with the ground
+//! reaction forces as arrows at the contact points. One palette (NeuQuant, trained on a few
+//! frames) serves every frame, each pixel mapped through a 15-bit colour table: a tenth of
+//! the time of quantising every frame on its own, as plotters' GIF backend does.
 
 use std::path::Path;
 
@@ -206,18 +208,67 @@ pub(crate) fn write_gif(
     let times = frame_times(&motion.t);
     let sticks: Vec<Stick> = motion.q.iter().map(|q| stick(robot, q)).collect();
     let view = view_of(&sticks);
-    let delay_ms = (1000.0 / FPS).round() as u32;
-    {
-        let root = BitMapBackend::gif(gif, SIZE, delay_ms)
-            .map_err(|e| anyhow!("cannot start {}: {e:?}", gif.display()))?
-            .into_drawing_area();
-        for &time in &times {
-            let k = nearest(&motion.t, time);
+    let (w, h) = (SIZE.0 as usize, SIZE.1 as usize);
+    let render = |time: f64| -> anyhow::Result<Vec<u8>> {
+        let k = nearest(&motion.t, time);
+        let mut rgb = vec![0u8; 3 * w * h];
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
             draw_frame(&root, &view, &sticks[k], &motion.force[k], time)?;
             root.present()
-                .map_err(|e| anyhow!("writing {} failed: {e:?}", gif.display()))?;
+                .map_err(|e| anyhow!("drawing a frame failed: {e:?}"))?;
+        }
+        Ok(rgb)
+    };
+    // The palette from the first, the middle and the last frame (RGBA for NeuQuant).
+    let mut sample = Vec::with_capacity(3 * 4 * w * h);
+    for &i in &[0, times.len() / 2, times.len() - 1] {
+        for px in render(times[i])?.chunks_exact(3) {
+            sample.extend_from_slice(&[px[0], px[1], px[2], 255]);
         }
     }
+    let nq = color_quant::NeuQuant::new(10, 256, &sample);
+    let palette = nq.color_map_rgb();
+    // 15-bit colour -> palette index, filled as colours appear (u16::MAX: not yet).
+    let mut table = vec![u16::MAX; 1 << 15];
+    let file =
+        std::fs::File::create(gif).map_err(|e| anyhow!("cannot create {}: {e}", gif.display()))?;
+    let mut enc = ::gif::Encoder::new(
+        std::io::BufWriter::new(file),
+        SIZE.0 as u16,
+        SIZE.1 as u16,
+        &palette,
+    )
+    .map_err(|e| anyhow!("cannot start {}: {e}", gif.display()))?;
+    enc.set_repeat(::gif::Repeat::Infinite)
+        .map_err(|e| anyhow!("writing {} failed: {e}", gif.display()))?;
+    let delay = (100.0 / FPS).round() as u16;
+    let mut indices = vec![0u8; w * h];
+    for &time in &times {
+        let rgb = render(time)?;
+        for (out, px) in indices.iter_mut().zip(rgb.chunks_exact(3)) {
+            let key = (usize::from(px[0] >> 3) << 10)
+                | (usize::from(px[1] >> 3) << 5)
+                | usize::from(px[2] >> 3);
+            if table[key] == u16::MAX {
+                table[key] = nq.index_of(&[px[0], px[1], px[2], 255]) as u16;
+            }
+            *out = table[key] as u8;
+        }
+        let frame = ::gif::Frame {
+            width: SIZE.0 as u16,
+            height: SIZE.1 as u16,
+            delay,
+            buffer: std::borrow::Cow::Borrowed(&indices),
+            ..Default::default()
+        };
+        enc.write_frame(&frame)
+            .map_err(|e| anyhow!("writing {} failed: {e}", gif.display()))?;
+    }
+    use std::io::Write as _;
+    enc.into_inner()
+        .and_then(|mut w| w.flush())
+        .map_err(|e| anyhow!("writing {} failed: {e}", gif.display()))?;
     let root = BitMapBackend::new(still, SIZE).into_drawing_area();
     let k = nearest(&motion.t, still_at);
     draw_frame(&root, &view, &sticks[k], &motion.force[k], motion.t[k])?;

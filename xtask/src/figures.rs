@@ -6,7 +6,6 @@
 //! Everything written to files is a function of the inputs alone (no times, no thread
 //! counts): the data files are byte-identical whatever `--jobs` is. Timing goes to stdout.
 
-use std::cell::RefCell;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -14,7 +13,6 @@ use std::time::Instant;
 use anyhow::{Context, anyhow, bail};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
-use walkspec_actuator::JointKind;
 use walkspec_gait::{Phase, WalkParams};
 use walkspec_pipeline::{
     HipMode, Inputs, PipelineError, PointOutcome, Results, SweepPoint, SweepSpec, expand, run,
@@ -23,11 +21,47 @@ use walkspec_pipeline::{
 
 use crate::anim::{self, Motion};
 use crate::plots::{self, Cycle};
-use crate::report::{self, FigureRows};
-use crate::rows::{self, JOINTS, Measured, PARAMS, Row, short};
+use crate::report::{self, FigureRows, SetReport};
+use crate::rows::{self, Detail, JOINTS, Measured, PARAMS, Row, short};
 
 /// The figures, in order.
 pub(crate) const FIGURES: [&str; 3] = ["fig7", "fig8", "fig9"];
+
+/// A gait set: how the sweep points' walks are read, and the suffix of its files.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct GaitSet {
+    /// Appended to the figure's name in file names (`fig7` + `_paper`).
+    pub(crate) suffix: &'static str,
+    /// Heading in the report.
+    pub(crate) title: &'static str,
+    /// The paper's timing ([`WalkParams::paper_timing`]) instead of the walk's own.
+    paper: bool,
+}
+
+/// The default (consistent) gait, then the paper's simultaneous timing.
+pub(crate) const SETS: [GaitSet; 2] = [
+    GaitSet {
+        suffix: "",
+        title: "Default gait: sequential heel-toe, pivot-aware margin",
+        paper: false,
+    },
+    GaitSet {
+        suffix: "_paper",
+        title: "The paper's timing: simultaneous pivots, sole-hull margin",
+        paper: true,
+    },
+];
+
+impl GaitSet {
+    /// The point as this set runs it.
+    fn apply(&self, p: &SweepPoint) -> SweepPoint {
+        let mut p = p.clone();
+        if self.paper {
+            p.walk = p.walk.paper_timing();
+        }
+        p
+    }
+}
 
 /// What to run and where to write it.
 #[derive(Debug, Clone, PartialEq)]
@@ -62,8 +96,8 @@ pub(crate) struct Summary {
     pub(crate) files: Vec<PathBuf>,
     /// Per figure: name, points, failed points (sweep and dense together).
     pub(crate) figures: Vec<(String, usize, usize)>,
-    /// The claims table.
-    pub(crate) claims: Vec<report::Claim>,
+    /// The claims of each gait set (in [`SETS`] order), with the set's title.
+    pub(crate) claims: Vec<(&'static str, report::Claim)>,
     /// Sweep points run.
     pub(crate) points: usize,
     /// [s] Wall time of the sweep points alone.
@@ -168,6 +202,13 @@ fn to_row(outcome: &PointOutcome) -> anyhow::Result<Row> {
                 x_ed: s.x_ed,
                 margin: s.margin_steady,
                 peaks,
+                detail: Some(Detail {
+                    sites: s.peak_sites,
+                    base: s.base_deviation,
+                    events: s.tracking.worst_event_offset(),
+                    cop: s.tracking.cop.fraction(),
+                    torque: s.tracking.worst_torque_disagreement(),
+                }),
             })
         }
         Err(reason) => {
@@ -189,20 +230,6 @@ fn to_row(outcome: &PointOutcome) -> anyhow::Result<Row> {
     })
 }
 
-/// The inputs of one sweep point (the walk after a `Highest` hip adjustment).
-fn point_inputs(base: &Inputs, p: &SweepPoint) -> anyhow::Result<Inputs> {
-    let walk = match p.hip {
-        HipMode::Fixed => p.walk.clone(),
-        HipMode::Highest { min_knee_bend } => {
-            walkspec_gait::highest_hip(&base.robot, &p.walk, min_knee_bend)?
-        }
-    };
-    Ok(Inputs {
-        walk,
-        ..base.clone()
-    })
-}
-
 /// Which legs the plan has on the ground in `phase`.
 fn phase_text(phase: Phase) -> &'static str {
     match phase {
@@ -213,54 +240,34 @@ fn phase_text(phase: Phase) -> &'static str {
     }
 }
 
-/// Where the peak of `quantity` at `joint` sits in a full run: which leg, when, in which
-/// phase, whether that leg stands or swings.
-pub(crate) fn locate_peak(results: &Results, step: f64, quantity: usize, joint: usize) -> String {
-    let kind = JointKind::ALL[joint];
-    let pair = kind.joints().map(|j| &results.specs.steady[j.index()]);
-    let peak = |s: &walkspec_actuator::JointSpec| match quantity {
-        0 => s.peak_torque,
-        1 => s.peak_speed,
-        _ => s.peak_power,
-    };
-    let (side, p) = if peak(pair[0]).value >= peak(pair[1]).value {
-        ("right", peak(pair[0]))
+/// Where the peak of `quantity` at `joint` sits (from the point's [`Detail`]): which leg,
+/// when, in which phase, whether that leg stands or swings, and the simulated ground force
+/// on each foot then (a swing foot touching the ground shows).
+pub(crate) fn locate_peak(row: &Row, quantity: usize, joint: usize) -> Option<String> {
+    let site = row.outcome.as_ref().ok()?.detail.as_ref()?.sites[quantity][joint];
+    let side = if site.joint.index() < 3 {
+        "right"
     } else {
-        ("left", peak(pair[1]))
+        "left"
     };
-    let samples = &results.trajectory.samples;
-    let i = samples
-        .partition_point(|s| s.t < p.time)
-        .min(samples.len().saturating_sub(1));
-    let phase = samples.get(i).map_or(Phase::Stand, |s| s.phase);
-    let role = match (phase, side) {
+    let role = match (site.phase, side) {
         (Phase::SingleRight, "right") | (Phase::SingleLeft, "left") => "its stance leg",
         (Phase::SingleRight, _) | (Phase::SingleLeft, _) => "its swing leg",
         (Phase::Double, _) => "both feet down",
         (Phase::Stand, _) => "standing",
     };
-    let into = ((p.time - results.steady_window.0) / step).rem_euclid(1.0) * 100.0;
-    // The simulated ground force on each foot then (a swing foot touching the ground shows).
-    let sim = &results.simulation;
-    let k = sim
-        .t
-        .partition_point(|&t| t < p.time)
-        .min(sim.t.len().saturating_sub(1));
-    let feet = sim.contact_force.get(k).map_or(String::new(), |f| {
-        format!(
-            "; simulated ground force on the feet R {:.0} N, L {:.0} N",
-            f[0][1] + f[1][1],
-            f[2][1] + f[3][1]
-        )
-    });
-    format!(
-        "{side} {} at t = {} s, {:.0} % into its step, {}, {role}; signed value {}{feet}",
+    Some(format!(
+        "{side} {} at t = {} s, {:.0} % into its step, {}, {role}, above 90 % for {:.0} ms; \
+         signed value {}; simulated ground force on the feet R {:.0} N, L {:.0} N",
         JOINTS[joint],
-        short(p.time),
-        into,
-        phase_text(phase),
-        short(p.signed)
-    )
+        short(site.time),
+        100.0 * site.into_step,
+        phase_text(site.phase),
+        1e3 * site.duration,
+        short(site.signed),
+        site.feet_force[0],
+        site.feet_force[1]
+    ))
 }
 
 /// One steady cycle (2 T_c from the steady window's start) of a run.
@@ -358,10 +365,15 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
     let base = Inputs::huang1999();
     let step = base.walk.step_period;
 
-    // Every point of every figure in one parallel run (better load balance).
-    let all: Vec<SweepPoint> = sweeps
+    // Every point of every figure of both gait sets in one parallel run (better load
+    // balance).
+    let all: Vec<SweepPoint> = SETS
         .iter()
-        .flat_map(|s| s.points.iter().chain(&s.dense).cloned())
+        .flat_map(|set| {
+            sweeps
+                .iter()
+                .flat_map(move |s| s.points.iter().chain(&s.dense).map(move |p| set.apply(p)))
+        })
         .collect();
     let bar = if opts.progress {
         ProgressBar::with_draw_target(Some(all.len() as u64), ProgressDrawTarget::stderr())
@@ -432,79 +444,60 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
         clock = Instant::now();
     };
 
-    // Rows per figure.
+    // Rows per figure, set by set.
     let mut figs: Vec<Fig<'_>> = Vec::new();
     let mut offset = 0;
-    for sw in &sweeps {
-        let (n, m) = (sw.points.len(), sw.dense.len());
-        let outcomes_of = &outcomes[offset..offset + n];
-        let rows = outcomes_of
-            .iter()
-            .map(to_row)
-            .collect::<anyhow::Result<Vec<_>>>()?;
-        let dense = outcomes[offset + n..offset + n + m]
-            .iter()
-            .map(to_row)
-            .collect::<anyhow::Result<Vec<_>>>()?;
-        offset += n + m;
-        figs.push(Fig {
-            sweep: sw,
-            outcomes: outcomes_of,
-            rows,
-            dense,
-        });
+    for set in &SETS {
+        for sw in &sweeps {
+            let (n, m) = (sw.points.len(), sw.dense.len());
+            let rows = outcomes[offset..offset + n]
+                .iter()
+                .map(to_row)
+                .collect::<anyhow::Result<Vec<_>>>()?;
+            let dense = outcomes[offset + n..offset + n + m]
+                .iter()
+                .map(to_row)
+                .collect::<anyhow::Result<Vec<_>>>()?;
+            offset += n + m;
+            figs.push(Fig {
+                set: *set,
+                sweep: sw,
+                rows,
+                dense,
+            });
+        }
     }
 
-    // Pass 1: which points the claims need rerun in full to say where a peak sits.
-    let wanted: RefCell<Vec<(usize, usize)>> = RefCell::default();
-    for (f, fig) in figs.iter().enumerate() {
-        let record = |row: &Row, _: usize, _: usize| -> Option<String> {
-            let k = fig.rows.iter().position(|r| std::ptr::eq(r, row))?;
-            let mut w = wanted.borrow_mut();
-            if !w.contains(&(f, k)) {
-                w.push((f, k));
-            }
-            None
-        };
-        report::claims(&[fig.figure_rows()], &record);
-    }
-    let wanted = wanted.into_inner();
-
-    // Those reruns, in parallel (input order, deterministic).
+    // The claims of each set, with the peaks located from the points' details.
+    let locate = |row: &Row, quantity: usize, joint: usize| locate_peak(row, quantity, joint);
+    let set_claims: Vec<Vec<report::Claim>> = SETS
+        .iter()
+        .map(|set| {
+            let rows: Vec<FigureRows<'_>> = figs
+                .iter()
+                .filter(|f| f.set == *set)
+                .map(Fig::figure_rows)
+                .collect();
+            report::claims(&rows, &locate)
+        })
+        .collect();
+    let claims: Vec<(&'static str, report::Claim)> = SETS
+        .iter()
+        .zip(&set_claims)
+        .flat_map(|(set, cs)| cs.iter().map(|c| (set.title, c.clone())))
+        .collect();
+    lap("claims", &mut stages);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .map_err(|e| anyhow!("cannot start {threads} worker threads: {e}"))?;
-    let reruns: Vec<Option<(Results, f64)>> = pool.install(|| {
-        wanted
-            .par_iter()
-            .map(|&(f, k)| {
-                let inputs = point_inputs(&base, &figs[f].outcomes[k].point).ok()?;
-                let results = run(&inputs).ok()?;
-                Some((results, inputs.walk.step_period))
-            })
-            .collect()
-    });
-    lap("peak reruns", &mut stages);
-
-    // Pass 2: the claims, with the peaks located.
-    let mut claims = Vec::new();
-    for (f, fig) in figs.iter().enumerate() {
-        let locate = |row: &Row, quantity: usize, joint: usize| -> Option<String> {
-            let k = fig.rows.iter().position(|r| std::ptr::eq(r, row))?;
-            let i = wanted.iter().position(|&w| w == (f, k))?;
-            let (results, step) = reruns[i].as_ref()?;
-            Some(locate_peak(results, *step, quantity, joint))
-        };
-        claims.extend(report::claims(&[fig.figure_rows()], &locate));
-    }
 
     // Data files and the report (cheap, serial).
     let mut files = Vec::new();
     let mut figures = Vec::new();
     for fig in &figs {
-        let name = &fig.sweep.name;
-        let with_hip = name == "fig9";
+        let name = &fig.name();
+        let with_hip = fig.sweep.name == "fig9";
         let stem = opts.out.join(name);
         write(
             &stem.with_extension("csv"),
@@ -529,8 +522,21 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
             .count();
         figures.push((name.clone(), fig.rows.len() + fig.dense.len(), failed));
     }
-    let report_rows: Vec<FigureRows<'_>> = figs.iter().map(Fig::figure_rows).collect();
-    let md = report::markdown(&report_rows, &claims, &settings_text(&base, &sweeps)?);
+    let set_reports: Vec<SetReport<'_>> = SETS
+        .iter()
+        .zip(&set_claims)
+        .map(|(set, claims)| SetReport {
+            title: set.title,
+            suffix: set.suffix,
+            figures: figs
+                .iter()
+                .filter(|f| f.set == *set)
+                .map(Fig::figure_rows)
+                .collect(),
+            claims,
+        })
+        .collect();
+    let md = report::markdown(&set_reports, &settings_text(&base, &sweeps)?);
     write(&opts.out.join("report.md"), &md, &mut files)?;
 
     // The drawings, in parallel: one task per file group.
@@ -548,16 +554,17 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
         Box::new(|| plots::zmp_series(&zmp_stem, &cycle)),
     ));
     for fig in &figs {
-        let stem = opts.out.join(&fig.sweep.name);
+        let stem = opts.out.join(fig.name());
+        let title = fig.title();
         tasks.push((
-            fig.sweep.name.clone(),
-            Box::new(move || plots::bar_grid(&stem, &fig.sweep.title, &fig.rows)),
+            fig.name(),
+            Box::new(move || plots::bar_grid(&stem, &title, &fig.rows)),
         ));
         if !fig.dense.is_empty() {
-            let dstem = opts.out.join(format!("{}_dense", fig.sweep.name));
-            let title = format!("{} (dense)", fig.sweep.title);
+            let dstem = opts.out.join(format!("{}_dense", fig.name()));
+            let title = format!("{} (dense)", fig.title());
             tasks.push((
-                format!("{}_dense", fig.sweep.name),
+                format!("{}_dense", fig.name()),
                 Box::new(move || plots::curve_grid(&dstem, &title, &fig.dense)),
             ));
         }
@@ -595,15 +602,29 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
     })
 }
 
-/// One figure's sweep, outcomes and rows.
+/// One figure of one gait set: its sweep and rows.
 struct Fig<'a> {
+    set: GaitSet,
     sweep: &'a Sweep,
-    outcomes: &'a [PointOutcome],
     rows: Vec<Row>,
     dense: Vec<Row>,
 }
 
 impl Fig<'_> {
+    /// `fig7`, `fig7_paper`, ...: the stem of its files.
+    fn name(&self) -> String {
+        format!("{}{}", self.sweep.name, self.set.suffix)
+    }
+
+    /// The plot title: the sweep's, with the paper's timing named.
+    fn title(&self) -> String {
+        if self.set.paper {
+            format!("{} (paper timing)", self.sweep.title)
+        } else {
+            self.sweep.title.clone()
+        }
+    }
+
     fn figure_rows(&self) -> FigureRows<'_> {
         FigureRows {
             name: &self.sweep.name,
@@ -634,8 +655,13 @@ pub(crate) fn command(root: &Path, flags: &crate::flags::ReproduceFigures) -> an
     }
     println!();
     println!("claim                                                              verdict");
-    for c in &s.claims {
-        let mut text = format!("{} {}", c.figure, c.claim);
+    for (set, c) in &s.claims {
+        let tag = if set.starts_with("The paper") {
+            " (paper)"
+        } else {
+            ""
+        };
+        let mut text = format!("{}{tag} {}", c.figure, c.claim);
         if text.len() > 66 {
             text.truncate(63);
             text.push_str("...");
@@ -708,16 +734,23 @@ mod tests {
         let two = scratch("figures-2");
         let s1 = reproduce(&root(), &options(one.clone(), 1)).unwrap();
         let s2 = reproduce(&root(), &options(two.clone(), 2)).unwrap();
-        assert_eq!(s1.points, 12, "2 points x (sweep + dense) x 3 figures");
+        assert_eq!(
+            s1.points, 24,
+            "2 points x (sweep + dense) x 3 figures x 2 gait sets"
+        );
         assert_eq!(s1.files.len(), s2.files.len());
-        for name in FIGURES {
+        for name in FIGURES
+            .iter()
+            .flat_map(|f| SETS.map(|set| format!("{f}{}", set.suffix)))
+        {
+            let fig9 = name.starts_with("fig9");
             for stem in [name.to_string(), format!("{name}_dense")] {
                 let csv = one.join(format!("{stem}.csv"));
                 let text = fs::read_to_string(&csv).unwrap();
                 let mut reader = csv::Reader::from_reader(text.as_bytes());
                 let head: Vec<String> =
                     reader.headers().unwrap().iter().map(String::from).collect();
-                assert_eq!(head, rows::header(name == "fig9"), "{stem}");
+                assert_eq!(head, rows::header(fig9), "{stem}");
                 let records: Vec<csv::StringRecord> =
                     reader.records().collect::<Result<_, _>>().unwrap();
                 assert_eq!(records.len(), 2, "{stem}: one row per point");
@@ -726,11 +759,7 @@ mod tests {
                     assert_eq!(r.len(), head.len());
                     if &r[status] == "ok" {
                         // Every number of a successful row parses and is finite.
-                        for field in r
-                            .iter()
-                            .skip(if name == "fig9" { 2 } else { 1 })
-                            .take(status - 2)
-                        {
+                        for field in r.iter().skip(if fig9 { 2 } else { 1 }).take(status - 2) {
                             assert!(field.parse::<f64>().unwrap().is_finite(), "{stem}: {field}");
                         }
                     }
@@ -764,6 +793,14 @@ mod tests {
             &fs::read(two.join("report.md")).unwrap()[..]
         );
         assert!(report.contains("| figure | claim | rule | measured | verdict |"));
+        for set in SETS {
+            assert!(
+                report.contains(&format!("## {}", set.title)),
+                "{}",
+                set.title
+            );
+        }
+        assert!(report.contains("### Did the simulated robot walk the plan?"));
         for f in &s1.files {
             assert!(f.is_file(), "{} listed but missing", f.display());
         }

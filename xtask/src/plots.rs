@@ -561,6 +561,7 @@ mod tests {
                     x_ed: 0.1,
                     margin: 0.02,
                     peaks: [[100.0, 200.0, 50.0], [4.0, 5.0, 3.0], [300.0, 250.0, 100.0]],
+                    detail: None,
                 })
             } else {
                 Err("unreachable".into())

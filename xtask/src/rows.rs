@@ -25,6 +25,27 @@ pub(crate) struct Measured {
     /// `peaks[quantity][joint]`: peak |torque| [N m], |speed| [rad/s], |power| [W] of hip,
     /// knee, ankle over the steady steps, the larger of the two legs.
     pub(crate) peaks: [[f64; 3]; 3],
+    /// Where the peaks sit and how well the simulation walked the plan (`None` in tests
+    /// that build rows by hand).
+    pub(crate) detail: Option<Detail>,
+}
+
+/// What a sweep point says beyond its CSV row: where each peak sits and how well the
+/// simulated robot walked the plan.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Detail {
+    /// `[quantity][joint]`, as [`Measured::peaks`].
+    pub(crate) sites: [[walkspec_pipeline::PeakSite; 3]; 3],
+    /// How far the simulated base strayed from the plan.
+    pub(crate) base: walkspec_pipeline::BaseDeviation,
+    /// [s] The largest |seen - planned| contact event time (infinite: an event not seen).
+    pub(crate) events: f64,
+    /// [-] Fraction of the single-support samples (20 ms from a phase change) with the
+    /// centre of pressure within 1 cm of the planned ZMP.
+    pub(crate) cop: f64,
+    /// [-] Largest `|simulated / estimated - 1|` of the torques: single-support peak,
+    /// whole-walk peak, steady RMS.
+    pub(crate) torque: [f64; 3],
 }
 
 /// One sweep point: where it comes from, the walk parameters it used and its outcome.
@@ -197,6 +218,7 @@ mod tests {
                     x_ed: 0.05,
                     margin: 0.02,
                     peaks: [[1.0, 2.0, 3.0], [4.0, 5.0, 6.0], [7.0, 8.0, 9.5]],
+                    detail: None,
                 })
             } else {
                 Err("leg, too short".into())

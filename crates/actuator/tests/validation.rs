@@ -116,7 +116,7 @@ fn bad_windows_and_step_period() {
 #[test]
 fn catalogue_fixture_loads() {
     let motors = load_motors_ron(CATALOGUE).unwrap();
-    assert_eq!(motors.len(), 3);
+    assert_eq!(motors.len(), 5);
     for m in &motors {
         m.validate().unwrap();
         // Every entry states a rated point inside its own torque-speed line.

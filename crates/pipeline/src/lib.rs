@@ -41,8 +41,8 @@ pub use check::{
 pub use error::{PipelineError, Stage};
 pub use estimate::{Estimate, StateEstimate, estimate, estimate_state};
 pub use run::{
-    BaseDeviation, Inputs, KindSummary, PeakContext, PointSummary, Results, Workspace, run,
-    run_pattern, run_with,
+    BaseDeviation, Inputs, KindSummary, PeakContext, PeakSite, PointSummary, Results, Workspace,
+    run, run_pattern, run_with,
 };
 pub use sweep::{
     FALL_PITCH, HipMode, PointOutcome, SweepPoint, SweepSeries, SweepSpec, expand, expand_for,

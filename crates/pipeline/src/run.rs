@@ -384,6 +384,73 @@ impl PeakContext {
     }
 }
 
+/// Where one kind's peak of one quantity sits, for a sweep point (what a report needs to
+/// explain a trend without rerunning the point).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeakSite {
+    /// The joint (right or left) that sets the peak (the right one on a tie).
+    pub joint: JointName,
+    /// The peak |x| [N m, rad/s or W].
+    pub value: f64,
+    /// The signed value there [N m, rad/s or W].
+    pub signed: f64,
+    /// [s] When.
+    pub time: f64,
+    /// [s] How long |x| stays above 90 % of the peak.
+    pub duration: f64,
+    /// The planned phase then.
+    pub phase: Phase,
+    /// [-] How far into its step, in `[0, 1)` (from the steady window's start, in steps).
+    pub into_step: f64,
+    /// [N] The simulated vertical ground force on the right and the left foot then.
+    pub feet_force: [f64; 2],
+}
+
+impl PeakSite {
+    /// `[quantity][kind]` sites of the steady window: quantity 0 torque, 1 speed, 2 power;
+    /// kind hip, knee, ankle.
+    pub fn of(results: &Results, step_period: f64) -> [[PeakSite; 3]; 3] {
+        let sim = &results.simulation;
+        let steady = &results.specs.steady;
+        std::array::from_fn(|quantity| {
+            JointKind::ALL.map(|kind| {
+                let pick = |j: JointName| {
+                    let s = &steady[j.index()];
+                    match quantity {
+                        0 => s.peak_torque,
+                        1 => s.peak_speed,
+                        _ => s.peak_power,
+                    }
+                };
+                let [jr, jl] = kind.joints();
+                let (joint, p) = if pick(jr).value >= pick(jl).value {
+                    (jr, pick(jr))
+                } else {
+                    (jl, pick(jl))
+                };
+                let k = sim
+                    .t
+                    .partition_point(|&t| t < p.time)
+                    .min(sim.t.len().saturating_sub(1));
+                let feet_force = sim
+                    .contact_force
+                    .get(k)
+                    .map_or([0.0; 2], |f| [f[0][1] + f[1][1], f[2][1] + f[3][1]]);
+                PeakSite {
+                    joint,
+                    value: p.value,
+                    signed: p.signed,
+                    time: p.time,
+                    duration: p.duration,
+                    phase: results.pattern.eval(p.time).phase,
+                    into_step: ((p.time - results.steady_window.0) / step_period).rem_euclid(1.0),
+                    feet_force,
+                }
+            })
+        })
+    }
+}
+
 /// Per joint kind, the larger-of-the-two-legs figures of one window.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KindSummary {
@@ -463,9 +530,10 @@ pub struct PointSummary {
     pub x_sd: f64,
     /// [m] The searched x_ed (hip ahead of the stance ankle at its end).
     pub x_ed: f64,
-    /// [m] ZMP stability margin (sole hull) over the steady steps.
+    /// [m] ZMP stability margin under the walk's rule (`search.rule`: pivot-aware by
+    /// default, sole hull for the paper's timing) over the steady steps.
     pub margin_steady: f64,
-    /// [m] ZMP stability margin (sole hull) over the whole walk.
+    /// [m] The same over the whole walk, standing to standing.
     pub margin_whole: f64,
     /// Hip, knee, ankle over the steady window, from the simulated torques.
     pub steady: [KindSummary; 3],
@@ -473,6 +541,10 @@ pub struct PointSummary {
     pub estimate_steady: [KindSummary; 3],
     /// How far the simulated base strayed from the planned hip.
     pub base_deviation: BaseDeviation,
+    /// Whether the simulated robot walked the plan (events, centre of pressure, torques).
+    pub tracking: Tracking,
+    /// `[quantity][kind]`: where the steady peaks of torque, speed and power sit.
+    pub peak_sites: [[PeakSite; 3]; 3],
 }
 
 impl PointSummary {
@@ -503,6 +575,8 @@ impl PointSummary {
             steady: KindSummary::of(&results.specs.steady, &results.pattern),
             estimate_steady,
             base_deviation: results.base_deviation,
+            tracking: results.tracking.clone(),
+            peak_sites: PeakSite::of(results, inputs.walk.step_period),
         })
     }
 }

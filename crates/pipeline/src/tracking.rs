@@ -130,6 +130,21 @@ impl Tracking {
         })
     }
 
+    /// [-] Over the six joints, the largest `|simulated / estimated - 1|` of the
+    /// single-support peak, the whole-walk peak and the steady RMS torque.
+    pub fn worst_torque_disagreement(&self) -> [f64; 3] {
+        let worst = |f: fn(&TorqueAgreement) -> f64| {
+            self.torques
+                .iter()
+                .fold(0.0f64, |m, t| m.max((f(t) - 1.0).abs()))
+        };
+        [
+            worst(TorqueAgreement::single_ratio),
+            worst(TorqueAgreement::whole_ratio),
+            worst(TorqueAgreement::rms_ratio),
+        ]
+    }
+
     /// Measures the simulation `sim` of `reference` (see the module docs).
     pub(crate) fn measure(
         ws: &mut Workspace,
