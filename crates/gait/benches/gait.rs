@@ -1,10 +1,12 @@
-//! Benchmarks: one default walk including the (x_sd, x_ed) search, one `Pattern::eval`,
-//! one sampling of the whole walk (with the ZMP at every sample), and one ZMP evaluation.
+//! Benchmarks: one default walk including the (x_sd, x_ed) search and the start's and
+//! stop's searches, the same with the paper's timing, the highest hip of the default walk
+//! (Fig. 9's `Highest` points), one `Pattern::eval`, one sampling of the whole walk (with
+//! the ZMP at every sample), and one ZMP evaluation.
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use walkspec_gait::{WalkParams, plan};
+use walkspec_gait::{WalkParams, highest_hip_pattern, plan};
 use walkspec_model::{Biped, link_states};
 use walkspec_zmp::zmp_x_from_states;
 
@@ -23,6 +25,15 @@ fn bench(c: &mut Criterion) {
         .unwrap();
     g.bench_function("plan_default_walk_with_search_1_thread", |bench| {
         bench.iter(|| one.install(|| plan(black_box(&b), black_box(&p)).unwrap()))
+    });
+    let paper = p.paper_timing();
+    g.bench_function("plan_paper_timing_1_thread", |bench| {
+        bench.iter(|| one.install(|| plan(black_box(&b), black_box(&paper)).unwrap()))
+    });
+    g.bench_function("highest_hip_default_walk_1_thread", |bench| {
+        bench.iter(|| {
+            one.install(|| highest_hip_pattern(black_box(&b), black_box(&p), 0.1).unwrap())
+        })
     });
     g.bench_function("sample_default_walk", |bench| {
         bench.iter(|| pattern.sample(black_box(&b)))

@@ -1,10 +1,12 @@
 //! The highest hip a walk allows (for the paper's Fig. 9).
 
+use std::cell::RefCell;
+
 use walkspec_model::Biped;
 
 use crate::plan::WalkPlan;
 use crate::search::best_steady_margin;
-use crate::{GaitError, WalkParams, plan};
+use crate::{GaitError, Pattern, WalkParams, plan};
 
 /// [m] Bisection stops when the bracket is narrower than this: a millimetre, well below the
 /// hip-height steps of the paper's sweeps (centimetres).
@@ -22,7 +24,7 @@ fn excess(
     params: &WalkParams,
     delta: f64,
     min_knee_bend: f64,
-) -> Result<f64, String> {
+) -> Result<(f64, Pattern), String> {
     let mut p = params.clone();
     p.hip_height_min += delta;
     p.hip_height_max += delta;
@@ -43,18 +45,18 @@ fn excess(
             ));
         }
     }
-    Ok(m - HIGHEST_HIP_MARGIN)
+    Ok((m - HIGHEST_HIP_MARGIN, pattern))
 }
 
 /// Why `excess` makes a height infeasible, in words.
-fn infeasible(e: Result<f64, String>) -> Option<String> {
+fn infeasible(e: &Result<f64, String>) -> Option<String> {
     match e {
-        Ok(x) if x >= 0.0 => None,
+        Ok(x) if *x >= 0.0 => None,
         Ok(x) => Some(format!(
             "the best margin is {:.5} m, less than {HIGHEST_HIP_MARGIN} m",
             x + HIGHEST_HIP_MARGIN
         )),
-        Err(why) => Some(why),
+        Err(why) => Some(why.clone()),
     }
 }
 
@@ -123,9 +125,11 @@ fn last_feasible(
 }
 
 /// The same walk with the highest hip the legs reach: `H_hmin` and `H_hmax` raised together
-/// (their difference kept) by bisection, while every knee stays bent at least
-/// `min_knee_bend` [rad] at every sample and the planned margin (under the walk's rule, start
-/// and stop included) stays at least [`HIGHEST_HIP_MARGIN`].
+/// (their difference kept) while every knee stays bent at least `min_knee_bend` [rad] at
+/// every sample and the planned margin (under the walk's rule, start and stop included)
+/// stays at least [`HIGHEST_HIP_MARGIN`]. The steady steps alone bound the height from above
+/// (cheap: no start or stop search); a bracketed root search on whole walks follows where
+/// the start or the stop limits it lower.
 ///
 /// If `params` itself fails these conditions, the hip is first lowered in 1 cm steps until
 /// they hold (down to `H_hmin` = `l_an` + 0.1 m). Feasibility is assumed monotone in the
@@ -137,6 +141,18 @@ pub fn highest_hip(
     params: &WalkParams,
     min_knee_bend: f64,
 ) -> Result<WalkParams, GaitError> {
+    highest_hip_pattern(biped, params, min_knee_bend).map(|p| p.params().clone())
+}
+
+/// [`highest_hip`] and the walk planned at that height (the plan the search made there,
+/// not made again).
+///
+/// Errors: as [`highest_hip`].
+pub fn highest_hip_pattern(
+    biped: &Biped,
+    params: &WalkParams,
+    min_knee_bend: f64,
+) -> Result<Pattern, GaitError> {
     if !(min_knee_bend.is_finite() && (0.0..=1.0).contains(&min_knee_bend)) {
         return Err(GaitError::invalid(
             "min_knee_bend",
@@ -146,10 +162,21 @@ pub fn highest_hip(
     }
     params.validate_fields(biped)?;
     let floor = biped.foot.ankle_height + 0.1;
-    let full = |d: f64| excess(biped, params, d, min_knee_bend);
+    // The highest feasible walk planned so far.
+    let best: RefCell<Option<(f64, Pattern)>> = RefCell::new(None);
+    let full = |d: f64| -> Result<f64, String> {
+        let (x, pattern) = excess(biped, params, d, min_knee_bend)?;
+        if x >= 0.0 {
+            let mut b = best.borrow_mut();
+            if b.as_ref().is_none_or(|(bd, _)| d > *bd) {
+                *b = Some((d, pattern));
+            }
+        }
+        Ok(x)
+    };
     let mut lo = 0.0;
     let mut at_lo = full(lo);
-    while let Some(w) = infeasible(at_lo.clone()) {
+    while let Some(w) = infeasible(&at_lo) {
         lo -= 0.01;
         if params.hip_height_min + lo < floor {
             return Err(GaitError::NoHipHeight {
@@ -163,22 +190,24 @@ pub fn highest_hip(
     }
     let f_lo = at_lo.unwrap_or(0.0);
     let hi = biped.standing_hip_height() - params.hip_height_max;
-    // The steady steps alone (cheap) bound the height from above; then the whole walk,
-    // which the start or the stop may limit lower.
     let steady = |d: f64| steady_excess(biped, params, d, min_knee_bend);
     let top = match steady(hi) {
         Some(v) if v >= 0.0 => hi,
         v => last_feasible(lo, steady(lo).unwrap_or(f_lo).max(0.0), hi, v, steady),
     };
     if top > lo {
-        let at_top = full(top);
-        lo = match at_top {
+        lo = match full(top) {
             Ok(v) if v >= 0.0 => top,
             v => last_feasible(lo, f_lo, top, v.ok(), |d| full(d).ok()),
         };
     }
-    let mut p = params.clone();
-    p.hip_height_min += lo;
-    p.hip_height_max += lo;
-    Ok(p)
+    match best.into_inner() {
+        Some((d, pattern)) if d == lo => Ok(pattern),
+        _ => {
+            let mut p = params.clone();
+            p.hip_height_min += lo;
+            p.hip_height_max += lo;
+            plan(biped, &p)
+        }
+    }
 }

@@ -28,7 +28,7 @@ mod timeline;
 mod transition;
 
 pub use error::GaitError;
-pub use highest::{HIGHEST_HIP_MARGIN, highest_hip};
+pub use highest::{HIGHEST_HIP_MARGIN, highest_hip, highest_hip_pattern};
 pub use params::{HeelToe, SearchSettings, WalkParams};
 pub use pattern::{
     BodyMotion, Pattern, PatternState, Trajectory, TrajectorySample, plan, plan_with, steady_margin,

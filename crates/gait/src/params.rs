@@ -32,10 +32,11 @@ pub struct SearchSettings {
     /// that touch support the robot, what the simulated contact really has) or `SoleHull`
     /// (the paper's classic criterion). Both margins are reported whatever the choice.
     pub rule: SupportRule,
-    /// [m] Range `(min, max)` searched for each of the start's and the stop's two hip knots
-    /// (hip x at rest and at the first step's start, measured from the rear ankle; at the
-    /// last foot flat and at rest, measured from the final rear ankle). Must satisfy
-    /// `0 < min < max < D_s`. `None` (the default): `(0.05 D_s, 0.95 D_s)`.
+    /// [m] Range `(min, max)` of the start's and the stop's standing hip x (measured from the
+    /// rear ankle: the right ankle's standing place for the start, the final rear ankle for
+    /// the stop); their four inner ramp knots range over `(-D_s / 2, 3 D_s / 2)` from the
+    /// same ankle. Must satisfy `0 < min < max < D_s`. `None` (the default):
+    /// `(0.05 D_s, 0.95 D_s)`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub transition: Option<(f64, f64)>,
     /// [rad] Every knee must stay bent at least this much at every sample, in `[0, 1]`
@@ -44,14 +45,17 @@ pub struct SearchSettings {
     /// near it are infeasible.
     pub min_knee_bend: f64,
     /// [m] The start and the stop may stand up to this much below `H_hmin` (their standing
-    /// height is searched in five levels from `H_hmin` down), in `[0, 0.3]` and below
-    /// `H_hmin - l_an` (default 0.1 m): standing lower widens the band of hip x both legs
-    /// reach, which the run-up to walking speed needs when the hip is high.
+    /// height is one of the transition's searched parameters, in `[H_hmin - crouch,
+    /// H_hmin]`), in `[0, 0.3)` and below `H_hmin - l_an` (default 0.1 m): standing lower
+    /// widens the band of hip x both legs reach, which the run-up to walking speed needs
+    /// when the hip is high. Each centimetre of crouch costs 0.5 mm of the transition's
+    /// objective, so it is used only where it buys margin.
     pub crouch: f64,
-    /// [m] Margin the start and the stop must reach (capped by the steady steps' margin),
-    /// in `[0, 0.2]` (default 0.03). Beyond it their knots prefer the middle of the range
-    /// and standing at `H_hmin`: larger transition margins ask for deep crouches and a hip
-    /// far over one foot, which only inflate the start's and stop's torques.
+    /// [m] Margin the start and the stop aim for (capped by the steady steps' margin), in
+    /// `[0, 0.2]` (default 0.03). Up to it their search maximises the margin; beyond it the
+    /// gentlest motion (least squared hip and joint accelerations) and the least crouch win:
+    /// larger transition margins ask for deep crouches and a hip far over one foot, which
+    /// only inflate the start's and stop's torques.
     pub transition_margin: f64,
 }
 
@@ -82,7 +86,8 @@ impl SearchSettings {
 
 /// How the feet share the double support's pivots (eq. 1's slopes reached at the phase ends).
 ///
-/// Written in RON as `heel_toe: Sequential(T_f: 0.1)` or `heel_toe: Simultaneous`.
+/// Written in RON as `heel_toe: Some(Sequential(T_f: 0.1))` or `heel_toe: Some(Simultaneous)`
+/// (the field is optional: omitted, `Sequential` with `T_f = T_d / 2`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub enum HeelToe {

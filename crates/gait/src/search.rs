@@ -583,7 +583,8 @@ fn search_transitions(
     let mut bounds = [(-0.5 * ds, 1.5 * ds); NV];
     bounds[0] = range;
     bounds[NV - 1] = (h - s.crouch, h);
-    let dt = 1.0 / params.sample_rate;
+    // The SLP's sample spacing (the smoothness term's weight).
+    let dt = crate::transition::STRIDE as f64 / params.sample_rate;
     // The periodic hip where the transitions join it (independent of the transitions).
     let periodic = |t: f64, offset: f64| {
         let f = ev.plan.frame(t);

@@ -63,6 +63,11 @@ const REACH_BAND: f64 = 0.25;
 /// `search.min_knee_bend` (0.02 rad: about 0.4 mm of distance for this robot's legs).
 const REACH_INSIDE: f64 = 0.02;
 
+/// The SLP works on every `STRIDE`-th sample of the window (100 Hz at the default 200 Hz):
+/// the margins, knees and accelerations change little over 10 ms, and the transition's
+/// reported margin is computed afterwards over every sample. Halves the search's cost.
+pub(crate) const STRIDE: usize = 2;
+
 /// Which transition, and how its parameters map to the hip.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Which {
@@ -166,7 +171,7 @@ impl Problem<'_, '_> {
         // steps ending on it stay feasible despite the curvature.
         let bend = self.min_knee_bend + REACH_INSIDE;
         let d_max = (l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * bend.cos()).sqrt();
-        for i in ev.window.clone() {
+        for i in ev.window.clone().step_by(STRIDE) {
             let f = &ev.frames[i];
             let k = f
                 .kin(b, &c)
@@ -382,40 +387,49 @@ impl Problem<'_, '_> {
     /// `v` into `jac` (its buffers reused); `false` if a perturbed candidate is infeasible
     /// (the trust region then shrinks).
     fn linearise(&self, v: &[f64; NV], at: &Sampled, jac: &mut [Sampled; NV]) -> bool {
-        let ok: Vec<bool> = jac
-            .par_iter_mut()
-            .enumerate()
-            .map(|(k, s)| {
-                let mut w = *v;
-                // Step away from an upper bound.
-                let h = if w[k] + FD_STEP > self.bounds[k].1 {
-                    -FD_STEP
-                } else {
-                    FD_STEP
-                };
-                w[k] += h;
-                if self.sample(&w, s).is_err() {
-                    return false;
+        let column = |(k, s): (usize, &mut Sampled)| {
+            let mut w = *v;
+            // Step away from an upper bound.
+            let h = if w[k] + FD_STEP > self.bounds[k].1 {
+                -FD_STEP
+            } else {
+                FD_STEP
+            };
+            w[k] += h;
+            if self.sample(&w, s).is_err() {
+                return false;
+            }
+            // Store the derivative in place of the values.
+            for (d, a) in s.lo.iter_mut().zip(&at.lo) {
+                *d = (*d - a) / h;
+            }
+            for (d, a) in s.hi.iter_mut().zip(&at.hi) {
+                *d = (*d - a) / h;
+            }
+            for (d, a) in s.reach.iter_mut().zip(&at.reach) {
+                d[0] = (d[0] - a[0]) / h;
+                d[1] = (d[1] - a[1]) / h;
+            }
+            for (d, a) in s.acc.iter_mut().zip(&at.acc) {
+                for c in 0..NACC {
+                    d[c] = (d[c] - a[c]) / h;
                 }
-                // Store the derivative in place of the values.
-                for (d, a) in s.lo.iter_mut().zip(&at.lo) {
-                    *d = (*d - a) / h;
-                }
-                for (d, a) in s.hi.iter_mut().zip(&at.hi) {
-                    *d = (*d - a) / h;
-                }
-                for (d, a) in s.reach.iter_mut().zip(&at.reach) {
-                    d[0] = (d[0] - a[0]) / h;
-                    d[1] = (d[1] - a[1]) / h;
-                }
-                for (d, a) in s.acc.iter_mut().zip(&at.acc) {
-                    for c in 0..NACC {
-                        d[c] = (d[c] - a[c]) / h;
-                    }
-                }
-                true
-            })
-            .collect();
+            }
+            true
+        };
+        // The columns are independent: in parallel when called from outside a thread pool
+        // (one plan), in turn inside one (a sweep's worker, whose siblings keep the cores
+        // busy: nesting would only add wake-ups). The same numbers either way.
+        let mut ok = [false; NV];
+        if rayon::current_thread_index().is_some() {
+            for (o, c) in ok.iter_mut().zip(jac.iter_mut().enumerate()) {
+                *o = column(c);
+            }
+        } else {
+            ok.par_iter_mut()
+                .zip(jac.par_iter_mut().enumerate())
+                .for_each(|(o, c)| *o = column(c));
+        }
         ok.iter().all(|&x| x)
     }
 
@@ -501,17 +515,28 @@ impl Problem<'_, '_> {
         }
         // Quadratic smoothness: RHO dt sum_i |acc_i + A_i delta|^2, and the crouch cost
         // (linear in delta_z): maximise m - Q(delta) + CROUCH_COST delta_z.
+        // Accumulated over the upper triangle of the parameters' block only (the margin's
+        // row and column are zero), then mirrored.
         let mut qh = SMatrix::<f64, NY, NY>::zeros();
         let mut qg = SVector::<f64, NY>::zeros();
-        let w = RHO * self.dt;
+        let w = 2.0 * RHO * self.dt;
         for i in 0..at.acc.len() {
             for c in 0..NACC {
-                let mut row = SVector::<f64, NY>::zeros();
-                for k in 0..NV {
-                    row[k] = jac[k].acc[i][c];
+                let row: [f64; NV] = std::array::from_fn(|k| jac[k].acc[i][c]);
+                let r0 = at.acc[i][c];
+                for j in 0..NV {
+                    qg[j] += r0 * row[j];
+                    for k in j..NV {
+                        qh[(j, k)] += row[j] * row[k];
+                    }
                 }
-                qh += 2.0 * w * row * row.transpose();
-                qg += 2.0 * w * at.acc[i][c] * row;
+            }
+        }
+        for j in 0..NV {
+            qg[j] *= w;
+            for k in j..NV {
+                qh[(j, k)] *= w;
+                qh[(k, j)] = qh[(j, k)];
             }
         }
         let mut lin = SVector::<f64, NY>::zeros();
@@ -529,7 +554,7 @@ impl Problem<'_, '_> {
 
 /// [-] The SLP stops once an accepted step gains less than this in `J` [m]: a hundredth of
 /// a millimetre of margin (or its worth in smoothness).
-const CONVERGED: f64 = 1e-5;
+const CONVERGED: f64 = 1e-4;
 
 /// Buffers of one transition search, allocated once and reused by every iteration.
 #[derive(Default)]

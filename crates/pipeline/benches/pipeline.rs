@@ -1,5 +1,7 @@
 //! Criterion benches of the pipeline: the full default walk (plan + simulate + specs), the
-//! fast inverse-dynamics estimate of the same walk, and a 6-step walk.
+//! fast inverse-dynamics estimate of the same walk, a 6-step walk, and the sweeps of
+//! `cargo xtask reproduce-figures` (Figs. 7-9, both gait sets: 80 points) on the default
+//! thread pool.
 //!
 //! Run: `cargo bench -p walkspec-pipeline -- --warm-up-time 1 --measurement-time 2`.
 //!
@@ -10,7 +12,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use walkspec_pipeline::{Inputs, Workspace, estimate, run_with};
+use walkspec_pipeline::{Inputs, SweepSpec, Workspace, estimate, expand, run_sweep, run_with};
 
 fn inputs_with_steps(steps: usize) -> Inputs {
     let mut inputs = Inputs::huang1999();
@@ -41,6 +43,34 @@ fn bench(c: &mut Criterion) {
     group.bench_function("full_6_steps", |b| {
         b.iter(|| run_with(&mut ws, black_box(&six)).expect("6-step walk runs"))
     });
+    group.finish();
+
+    // The reproduction's sweeps: every point of Figs. 7-9, default gait and paper timing.
+    let mut points = Vec::new();
+    for fig in ["fig7", "fig8", "fig9"] {
+        let path = format!(
+            "{}/../../fixtures/sweeps/{fig}.ron",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let text = std::fs::read_to_string(&path).expect("sweep fixture");
+        let spec = SweepSpec::from_ron_str(&text).expect("sweep parses");
+        points.extend(expand(&spec, false).expect("sweep expands"));
+    }
+    let paper: Vec<_> = points
+        .iter()
+        .map(|p| {
+            let mut p = p.clone();
+            p.walk = p.walk.paper_timing();
+            p
+        })
+        .collect();
+    points.extend(paper);
+    let mut group = c.benchmark_group("sweep");
+    group.sample_size(10);
+    group.bench_function(
+        format!("figures_7_to_9_both_gait_sets_{}_points", points.len()),
+        |b| b.iter(|| run_sweep(black_box(&points), &default, None, &|_| {})),
+    );
     group.finish();
 }
 

@@ -14,7 +14,7 @@ use walkspec_model::Biped;
 
 use crate::error::{PipelineError, Stage};
 use crate::overrides::{self, OverrideError};
-use crate::run::{Inputs, PointSummary, Workspace, run_with};
+use crate::run::{Inputs, PointSummary, Workspace, run_pattern, run_with};
 
 /// How the hip height of each sweep point is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -392,18 +392,28 @@ pub fn run_point(
     base: &Inputs,
     point: &SweepPoint,
 ) -> Result<PointSummary, PipelineError> {
-    let walk = match point.hip {
-        HipMode::Fixed => point.walk.clone(),
+    let (inputs, results) = match point.hip {
+        HipMode::Fixed => {
+            let inputs = Inputs {
+                walk: point.walk.clone(),
+                ..base.clone()
+            };
+            let results = run_with(ws, &inputs)?;
+            (inputs, results)
+        }
         HipMode::Highest { min_knee_bend } => {
-            walkspec_gait::highest_hip(&base.robot, &point.walk, min_knee_bend)
-                .map_err(PipelineError::gait(Stage::HighestHip))?
+            // The search plans the walk at the height it settles on: run that plan.
+            let pattern =
+                walkspec_gait::highest_hip_pattern(&base.robot, &point.walk, min_knee_bend)
+                    .map_err(PipelineError::gait(Stage::HighestHip))?;
+            let inputs = Inputs {
+                walk: pattern.params().clone(),
+                ..base.clone()
+            };
+            let results = run_pattern(ws, &inputs, pattern)?;
+            (inputs, results)
         }
     };
-    let inputs = Inputs {
-        walk,
-        ..base.clone()
-    };
-    let results = run_with(ws, &inputs)?;
     let d = results.base_deviation;
     if d.pitch > FALL_PITCH {
         return Err(PipelineError::Fell {
