@@ -24,8 +24,9 @@ pub(crate) struct Cli {
 pub(crate) enum Command {
     /// Plan the walking pattern: the hip x search for the largest ZMP stability margin.
     ///
-    /// Prints the optimum (x_sd, x_ed) [m] and the stability margins [m] (steady steps and
-    /// whole walk, per phase, the pivot-aware diagnostic, candidates tried) and writes
+    /// Prints the heel-toe timing, the optimum (x_sd, x_ed) [m] for the steady steps, the
+    /// start's and stop's standing hip, and the stability margins [m] (steady steps, start,
+    /// stop and whole walk, per phase, under the objective rule and the other one) and writes
     /// DIR/trajectory.csv (one row per sample: time, phase, coordinates, speeds,
     /// accelerations, ZMP and support interval).
     Plan(PlanArgs),
@@ -99,7 +100,7 @@ pub(crate) struct SimulateArgs {
     #[arg(long, value_name = "GROUND.ron")]
     pub(crate) ground: Option<PathBuf>,
     /// Simulation settings (RON, every field optional): integrator (Rk4, SemiImplicitEuler,
-    /// DormandPrince), step dt [s] (default 5e-4), output_interval [s] (default 1e-3),
+    /// DormandPrince), step dt [s] (default 1e-3), output_interval [s] (default 1e-3),
     /// tolerances, divergence guards. Default: all defaults.
     #[arg(long, value_name = "SIM.ron")]
     pub(crate) sim: Option<PathBuf>,

@@ -91,6 +91,54 @@ pub(crate) fn num(x: f64) -> String {
     format!("{x}")
 }
 
+/// One CSV row's fields, formatted into reused buffers (no allocation per number once the
+/// buffers have grown): what the long per-sample documents are written with.
+#[derive(Debug, Default)]
+pub(crate) struct Fields {
+    cells: Vec<String>,
+    used: usize,
+}
+
+impl Fields {
+    /// Starts a new row.
+    pub(crate) fn clear(&mut self) {
+        self.used = 0;
+    }
+
+    fn next(&mut self) -> &mut String {
+        if self.used == self.cells.len() {
+            self.cells.push(String::new());
+        }
+        let cell = &mut self.cells[self.used];
+        cell.clear();
+        self.used += 1;
+        cell
+    }
+
+    /// Appends a number, formatted as [`num`].
+    pub(crate) fn num(&mut self, x: f64) {
+        use std::fmt::Write as _;
+        let _ = write!(self.next(), "{x}");
+    }
+
+    /// Appends numbers.
+    pub(crate) fn nums<'a>(&mut self, xs: impl IntoIterator<Item = &'a f64>) {
+        for &x in xs {
+            self.num(x);
+        }
+    }
+
+    /// Appends a text field.
+    pub(crate) fn text(&mut self, s: &str) {
+        self.next().push_str(s);
+    }
+
+    /// The row's fields.
+    pub(crate) fn as_slice(&self) -> &[String] {
+        &self.cells[..self.used]
+    }
+}
+
 /// Builds a CSV document from a header and rows of already-formatted fields.
 pub(crate) struct Csv {
     writer: csv::Writer<Vec<u8>>,

@@ -7,7 +7,7 @@ use walkspec_gait::Pattern;
 use walkspec_model::Side;
 use walkspec_pipeline::PeakContext;
 
-use crate::output::{Csv, num};
+use crate::output::{Csv, Fields, num};
 
 /// The nine generalized coordinates' column names, in `q` order.
 pub(crate) const COORDS: [&str; 9] = [
@@ -67,17 +67,20 @@ pub(crate) fn simulation_header() -> Vec<String> {
 pub(crate) fn simulation_csv(sim: &SimOutput) -> Vec<u8> {
     let header = simulation_header();
     let mut csv = Csv::new(&header);
-    let mut row: Vec<String> = Vec::with_capacity(header.len());
+    let mut row = Fields::default();
     for i in 0..sim.len() {
         row.clear();
-        row.push(num(sim.t[i]));
-        row.extend(sim.q[i].iter().map(|&x| num(x)));
-        row.extend(sim.v[i].iter().map(|&x| num(x)));
-        row.extend(sim.a[i].iter().map(|&x| num(x)));
-        row.extend(sim.tau[i].iter().map(|&x| num(x)));
-        row.extend(sim.contact_force[i].iter().flatten().map(|&x| num(x)));
-        row.push(sim.cop_x[i].map(num).unwrap_or_default());
-        csv.row(&row);
+        row.num(sim.t[i]);
+        row.nums(&sim.q[i]);
+        row.nums(&sim.v[i]);
+        row.nums(&sim.a[i]);
+        row.nums(&sim.tau[i]);
+        row.nums(sim.contact_force[i].iter().flatten());
+        match sim.cop_x[i] {
+            Some(x) => row.num(x),
+            None => row.text(""),
+        }
+        csv.row(row.as_slice());
     }
     csv.finish()
 }

@@ -6,25 +6,25 @@ use walkspec_gait::{HeelToe, Pattern, SupportRule, Trajectory, plan};
 
 use crate::args::PlanArgs;
 use crate::error::{CliError, CliResult};
-use crate::output::{Csv, OutFile, num, write_all};
+use crate::output::{Csv, Fields, OutFile, write_all};
 use crate::tables::{sig, trajectory_header};
 
 /// `trajectory.csv`: one row per sample of the planned walk.
 pub(crate) fn trajectory_csv(traj: &Trajectory) -> Vec<u8> {
     let header = trajectory_header();
     let mut csv = Csv::new(&header);
-    let mut row: Vec<String> = Vec::with_capacity(header.len());
+    let mut row = Fields::default();
     for s in &traj.samples {
         row.clear();
-        row.push(num(s.t));
-        row.push(s.phase.name().to_string());
-        row.extend(s.q.iter().map(|&x| num(x)));
-        row.extend(s.v.iter().map(|&x| num(x)));
-        row.extend(s.a.iter().map(|&x| num(x)));
-        row.push(num(s.zmp_x));
-        row.push(num(s.support.0));
-        row.push(num(s.support.1));
-        csv.row(&row);
+        row.num(s.t);
+        row.text(s.phase.name());
+        row.nums(&s.q);
+        row.nums(&s.v);
+        row.nums(&s.a);
+        row.num(s.zmp_x);
+        row.num(s.support.0);
+        row.num(s.support.1);
+        csv.row(row.as_slice());
     }
     csv.finish()
 }
@@ -86,6 +86,14 @@ pub(crate) fn print_plan(out: &mut dyn Write, pattern: &Pattern) {
             "reported"
         }
     };
+    let (other, other_steady, other_whole) = match objective {
+        SupportRule::PivotAware => (SupportRule::SoleHull, &r.sole_hull_steady, &r.sole_hull),
+        _ => (
+            SupportRule::PivotAware,
+            &r.pivot_aware_steady,
+            &r.pivot_aware,
+        ),
+    };
     let rows = [
         (
             format!(
@@ -98,16 +106,16 @@ pub(crate) fn print_plan(out: &mut dyn Write, pattern: &Pattern) {
         (format!("{}, start", rule_name(objective)), &r.start),
         (format!("{}, stop", rule_name(objective)), &r.stop),
         (
-            format!("pivot-aware, whole walk ({})", tag(SupportRule::PivotAware)),
-            &r.pivot_aware,
+            format!("{}, whole walk ({})", rule_name(objective), tag(objective)),
+            &r.margin,
         ),
         (
-            format!("sole hull, steady steps ({})", tag(SupportRule::SoleHull)),
-            &r.sole_hull_steady,
+            format!("{}, steady steps ({})", rule_name(other), tag(other)),
+            other_steady,
         ),
         (
-            format!("sole hull, whole walk ({})", tag(SupportRule::SoleHull)),
-            &r.sole_hull,
+            format!("{}, whole walk ({})", rule_name(other), tag(other)),
+            other_whole,
         ),
     ];
     let cells: Vec<Vec<String>> = rows
