@@ -491,8 +491,9 @@ fn depth_for(law: &impl NormalLaw, force: f64, prev: f64, h: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
-/// Joint angles, speeds and accelerations of one leg, the ankle pulled within reach if need
-/// be (then at rest: the speeds of a stretched leg are undefined).
+/// Joint angles, speeds and accelerations of one leg, the ankle pulled to 1 um within reach
+/// if need be (keeping its speed and acceleration); all zero should even that fail (a hip
+/// or ankle motion that is not finite).
 fn leg(biped: &Biped, hip: &Motion2, ankle: &Motion2) -> ([f64; 3], [f64; 3], [f64; 3]) {
     if let Ok(j) = leg_ik(biped, hip, ankle) {
         return (j.angle, j.speed, j.accel);
@@ -508,5 +509,51 @@ fn leg(biped: &Biped, hip: &Motion2, ankle: &Motion2) -> ([f64; 3], [f64; 3], [f
     match leg_ik(biped, hip, &m) {
         Ok(j) => (j.angle, j.speed, j.accel),
         Err(_) => ([0.0; 3], [0.0; 3], [0.0; 3]),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use walkspec_dynamics::Hertz;
+
+    fn hertz() -> Hertz {
+        Hertz {
+            youngs_modulus: 2.8e7,
+            radius: 0.05,
+            restitution: 0.4,
+            transition_velocity: 0.02,
+        }
+    }
+
+    /// The depth carries the force at the rate of the step that reaches it: the law
+    /// evaluated there returns the force to the bisection's resolution (50 halvings of a
+    /// millimetre-sized bracket: 1e-15 m, a relative force error far below 1e-9); at rest it
+    /// is the static depth; no force, no depth.
+    #[test]
+    fn depth_for_inverts_the_law_with_its_rate() {
+        let law = hertz();
+        let h = 2e-3;
+        for force in [1.0, 50.0, 300.0, 600.0] {
+            let d_static = law.static_depth(force);
+            // From rest at that depth: rate zero, the static depth.
+            let d = depth_for(&law, force, d_static, h);
+            assert!((d - d_static).abs() < 1e-12, "{d} vs {d_static}");
+            // Loading from shallower: the damping carries part, so less depth is needed.
+            for prev in [0.0, 0.5 * d_static] {
+                let d = depth_for(&law, force, prev, h);
+                let back = law.normal_force(d, (d - prev) / h);
+                assert!((back - force).abs() < 1e-9 * force, "{force}: {back}");
+                assert!(d <= d_static && d >= prev, "{prev} {d} {d_static}");
+            }
+            // Unloading from deeper: less damping support, more depth than the static one
+            // would need at the slower rate... but never beyond the previous depth.
+            let prev = 2.0 * d_static;
+            let d = depth_for(&law, force, prev, h);
+            let back = law.normal_force(d, (d - prev) / h);
+            assert!((back - force).abs() < 1e-9 * force || d == 0.0, "{back}");
+        }
+        assert_eq!(depth_for(&law, 0.0, 1e-3, h), 0.0);
+        assert_eq!(depth_for(&law, -5.0, 1e-3, h), 0.0);
     }
 }

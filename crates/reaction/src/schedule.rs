@@ -36,11 +36,12 @@ pub struct ContactSchedule {
     ramp: f64,
 }
 
-/// Quintic smoothstep of `u` clamped to `[0, 1]`.
+/// Quintic smoothstep of `u` clamped to `[0, 1]` (its rounding can overshoot 1 by an ulp:
+/// clamped too, so a weight is never above 1).
 #[inline]
 fn smoothstep(u: f64) -> f64 {
     let u = u.clamp(0.0, 1.0);
-    u * u * u * (10.0 + u * (-15.0 + 6.0 * u))
+    (u * u * u * (10.0 + u * (-15.0 + 6.0 * u))).min(1.0)
 }
 
 impl ContactSchedule {
@@ -146,5 +147,67 @@ impl ContactSchedule {
                     smoothstep((t - a) / r_in) * smoothstep((b - t) / r_out)
                 })
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use walkspec_gait::{WalkParams, plan};
+    use walkspec_model::Biped;
+
+    /// The quintic smoothstep: 0 and 1 at its ends with zero slope and curvature there,
+    /// symmetric about its middle, monotone.
+    #[test]
+    fn smoothstep_is_c2_at_both_ends() {
+        assert_eq!((smoothstep(0.0), smoothstep(1.0)), (0.0, 1.0));
+        assert_eq!((smoothstep(-1.0), smoothstep(2.0)), (0.0, 1.0));
+        let e = 1e-4;
+        for u in [0.0, 1.0] {
+            // One-sided differences from inside: slope ~ 30 u^2 (1 - u)^2 -> 0 as e^2.
+            let inside = if u == 0.0 { e } else { 1.0 - e };
+            let slope = (smoothstep(inside) - smoothstep(u)).abs() / e;
+            assert!(slope < 1e-6, "slope {slope} at {u}");
+        }
+        for k in 0..=100 {
+            let u = k as f64 / 100.0;
+            // A few roundings of O(1) terms.
+            assert!((smoothstep(u) + smoothstep(1.0 - u) - 1.0).abs() < 1e-14);
+            assert!(smoothstep(u + 1e-3) >= smoothstep(u));
+        }
+    }
+
+    /// The weights of the default walk: 0 outside the planned contact intervals, 1 inside
+    /// them one ramp from their ends, in [0, 1] everywhere; a point's weight turns on only
+    /// within its own intervals; the ramps stay inside their intervals.
+    #[test]
+    fn weights_follow_the_planned_contacts() {
+        let pattern = plan(&Biped::huang1999(), &WalkParams::huang1999()).unwrap();
+        let ramp = 0.04;
+        let s = ContactSchedule::new(&pattern, ramp).unwrap();
+        let n = 6640;
+        for k in 0..=n {
+            let t = pattern.duration() * k as f64 / n as f64;
+            let w = s.weights(t);
+            for (i, &wi) in w.iter().enumerate() {
+                assert!((0.0..=1.0).contains(&wi), "t {t} point {i}: {wi}");
+                let inside = s.intervals(i).iter().find(|(a, b)| t > *a && t < *b);
+                match inside {
+                    None => assert_eq!(wi, 0.0, "t {t} point {i}"),
+                    Some((a, b)) if t > a + ramp && t < b - ramp => {
+                        assert_eq!(wi, 1.0, "t {t} point {i}")
+                    }
+                    Some(_) => {}
+                }
+            }
+        }
+        for i in 0..POINTS {
+            for ((a, b), (r_in, r_out)) in s.intervals(i).iter().zip(s.ramps(i)) {
+                assert!(r_in + r_out <= b - a + 1e-12, "{a} {b} {r_in} {r_out}");
+            }
+        }
+        // A ramp out of range: an error naming the field.
+        let err = ContactSchedule::new(&pattern, 0.6).unwrap_err().to_string();
+        assert!(err.contains("ramp"), "{err}");
     }
 }
