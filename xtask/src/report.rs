@@ -160,6 +160,15 @@ fn first_group(rows: &[Row]) -> Vec<&Row> {
         .collect()
 }
 
+/// The swept parameters of a row, "name = value, ...".
+fn swept_text(row: &Row) -> String {
+    row.swept
+        .iter()
+        .map(|(n, v)| format!("{n} = {}", short(*v)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 fn spec_name(quantity: usize, joint: usize) -> String {
     format!("{} {}", JOINTS[joint], QUANTITIES[quantity])
 }
@@ -169,12 +178,7 @@ fn peak_story(ends: [&Row; 2], quantity: usize, joint: usize, locate: &Locate<'_
     let mut s = String::new();
     for (i, row) in ends.iter().enumerate() {
         let value = row.peak(quantity, joint);
-        let at = row
-            .swept
-            .iter()
-            .map(|(n, v)| format!("{n} = {}", short(*v)))
-            .collect::<Vec<_>>()
-            .join(", ");
+        let at = swept_text(row);
         let where_ = locate(row, quantity, joint).unwrap_or_else(|| "location unknown".into());
         if i > 0 {
             s.push_str("; ");
@@ -615,12 +619,7 @@ fn walked_table(s: &mut String, set: &SetReport<'_>) {
             }
         }
         let (value, at) = worst.map_or(("-".to_string(), "-".to_string()), |(v, fig, r)| {
-            let at = r
-                .swept
-                .iter()
-                .map(|(n, v)| format!("{n} = {}", short(*v)))
-                .collect::<Vec<_>>()
-                .join(", ");
+            let at = swept_text(r);
             (
                 number(v, unit, *scale),
                 format!("{fig} {} hip, {at}", r.hip),
@@ -707,12 +706,7 @@ fn trends(s: &mut String, figures: &[FigureRows<'_>], suffix: &str) {
                 );
             }
             for r in group.iter().filter(|r| r.outcome.is_err()) {
-                let at = r
-                    .swept
-                    .iter()
-                    .map(|(n, v)| format!("{n} = {}", short(*v)))
-                    .collect::<Vec<_>>()
-                    .join(", ");
+                let at = swept_text(r);
                 let _ = writeln!(
                     s,
                     "\n- failed at {at}: {}",

@@ -4,6 +4,7 @@
 
 use walkspec_model::{
     Biped, LinkState, ModelError, Motion2, NLINKS, NQ, Pose2, Side, leg_ik, link_states,
+    within_reach,
 };
 use walkspec_zmp::{FootContact, SupportRule, support_interval_from_points, zmp_x_from_states};
 
@@ -548,17 +549,7 @@ impl WalkPlan {
     /// that leg's ankle target is pulled toward the hip to just within reach.
     pub(crate) fn kin_within_reach(&self, hip: &Motion2, right: &Motion2, left: &Motion2) -> Kin {
         let b = &self.biped;
-        let reach = b.leg_length() - 1e-6;
-        let pull = |a: &Motion2| {
-            let (dx, dz) = (a.pos.x - hip.pos.x, a.pos.z - hip.pos.z);
-            let d = dx.hypot(dz);
-            let mut m = *a;
-            if d > reach {
-                m.pos.x = hip.pos.x + dx * reach / d;
-                m.pos.z = hip.pos.z + dz * reach / d;
-            }
-            m
-        };
+        let pull = |a: &Motion2| within_reach(b, hip, a);
         kin_of(b, hip, &pull(right), &pull(left)).unwrap_or(Kin {
             q: [hip.pos.x, hip.pos.z, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
             v: [0.0; NQ],

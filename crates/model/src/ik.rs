@@ -119,6 +119,21 @@ fn check_finite(m: &Motion2, names: &[&'static str; 9]) -> Result<(), ModelError
     Ok(())
 }
 
+/// `ankle` with its position pulled toward the hip to `1e-6` m within the leg's reach
+/// (`l_th + l_sh`) when it lies beyond it; its speed and acceleration kept. The fallback for
+/// a planned time between samples where a leg would not reach (see [`leg_ik`]).
+pub fn within_reach(biped: &Biped, hip: &Motion2, ankle: &Motion2) -> Motion2 {
+    let reach = biped.leg_length() - 1e-6;
+    let (dx, dz) = (ankle.pos.x - hip.pos.x, ankle.pos.z - hip.pos.z);
+    let d = dx.hypot(dz);
+    let mut m = *ankle;
+    if d > reach {
+        m.pos.x = hip.pos.x + dx * reach / d;
+        m.pos.z = hip.pos.z + dz * reach / d;
+    }
+    m
+}
+
 /// Inverse kinematics of one leg.
 ///
 /// `hip`: hip point `(x_b, z_b)` [m] and trunk pitch `phi_b` [rad], with derivatives.

@@ -39,7 +39,7 @@ mod kinematics;
 
 pub use biped::{Biped, Foot, Link};
 pub use error::ModelError;
-pub use ik::{LegJoints, Motion2, Pose2, leg_ik, whole_body_ik};
+pub use ik::{LegJoints, Motion2, Pose2, leg_ik, whole_body_ik, within_reach};
 pub use kinematics::{
     FootPoint, LinkState, NLINKS, PointState, Side, ankle_motion, center_of_mass,
     center_of_mass_state, foot_point, hip_motion, link_poses, link_states,

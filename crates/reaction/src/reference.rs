@@ -18,7 +18,7 @@
 
 use walkspec_dynamics::{Data, Ground, JointTarget, Model, NormalLaw};
 use walkspec_gait::{FootContact, Pattern};
-use walkspec_model::{Biped, Motion2, Pose2, leg_ik};
+use walkspec_model::{Biped, Motion2, Pose2, leg_ik, within_reach};
 use walkspec_spline::UniformBSpline;
 
 use crate::ReactionError;
@@ -498,14 +498,7 @@ fn leg(biped: &Biped, hip: &Motion2, ankle: &Motion2) -> ([f64; 3], [f64; 3], [f
     if let Ok(j) = leg_ik(biped, hip, ankle) {
         return (j.angle, j.speed, j.accel);
     }
-    let reach = biped.leg_length() - 1e-6;
-    let (dx, dz) = (ankle.pos.x - hip.pos.x, ankle.pos.z - hip.pos.z);
-    let d = dx.hypot(dz);
-    let mut m = *ankle;
-    if d > reach {
-        m.pos.x = hip.pos.x + dx * reach / d;
-        m.pos.z = hip.pos.z + dz * reach / d;
-    }
+    let m = within_reach(biped, hip, ankle);
     match leg_ik(biped, hip, &m) {
         Ok(j) => (j.angle, j.speed, j.accel),
         Err(_) => ([0.0; 3], [0.0; 3], [0.0; 3]),
