@@ -209,21 +209,20 @@ pub(crate) fn write_gif(
     let sticks: Vec<Stick> = motion.q.iter().map(|q| stick(robot, q)).collect();
     let view = view_of(&sticks);
     let (w, h) = (SIZE.0 as usize, SIZE.1 as usize);
-    let render = |time: f64| -> anyhow::Result<Vec<u8>> {
+    // Every frame is drawn into the same RGB buffer.
+    let mut rgb = vec![0u8; 3 * w * h];
+    let render = |time: f64, rgb: &mut [u8]| -> anyhow::Result<()> {
         let k = nearest(&motion.t, time);
-        let mut rgb = vec![0u8; 3 * w * h];
-        {
-            let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
-            draw_frame(&root, &view, &sticks[k], &motion.force[k], time)?;
-            root.present()
-                .map_err(|e| anyhow!("drawing a frame failed: {e:?}"))?;
-        }
-        Ok(rgb)
+        let root = BitMapBackend::with_buffer(rgb, SIZE).into_drawing_area();
+        draw_frame(&root, &view, &sticks[k], &motion.force[k], time)?;
+        root.present()
+            .map_err(|e| anyhow!("drawing a frame failed: {e:?}"))
     };
     // The palette from the first, the middle and the last frame (RGBA for NeuQuant).
     let mut sample = Vec::with_capacity(3 * 4 * w * h);
     for &i in &[0, times.len() / 2, times.len() - 1] {
-        for px in render(times[i])?.chunks_exact(3) {
+        render(times[i], &mut rgb)?;
+        for px in rgb.chunks_exact(3) {
             sample.extend_from_slice(&[px[0], px[1], px[2], 255]);
         }
     }
@@ -245,7 +244,7 @@ pub(crate) fn write_gif(
     let delay = (100.0 / FPS).round() as u16;
     let mut indices = vec![0u8; w * h];
     for &time in &times {
-        let rgb = render(time)?;
+        render(time, &mut rgb)?;
         for (out, px) in indices.iter_mut().zip(rgb.chunks_exact(3)) {
             let key = (usize::from(px[0] >> 3) << 10)
                 | (usize::from(px[1] >> 3) << 5)

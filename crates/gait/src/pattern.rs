@@ -93,13 +93,7 @@ pub fn plan(biped: &Biped, params: &WalkParams) -> Result<Pattern, GaitError> {
     params.validate(biped)?;
     let plan = WalkPlan::new(biped, params)?;
     let report = search(&plan, params)?;
-    let hip = plan.bake(&report.hip.coefficients())?;
-    Ok(Pattern {
-        plan,
-        params: params.clone(),
-        report,
-        hip,
-    })
+    Pattern::assemble(plan, params, report)
 }
 
 /// Validates `params` and builds the pattern with the given steady-step `x_sd`, `x_ed` [m]
@@ -118,13 +112,7 @@ pub fn plan_with(
     check_offsets(params, x_sd, x_ed)?;
     let plan = WalkPlan::new(biped, params)?;
     let report = evaluate(&plan, params, x_sd, x_ed)?;
-    let hip = plan.bake(&report.hip.coefficients())?;
-    Ok(Pattern {
-        plan,
-        params: params.clone(),
-        report,
-        hip,
-    })
+    Pattern::assemble(plan, params, report)
 }
 
 /// [m] The margin of the steady steps under the walk's rule (`search.rule`) for the given
@@ -160,6 +148,21 @@ fn check_offsets(params: &WalkParams, x_sd: f64, x_ed: f64) -> Result<(), GaitEr
 }
 
 impl Pattern {
+    /// The pattern of a searched `report`: its hip baked into one curve per coordinate.
+    fn assemble(
+        plan: WalkPlan,
+        params: &WalkParams,
+        report: SearchReport,
+    ) -> Result<Pattern, GaitError> {
+        let hip = plan.bake(&report.hip.coefficients())?;
+        Ok(Pattern {
+            plan,
+            params: params.clone(),
+            report,
+            hip,
+        })
+    }
+
     /// State at time `t` [s]: continuous (C2) in `t`, no allocation. Before 0 and after
     /// [`Pattern::duration`] it holds the standing pose at rest.
     ///

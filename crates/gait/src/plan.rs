@@ -347,17 +347,24 @@ impl WalkPlan {
         f
     }
 
-    /// As [`WalkPlan::frame`] but without the heel and toe points (`points_x` NaN): what
-    /// `Pattern::eval` needs.
+    /// A hip curve's `(value, rate, acceleration)` at `t` [s]: at rest (its end values, zero
+    /// rates) outside `[t_a, t_b]`.
+    #[inline]
+    fn hip_curve_at(&self, curve: &HipCurve, t: f64) -> (f64, f64, f64) {
+        let tl = &self.timeline;
+        let (p, v, a) = curve.eval(t.clamp(tl.t_a, tl.t_b));
+        if t <= tl.t_a || t >= tl.t_b {
+            (p, 0.0, 0.0)
+        } else {
+            (p, v, a)
+        }
+    }
+
+    /// As [`WalkPlan::frame`] but without the heel and toe points (`points_x` NaN).
     #[inline]
     pub(crate) fn frame_without_points(&self, t: f64) -> Frame {
         let tl = &self.timeline;
-        let rest = t <= tl.t_a || t >= tl.t_b;
-        let th = t.clamp(tl.t_a, tl.t_b);
-        let at = |s: &HipCurve| {
-            let (p, v, a) = s.eval(th);
-            if rest { (p, 0.0, 0.0) } else { (p, v, a) }
-        };
+        let at = |s: &HipCurve| self.hip_curve_at(s, t);
         let right = self.ankle(Side::Right, t);
         let left = self.ankle(Side::Left, t);
         let (contacts, phase) = tl.contacts(t);
@@ -378,31 +385,15 @@ impl Frame {
     /// Hip motion for the coefficients `c` ([`HipParams::coefficients`]).
     #[inline]
     pub(crate) fn hip(&self, c: &HipCoefficients) -> Motion2 {
-        let (mut x, mut v, mut a) = (0.0, 0.0, 0.0);
-        for (b, cj) in self.hip_x.iter().zip(&c.x) {
-            x += cj * b.0;
-            v += cj * b.1;
-            a += cj * b.2;
-        }
-        let (mut z, mut zv, mut za) = (0.0, 0.0, 0.0);
-        for (b, cj) in self.hip_z.iter().zip(&c.z) {
-            z += cj * b.0;
-            zv += cj * b.1;
-            za += cj * b.2;
-        }
-        Motion2 {
-            pos: Pose2 { x, z, pitch: 0.0 },
-            vel: Pose2 {
-                x: v,
-                z: zv,
-                pitch: 0.0,
-            },
-            acc: Pose2 {
-                x: a,
-                z: za,
-                pitch: 0.0,
-            },
-        }
+        let combine = |basis: &[(f64, f64, f64)], coef: &[f64]| {
+            basis
+                .iter()
+                .zip(coef)
+                .fold((0.0, 0.0, 0.0), |(x, v, a), (b, cj)| {
+                    (x + cj * b.0, v + cj * b.1, a + cj * b.2)
+                })
+        };
+        hip_motion(combine(&self.hip_x, &c.x), combine(&self.hip_z, &c.z))
     }
 
     /// [m] Hip height of the walk's own knots (standing at `H_hmin`), what the reach check
@@ -571,38 +562,26 @@ impl WalkPlan {
     /// equal to [`WalkPlan::frame_without_points`] with [`Frame::hip`] to rounding.
     #[inline]
     pub(crate) fn body(&self, hip: &BakedHip, t: f64) -> Body {
-        let tl = &self.timeline;
-        let rest = t <= tl.t_a || t >= tl.t_b;
-        let th = t.clamp(tl.t_a, tl.t_b);
-        let at = |s: &HipCurve| {
-            let (p, v, a) = s.eval(th);
-            if rest { (p, 0.0, 0.0) } else { (p, v, a) }
-        };
-        let (x, z) = (at(&hip.x), at(&hip.z));
-        let (contacts, phase) = tl.contacts(t);
+        let (contacts, phase) = self.timeline.contacts(t);
         Body {
-            hip: Motion2 {
-                pos: Pose2 {
-                    x: x.0,
-                    z: z.0,
-                    pitch: 0.0,
-                },
-                vel: Pose2 {
-                    x: x.1,
-                    z: z.1,
-                    pitch: 0.0,
-                },
-                acc: Pose2 {
-                    x: x.2,
-                    z: z.2,
-                    pitch: 0.0,
-                },
-            },
+            hip: hip_motion(self.hip_curve_at(&hip.x, t), self.hip_curve_at(&hip.z, t)),
             right: self.ankle(Side::Right, t),
             left: self.ankle(Side::Left, t),
             contacts,
             phase,
         }
+    }
+}
+
+/// The upright hip motion of `x` and `z` given as `(value, rate, acceleration)` [m, m/s,
+/// m/s^2].
+#[inline]
+fn hip_motion(x: (f64, f64, f64), z: (f64, f64, f64)) -> Motion2 {
+    let pose = |x: f64, z: f64| Pose2 { x, z, pitch: 0.0 };
+    Motion2 {
+        pos: pose(x.0, z.0),
+        vel: pose(x.1, z.1),
+        acc: pose(x.2, z.2),
     }
 }
 

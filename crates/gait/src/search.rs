@@ -198,11 +198,7 @@ impl<'a> Evaluator<'a> {
         let b = &self.plan.biped;
         let one = |i: usize| -> Result<f64, (f64, String)> {
             let f = &self.frames[i];
-            let k = f
-                .kin(b, c)
-                .map_err(|(side, e)| (f.t, leg_failure(side, &e)))?;
-            knee_check(&k, self.min_knee_bend).map_err(|r| (f.t, r))?;
-            let x = zmp_of(b, &k).map_err(|e| (f.t, zmp_reason(e)))?;
+            let (_, x) = frame_state(b, f, c, self.min_knee_bend).map_err(|r| (f.t, r))?;
             Ok(signed_margin(x, self.support[i]).min(self.cap))
         };
         let mut crit = Critical::new();
@@ -282,11 +278,7 @@ impl<'a> Evaluator<'a> {
                 time: t,
                 reason,
             };
-            let k = f
-                .kin(b, &c)
-                .map_err(|(side, e)| infeasible(leg_failure(side, &e)))?;
-            knee_check(&k, params.search.min_knee_bend).map_err(infeasible)?;
-            let x = zmp_of(b, &k).map_err(|e| infeasible(zmp_reason(e)))?;
+            let (_, x) = frame_state(b, f, &c, params.search.min_knee_bend).map_err(infeasible)?;
             let m = signed_margin(x, self.support[j]);
             let msh = signed_margin(x, f.support(SupportRule::SoleHull));
             let mpa = signed_margin(x, f.support(SupportRule::PivotAware));
@@ -333,6 +325,21 @@ pub(crate) fn transition_windows(tl: &crate::timeline::Timeline) -> (f64, f64) {
 }
 
 /// Whether both knees of `k` are bent at least `min` [rad]; else why not, in words.
+/// The kinematics and the ZMP x [m] of frame `f` with the hip of coefficients `c`, or why
+/// a candidate is infeasible there: a leg out of reach (or stretched), a knee bent less than
+/// `min_knee_bend` [rad], no ZMP (no vertical load).
+pub(crate) fn frame_state(
+    b: &walkspec_model::Biped,
+    f: &Frame,
+    c: &HipCoefficients,
+    min_knee_bend: f64,
+) -> Result<(crate::plan::Kin, f64), String> {
+    let k = f.kin(b, c).map_err(|(side, e)| leg_failure(side, &e))?;
+    knee_check(&k, min_knee_bend)?;
+    let x = zmp_of(b, &k).map_err(zmp_reason)?;
+    Ok((k, x))
+}
+
 fn knee_check(k: &crate::plan::Kin, min: f64) -> Result<(), String> {
     for (side, knee) in [("right", k.q[4]), ("left", k.q[7])] {
         if knee < min {
@@ -753,11 +760,7 @@ pub(crate) fn steady_report(
             time: f.t,
             reason,
         };
-        let k = f
-            .kin(b, &c)
-            .map_err(|(side, e)| infeasible(leg_failure(side, &e)))?;
-        knee_check(&k, params.search.min_knee_bend).map_err(infeasible)?;
-        let x = zmp_of(b, &k).map_err(|e| infeasible(zmp_reason(e)))?;
+        let (_, x) = frame_state(b, f, &c, params.search.min_knee_bend).map_err(infeasible)?;
         r.add(f.t, signed_margin(x, ev.support[i]), f.contacts);
     }
     Ok(r)

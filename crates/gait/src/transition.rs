@@ -25,10 +25,8 @@ use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
 use walkspec_zmp::signed_margin;
 
-use crate::plan::{
-    HipCoefficients, HipParams, TRANSITION_KNOTS, Transition, leg_failure, ramp_knots, zmp_of,
-};
-use crate::search::Evaluator;
+use crate::plan::{HipCoefficients, HipParams, TRANSITION_KNOTS, Transition, ramp_knots};
+use crate::search::{Evaluator, frame_state};
 
 /// Parameters of one transition: rest x, inner knots x, rest z.
 pub(crate) const NV: usize = TRANSITION_KNOTS + 2;
@@ -173,22 +171,7 @@ impl Problem<'_, '_> {
         let d_max = (l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * bend.cos()).sqrt();
         for i in ev.window.clone().step_by(STRIDE) {
             let f = &ev.frames[i];
-            let k = f
-                .kin(b, &c)
-                .map_err(|(side, e)| (f.t, leg_failure(side, &e)))?;
-            let knee = [k.q[4], k.q[7]];
-            if let Some(j) = (0..2).find(|&j| knee[j] < self.min_knee_bend) {
-                return Err((
-                    f.t,
-                    format!(
-                        "the {} knee is bent {:.4} rad, less than search.min_knee_bend = {} rad",
-                        ["right", "left"][j],
-                        knee[j],
-                        self.min_knee_bend
-                    ),
-                ));
-            }
-            let x = zmp_of(b, &k).map_err(|e| (f.t, e.to_string()))?;
+            let (k, x) = frame_state(b, f, &c, self.min_knee_bend).map_err(|r| (f.t, r))?;
             let (lo, hi) = ev.support[i];
             debug_assert!(signed_margin(x, (lo, hi)) == (x - lo).min(hi - x));
             let hip = f.hip(&c);

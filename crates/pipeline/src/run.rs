@@ -493,6 +493,7 @@ impl KindSummary {
             } else {
                 (r.peak_torque, jr)
             };
+            let at = PeakContext::at(pattern, tq.time);
             let sp = if l.peak_speed.value > r.peak_speed.value {
                 l.peak_speed
             } else {
@@ -503,9 +504,9 @@ impl KindSummary {
                 peak_torque: tq.value,
                 peak_torque_time: tq.time,
                 peak_torque_joint: tq_joint,
-                peak_torque_phase: pattern.eval(tq.time).phase,
+                peak_torque_phase: at.phase,
                 peak_torque_duration: tq.duration,
-                peak_torque_event: PeakContext::at(pattern, tq.time).event,
+                peak_torque_event: at.event,
                 peak_speed: sp.value,
                 peak_speed_time: sp.time,
                 peak_power: r.peak_power.value.max(l.peak_power.value),
