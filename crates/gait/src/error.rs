@@ -26,6 +26,14 @@ pub enum GaitError {
         /// The allowed range, in words, e.g. `in (0, T_c = 0.9) s`.
         allowed: String,
     },
+    /// A name given to [`crate::WalkParams::set`] that is not a numeric walk field.
+    #[error("unknown walk parameter `{name}`; allowed: {allowed}")]
+    UnknownParameter {
+        /// The name given.
+        name: String,
+        /// The numeric walk-file fields, comma-separated.
+        allowed: String,
+    },
     /// Two or more fields break a relation that must hold between them.
     #[error("fields {fields} break the relation {relation}: {detail}")]
     Relation {

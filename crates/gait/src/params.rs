@@ -208,6 +208,42 @@ pub struct WalkParams {
     pub stand: f64,
 }
 
+/// The f64 fields of [`WalkParams`] by their walk-file names: one list for `get` and `set`.
+macro_rules! float_fields {
+    ($($symbol:literal => $field:ident),* $(,)?) => {
+        impl WalkParams {
+            fn float_field(&self, name: &str) -> Option<f64> {
+                match name {
+                    $($symbol => Some(self.$field),)*
+                    _ => None,
+                }
+            }
+
+            fn float_field_mut(&mut self, name: &str) -> Option<&mut f64> {
+                match name {
+                    $($symbol => Some(&mut self.$field),)*
+                    _ => None,
+                }
+            }
+        }
+    };
+}
+
+float_fields! {
+    "D_s" => step_length,
+    "T_c" => step_period,
+    "T_d" => double_support,
+    "T_o" => apex_time,
+    "L_ao" => apex_forward,
+    "H_ao" => apex_height,
+    "q_b" => lift_off_slope,
+    "q_f" => landing_slope,
+    "H_hmin" => hip_height_min,
+    "H_hmax" => hip_height_max,
+    "sample_rate" => sample_rate,
+    "stand" => stand,
+}
+
 impl WalkParams {
     /// The project's walk for the paper's figures (2.0 km/h: D_s = 0.5 m, T_c = 0.9 s), equal
     /// to `fixtures/walks/huang1999.ron` (a test checks it). The paper does not print the
@@ -231,6 +267,60 @@ impl WalkParams {
             sample_rate: 200.0,
             stand: 0.5,
         }
+    }
+
+    /// The walk-file names of the numeric fields that [`WalkParams::get`] and
+    /// [`WalkParams::set`] take (sweeps and explorations vary these), sorted.
+    pub const PARAMETERS: [&'static str; 13] = [
+        "D_s",
+        "H_ao",
+        "H_hmax",
+        "H_hmin",
+        "L_ao",
+        "T_c",
+        "T_d",
+        "T_o",
+        "q_b",
+        "q_f",
+        "sample_rate",
+        "stand",
+        "steps",
+    ];
+
+    /// The value of the numeric field named `name` as in the walk file (`D_s`, `H_ao`,
+    /// `steps`, ...; see [`WalkParams::PARAMETERS`]), in its unit; `None` for another name.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        match name {
+            "steps" => Some(self.steps as f64),
+            _ => self.float_field(name),
+        }
+    }
+
+    /// Sets the numeric field named `name` as in the walk file to `value` (in the field's
+    /// unit). Errors: [`GaitError::UnknownParameter`] for a name not in
+    /// [`WalkParams::PARAMETERS`] (the message lists them), [`GaitError::InvalidField`] for a
+    /// non-finite value or, for `steps`, a value that is not a non-negative integer. Does not
+    /// validate the walk: call [`WalkParams::validate`] once all fields are set.
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), GaitError> {
+        if !Self::PARAMETERS.contains(&name) {
+            return Err(GaitError::UnknownParameter {
+                name: name.to_string(),
+                allowed: Self::PARAMETERS.join(", "),
+            });
+        }
+        if !value.is_finite() {
+            return Err(GaitError::invalid(name, value, "finite"));
+        }
+        if name == "steps" {
+            // Exact: an integral f64 below 2^53 converts to usize without loss.
+            if value.fract() != 0.0 || !(0.0..=9.0e15).contains(&value) {
+                return Err(GaitError::invalid(name, value, "a non-negative integer"));
+            }
+            self.steps = value as usize;
+        } else if let Some(field) = self.float_field_mut(name) {
+            *field = value;
+        }
+        Ok(())
     }
 
     /// The heel-toe timing in effect: the `heel_toe` field, or `Sequential` with

@@ -417,3 +417,63 @@ fn highest_hip_keeps_the_knee_bent_and_the_margin_above_its_floor() {
     };
     assert!(broken);
 }
+
+/// `WalkParams::PARAMETERS` are exactly the numeric fields of the walk file, and `set` /
+/// `get` reach each of them (the list in `params.rs` cannot drift from the struct).
+#[test]
+fn parameters_are_the_numeric_fields_of_the_walk_file() {
+    let walk = WalkParams::huang1999();
+    let text = ron::to_string(&walk).unwrap();
+    let value: ron::Value = ron::from_str(&text).unwrap();
+    let ron::Value::Map(map) = value else {
+        panic!("a walk serializes to a map: {text}")
+    };
+    let mut numeric: Vec<String> = map
+        .iter()
+        .filter_map(|(k, v)| match (k, v) {
+            (ron::Value::String(name), ron::Value::Number(_)) => Some(name.clone()),
+            _ => None,
+        })
+        .collect();
+    numeric.sort();
+    assert_eq!(numeric, WalkParams::PARAMETERS);
+    for (i, name) in WalkParams::PARAMETERS.iter().enumerate() {
+        let mut w = walk.clone();
+        let value = 1000.0 + i as f64; // integral, so `steps` takes it too
+        w.set(name, value).unwrap();
+        assert_eq!(w.get(name), Some(value), "{name}");
+        // Exactly this field changed: the serialized walk differs from the original in
+        // this field's value only.
+        let mut back = walk.clone();
+        back.set(name, walk.get(name).unwrap()).unwrap();
+        assert_eq!(back, walk, "{name}");
+        for other in WalkParams::PARAMETERS.iter().filter(|o| *o != name) {
+            assert_eq!(w.get(other), walk.get(other), "{name} changed {other}");
+        }
+    }
+}
+
+#[test]
+fn set_rejects_unknown_names_non_finite_values_and_fractional_steps() {
+    let mut w = WalkParams::huang1999();
+    let e = w.set("H_a0", 0.2).unwrap_err().to_string();
+    assert!(
+        e.starts_with("unknown walk parameter `H_a0`; allowed: D_s, H_ao,"),
+        "{e}"
+    );
+    let e = w.set("T_c", f64::NAN).unwrap_err().to_string();
+    assert_eq!(e, "field `T_c` = NaN is invalid: must be finite");
+    let e = w.set("steps", 4.5).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "field `steps` = 4.5 is invalid: must be a non-negative integer"
+    );
+    let e = w.set("steps", -4.0).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "field `steps` = -4 is invalid: must be a non-negative integer"
+    );
+    assert_eq!(w, WalkParams::huang1999(), "a rejected set changes nothing");
+    w.set("steps", 6.0).unwrap();
+    assert_eq!(w.steps, 6);
+}

@@ -30,7 +30,6 @@
 mod check;
 mod error;
 mod estimate;
-mod overrides;
 mod run;
 mod sweep;
 mod tracking;

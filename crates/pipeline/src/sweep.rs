@@ -9,11 +9,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use walkspec_gait::WalkParams;
+use walkspec_gait::{GaitError, WalkParams};
 use walkspec_model::Biped;
 
 use crate::error::{PipelineError, Stage};
-use crate::overrides::{self, OverrideError};
 use crate::run::{Inputs, PointSummary, Workspace, run_pattern, run_with};
 
 /// How the hip height of each sweep point is chosen.
@@ -156,13 +155,14 @@ pub struct PointOutcome {
     pub result: Result<PointSummary, String>,
 }
 
-/// The names a sweep point may set: the numeric fields of `WalkParams`, sorted.
+/// The names a sweep point may set: the numeric fields of `WalkParams`, sorted
+/// ([`WalkParams::PARAMETERS`]).
 pub fn sweep_parameters() -> Vec<String> {
-    overrides::numeric_fields(&WalkParams::huang1999()).unwrap_or_default()
+    WalkParams::PARAMETERS.map(String::from).to_vec()
 }
 
-/// Applies `overrides` to `base`; with a robot, validates the result against it
-/// (`WalkParams::validate`).
+/// Applies `overrides` to `base` in order (`WalkParams::set`); with a robot, validates the
+/// result against it (`WalkParams::validate`).
 pub(crate) fn apply_overrides(
     base: &WalkParams,
     overrides: &[(String, f64)],
@@ -171,45 +171,40 @@ pub(crate) fn apply_overrides(
     point: usize,
     robot: Option<&Biped>,
 ) -> Result<WalkParams, PipelineError> {
-    let value_of = |name: &str| {
-        overrides
-            .iter()
-            .find(|(n, _)| n == name)
-            .map_or(f64::NAN, |(_, v)| *v)
+    let invalid = |parameter: &str, value: f64, reason: String| PipelineError::InvalidParameter {
+        sweep: sweep.to_string(),
+        series: series.to_string(),
+        point,
+        parameter: parameter.to_string(),
+        value,
+        reason,
     };
-    overrides::apply(base, overrides, |text| {
-        let walk: WalkParams = ron::from_str(text).map_err(|e| e.to_string())?;
-        if let Some(robot) = robot {
-            walk.validate(robot).map_err(|e| e.to_string())?;
-        }
-        Ok(walk)
-    })
-    .map_err(|(parameter, e)| match e {
-        OverrideError::Unknown { allowed } => PipelineError::UnknownParameter {
-            sweep: sweep.to_string(),
-            series: series.to_string(),
-            point,
-            parameter,
-            allowed: allowed.join(", "),
-        },
-        other => {
-            let reason = match other {
-                OverrideError::NonFinite => "must be finite".to_string(),
-                OverrideError::NotInteger => "must be a non-negative integer".to_string(),
-                OverrideError::Rejected { message } => message,
-                OverrideError::Serialize { message } => message,
-                OverrideError::Unknown { .. } => unreachable!("handled above"),
-            };
-            PipelineError::InvalidParameter {
+    let mut walk = base.clone();
+    for (name, value) in overrides {
+        walk.set(name, *value).map_err(|e| match e {
+            GaitError::UnknownParameter { allowed, .. } => PipelineError::UnknownParameter {
                 sweep: sweep.to_string(),
                 series: series.to_string(),
                 point,
-                value: value_of(&parameter),
-                parameter,
-                reason,
+                parameter: name.clone(),
+                allowed,
+            },
+            GaitError::InvalidField { allowed, .. } => {
+                invalid(name, *value, format!("must be {allowed}"))
             }
-        }
-    })
+            other => invalid(name, *value, other.to_string()),
+        })?;
+    }
+    if let Some(robot) = robot
+        && let Err(e) = walk.validate(robot)
+    {
+        // Reported against the last override, as the point's values made it invalid.
+        let (name, value) = overrides
+            .last()
+            .map_or((String::new(), f64::NAN), |(n, v)| (n.clone(), *v));
+        return Err(invalid(&name, value, e.to_string()));
+    }
+    Ok(walk)
 }
 
 /// Expands a sweep into its points: for each series, for each hip mode, each point (the
