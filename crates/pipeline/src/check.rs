@@ -8,7 +8,9 @@ use walkspec_gait::Pattern;
 
 use crate::error::{PipelineError, Stage};
 use crate::estimate::estimate_into;
-use crate::run::{Inputs, Workspace, build_reference, joints, simulate_reference, start_state};
+use crate::workspace::{
+    Inputs, Workspace, build_reference, joints, simulate_reference, start_state,
+};
 
 /// What one joint's drive can deliver at the joint: a torque-speed envelope.
 ///

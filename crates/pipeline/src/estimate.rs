@@ -8,7 +8,7 @@ use walkspec_gait::Pattern;
 use walkspec_reaction::{GroundReference, ReferenceSettings, distribute};
 
 use crate::error::{PipelineError, Stage};
-use crate::run::{Inputs, Workspace, joints};
+use crate::workspace::{Inputs, Workspace, joints};
 
 /// Joint torques and ground forces along the planned motion, from inverse dynamics alone.
 ///

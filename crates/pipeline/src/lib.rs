@@ -31,20 +31,21 @@ mod check;
 mod error;
 mod estimate;
 mod run;
+mod summary;
 mod sweep;
 mod tracking;
+mod workspace;
 
 pub use check::{
     ActuatorCheck, ActuatorLimit, CheckParams, FeedForward, check_actuators, check_actuators_with,
 };
 pub use error::{PipelineError, Stage};
 pub use estimate::{Estimate, StateEstimate, estimate, estimate_state};
-pub use run::{
-    BaseDeviation, Inputs, KindSummary, PeakContext, PeakSite, PointSummary, Results, Workspace,
-    run, run_pattern, run_with,
-};
+pub use run::{BaseDeviation, Results, run, run_pattern, run_with};
+pub use summary::{KindSummary, PeakContext, PeakSite, PointSummary};
 pub use sweep::{
     FALL_PITCH, HipMode, PointOutcome, SweepPoint, SweepSeries, SweepSpec, expand, expand_for,
     run_point, run_sweep, sweep_parameters,
 };
 pub use tracking::{CONTACT_THRESHOLD, CopTracking, EventSeen, TorqueAgreement, Tracking};
+pub use workspace::{Inputs, Workspace};

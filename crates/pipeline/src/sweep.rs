@@ -13,7 +13,9 @@ use walkspec_gait::{GaitError, WalkParams};
 use walkspec_model::Biped;
 
 use crate::error::{PipelineError, Stage};
-use crate::run::{Inputs, PointSummary, Workspace, run_pattern, run_with};
+use crate::run::{run_pattern, run_with};
+use crate::summary::PointSummary;
+use crate::workspace::{Inputs, Workspace};
 
 /// How the hip height of each sweep point is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -8,7 +8,7 @@ use walkspec_model::Side;
 use walkspec_reaction::GroundReference;
 use walkspec_zmp::zmp_x;
 
-use crate::run::{Inputs, Workspace};
+use crate::workspace::{Inputs, Workspace};
 
 /// [-] A contact point is seen in contact while its normal force exceeds this fraction of
 /// the robot's weight (0.3 %, 1.8 N for the 60 kg robot, below a force plate's usual
