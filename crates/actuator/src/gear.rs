@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::ActuatorError;
+use crate::drive::gear_load;
 use crate::motor::Motor;
 use crate::series::{JointSeries, trapezoid_weight, window_indices};
 
@@ -219,17 +220,11 @@ impl<'a> Demand<'a> {
         Ok(d)
     }
 
-    /// [N m] `n` times the motor torque that carries the joint torque at point `i`:
-    /// `tau / eta` when the motor drives (`tau * speed >= 0`), `tau * eta` when the load
-    /// back-drives it.
+    /// [N m] `n` times the motor torque that carries the joint torque at point `i`
+    /// (`crate::drive`'s load: `tau / eta` driving, `tau eta` back-driven).
     #[inline]
     fn load(&self, i: usize) -> f64 {
-        let tau = self.torque[i];
-        if tau * self.speed[i] >= 0.0 {
-            tau / self.eta
-        } else {
-            tau * self.eta
-        }
+        gear_load(self.torque[i], self.speed[i], self.eta)
     }
 
     /// [N m] Motor torque at point `i` and ratio `n`: `load / n + J_m n accel`.

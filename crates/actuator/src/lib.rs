@@ -11,6 +11,9 @@
 //! - [`Motor`] (RON, [`load_motors_ron`]) and [`gear_range`]: the reduction ratios for
 //!   which a motor meets the torque-speed envelope, the thermal (RMS) limit and the
 //!   available gearboxes, with reflected rotor inertia and gear efficiency.
+//! - [`Drive`]: a motor behind one ratio seen from the joint, the same model the other way
+//!   round: the joint torques it can give at a speed and acceleration (for torque-limited
+//!   simulations).
 //!
 //! ```
 //! use walkspec_actuator::{GearRange, JointSeries, Motor, RatioLimits, gear_range, joint_spec};
@@ -38,6 +41,7 @@
 //! # Ok::<(), walkspec_actuator::ActuatorError>(())
 //! ```
 
+mod drive;
 mod error;
 mod gear;
 mod joints;
@@ -45,6 +49,7 @@ mod motor;
 mod series;
 mod spec;
 
+pub use drive::Drive;
 pub use error::ActuatorError;
 pub use gear::{Bound, GearRange, Limit, RatioCheck, check_ratio, gear_range};
 pub use joints::{

@@ -2,7 +2,7 @@
 //! torque-driven by PD + feed-forward tracking with the torques saturated at what the chosen
 //! motor and gear can deliver?
 
-use walkspec_actuator::Motor;
+use walkspec_actuator::{ActuatorError, Drive};
 use walkspec_dynamics::{IntegratorKind, SimOutput, SimParams};
 use walkspec_gait::Pattern;
 
@@ -12,63 +12,23 @@ use crate::workspace::{
     Inputs, Workspace, build_reference, joints, simulate_reference, start_state,
 };
 
-/// What one joint's drive can deliver at the joint: a torque-speed envelope.
-///
-/// The available torque is `peak_torque * (1 - |w| / no_load_speed)` (never below 0) at
-/// joint speed `w`; `no_load_speed = f64::INFINITY` makes it speed-independent.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ActuatorLimit {
-    /// [N m] Torque available at standstill, at the joint.
-    pub peak_torque: f64,
-    /// [rad/s] Joint speed at which no torque is left (`f64::INFINITY`: no speed limit).
-    pub no_load_speed: f64,
-}
-
-impl ActuatorLimit {
-    /// A speed-independent limit of `peak_torque` [N m].
-    pub fn constant(peak_torque: f64) -> ActuatorLimit {
-        ActuatorLimit {
-            peak_torque,
-            no_load_speed: f64::INFINITY,
-        }
-    }
-
-    /// The joint-side limit of `motor` behind a gear of reduction `ratio` [-]:
-    /// peak torque `motor.peak_torque * ratio * motor.gear_efficiency` [N m], no-load speed
-    /// `motor.no_load_speed / ratio` [rad/s] (the motor's straight-line envelope seen
-    /// through the gear).
-    pub fn from_motor(motor: &Motor, ratio: f64) -> Result<ActuatorLimit, PipelineError> {
-        if !(ratio.is_finite() && ratio > 0.0) {
-            return Err(PipelineError::invalid("ratio", ratio, "finite and > 0"));
-        }
-        Ok(ActuatorLimit {
-            peak_torque: motor.peak_torque * ratio * motor.gear_efficiency,
-            no_load_speed: motor.no_load_speed / ratio,
-        })
-    }
-
-    /// [N m] The torque available at joint speed `speed` [rad/s].
-    pub fn at_speed(&self, speed: f64) -> f64 {
-        (self.peak_torque * (1.0 - speed.abs() / self.no_load_speed)).max(0.0)
-    }
-
-    fn validate(&self, j: usize) -> Result<(), PipelineError> {
-        if !(self.peak_torque.is_finite() && self.peak_torque >= 0.0) {
+/// Checks the six drives, naming a bad field as `limits[j].field`.
+fn validate_limits(limits: &[Drive; 6]) -> Result<(), PipelineError> {
+    for (j, d) in limits.iter().enumerate() {
+        if let Err(ActuatorError::InvalidArgument {
+            field,
+            value,
+            allowed,
+        }) = d.validate()
+        {
             return Err(PipelineError::invalid(
-                format!("limits[{j}].peak_torque"),
-                self.peak_torque,
-                "finite and >= 0 N m",
+                format!("limits[{j}].{field}"),
+                value,
+                allowed,
             ));
         }
-        if self.no_load_speed.is_nan() || self.no_load_speed <= 0.0 {
-            return Err(PipelineError::invalid(
-                format!("limits[{j}].no_load_speed"),
-                self.no_load_speed,
-                "> 0 rad/s (infinity allowed)",
-            ));
-        }
-        Ok(())
     }
+    Ok(())
 }
 
 /// Which torques feed the tracking controller forward.
@@ -150,7 +110,7 @@ pub fn check_actuators(
     ws: &mut Workspace,
     inputs: &Inputs,
     pattern: &Pattern,
-    limits: &[ActuatorLimit; 6],
+    limits: &[Drive; 6],
 ) -> Result<ActuatorCheck, PipelineError> {
     check_actuators_with(ws, inputs, pattern, limits, &CheckParams::default())
 }
@@ -159,21 +119,21 @@ pub fn check_actuators(
 const SATURATION_TOL: f64 = 1e-9;
 
 /// The torque-driven simulation of `pattern` from the settled standing pose: all nine
-/// coordinates free, joint torques `clamp(tau_ff + kp e + kd e_dot, +-limit(w))` with the
-/// reference motion from the pattern, `limit(w)` from `limits` (joint order
-/// `[hip_R, knee_R, ankle_R, hip_L, knee_L, ankle_L]`) at the current joint speed.
+/// coordinates free, joint torques `clamp(tau_ff + kp e + kd e_dot, lo, hi)` with the
+/// reference motion from the pattern and `(lo, hi)` what each drive of `limits` (joint
+/// order `[hip_R, knee_R, ankle_R, hip_L, knee_L, ankle_L]`) can give at the current joint
+/// speed and the reference's joint acceleration (`Drive::joint_torque_range`: the motor
+/// envelope through the gear, with its efficiency and the torque its rotor takes).
 ///
 /// A divergence is not an error here: it counts as a fall.
 pub fn check_actuators_with(
     ws: &mut Workspace,
     inputs: &Inputs,
     pattern: &Pattern,
-    limits: &[ActuatorLimit; 6],
+    limits: &[Drive; 6],
     params: &CheckParams,
 ) -> Result<ActuatorCheck, PipelineError> {
-    for (j, l) in limits.iter().enumerate() {
-        l.validate(j)?;
-    }
+    validate_limits(limits)?;
     ws.ensure(inputs);
     // The drives track the ground-compensated reference from its static equilibrium.
     let reference = build_reference(ws, inputs, pattern)?;
@@ -210,12 +170,12 @@ pub fn check_actuators_with(
     let duration = pattern.duration();
     let mut controller = |t: f64, q: &[f64; 9], v: &[f64; 9], tau: &mut [f64; 6]| {
         let s = reference.eval(t);
-        let (qr, vr) = (joints(&s.q), joints(&s.v));
+        let (qr, vr, ar) = (joints(&s.q), joints(&s.v), joints(&s.a));
         let u = interpolate(&ff, ff_t0, ff_dt, t);
         for j in 0..6 {
             let cmd = u[j] + kp[j] * (qr[j] - q[3 + j]) + kd[j] * (vr[j] - v[3 + j]);
-            let lim = limits[j].at_speed(v[3 + j]);
-            tau[j] = cmd.clamp(-lim, lim);
+            let (lo, hi) = limits[j].joint_torque_range(v[3 + j], ar[j]);
+            tau[j] = cmd.clamp(lo, hi);
         }
     };
     let sim_params = params.sim.unwrap_or(SimParams {
@@ -269,14 +229,16 @@ pub fn check_actuators_with(
     let mut count = 0usize;
     let mut saturated = [0usize; 6];
     for (k, q) in used.iter().enumerate() {
-        let qr = joints(&reference.eval(out.t[k]).q);
+        let s = reference.eval(out.t[k]);
+        let (qr, ar) = (joints(&s.q), joints(&s.a));
         for j in 0..6 {
             let e = q[3 + j] - qr[j];
             max_err = max_err.max(e.abs());
             sum_sq += e * e;
             count += 1;
-            let lim = limits[j].at_speed(out.v[k][3 + j]);
-            if out.tau[k][j].abs() >= lim * (1.0 - SATURATION_TOL) {
+            let (lo, hi) = limits[j].joint_torque_range(out.v[k][3 + j], ar[j]);
+            let slack = SATURATION_TOL * (hi - lo).abs().max(f64::MIN_POSITIVE);
+            if out.tau[k][j] >= hi - slack || out.tau[k][j] <= lo + slack {
                 saturated[j] += 1;
             }
         }

@@ -36,9 +36,7 @@ mod sweep;
 mod tracking;
 mod workspace;
 
-pub use check::{
-    ActuatorCheck, ActuatorLimit, CheckParams, FeedForward, check_actuators, check_actuators_with,
-};
+pub use check::{ActuatorCheck, CheckParams, FeedForward, check_actuators, check_actuators_with};
 pub use error::{PipelineError, Stage};
 pub use estimate::{Estimate, StateEstimate, estimate, estimate_state};
 pub use run::{BaseDeviation, Results, run, run_pattern, run_with};

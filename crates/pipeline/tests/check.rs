@@ -1,8 +1,9 @@
 //! The torque-driven actuator check: generous limits walk the planned steps with a small
 //! tracking error; absurdly low limits (5 N m) make the robot fall.
 
+use walkspec_actuator::Drive;
 use walkspec_pipeline::{
-    ActuatorLimit, CheckParams, FeedForward, Inputs, PipelineError, Workspace, check_actuators,
+    CheckParams, FeedForward, Inputs, PipelineError, Workspace, check_actuators,
     check_actuators_with,
 };
 
@@ -17,7 +18,7 @@ fn generous_limits_walk_the_planned_distance() {
     let inputs = two_step_inputs();
     let mut ws = Workspace::new(&inputs);
     let pattern = walkspec_gait::plan(&inputs.robot, &inputs.walk).unwrap();
-    let limits = [ActuatorLimit::constant(1000.0); 6];
+    let limits = [Drive::ideal(1000.0); 6];
     let c = check_actuators(&mut ws, &inputs, &pattern, &limits).unwrap();
     println!(
         "generous: fell {}, distance {:.4} m of {:.4} m planned, tracking error max {:.2e} rad, RMS {:.2e} rad, saturated {:?}",
@@ -49,7 +50,7 @@ fn five_newton_metres_make_it_fall() {
     let inputs = two_step_inputs();
     let mut ws = Workspace::new(&inputs);
     let pattern = walkspec_gait::plan(&inputs.robot, &inputs.walk).unwrap();
-    let limits = [ActuatorLimit::constant(5.0); 6];
+    let limits = [Drive::ideal(5.0); 6];
     let c = check_actuators(&mut ws, &inputs, &pattern, &limits).unwrap();
     println!(
         "5 N m: fell {} at {:?} ({:?}), distance {:.4} m of {:.4} m, max tracking error {:.3} rad, saturated {:?}",
@@ -72,19 +73,15 @@ fn motor_limits_and_bad_limits() {
         walkspec_actuator::load_motors_ron(include_str!("../../../fixtures/motors/catalogue.ron"))
             .unwrap();
     let m = &motors[0];
-    let l = ActuatorLimit::from_motor(m, 100.0).unwrap();
-    assert_eq!(l.peak_torque, m.peak_torque * 100.0 * m.gear_efficiency);
-    assert_eq!(l.no_load_speed, m.no_load_speed / 100.0);
-    assert_eq!(l.at_speed(0.0), l.peak_torque);
-    assert_eq!(l.at_speed(l.no_load_speed), 0.0);
-    assert!(
-        (l.at_speed(-0.5 * l.no_load_speed) - 0.5 * l.peak_torque).abs() < 1e-12 * l.peak_torque
-    );
-    assert!(ActuatorLimit::from_motor(m, -1.0).is_err());
+    // The check's limits are walkspec-actuator's motor model through the gear.
+    let d = Drive::new(m, 100.0).unwrap();
+    let at_rest = m.peak_torque * 100.0 * m.gear_efficiency;
+    assert_eq!(d.joint_torque_range(0.0, 0.0), (-at_rest, at_rest));
+    assert!(Drive::new(m, -1.0).is_err());
     let inputs = two_step_inputs();
     let mut ws = Workspace::new(&inputs);
     let pattern = walkspec_gait::plan(&inputs.robot, &inputs.walk).unwrap();
-    let mut limits = [ActuatorLimit::constant(100.0); 6];
+    let mut limits = [Drive::ideal(100.0); 6];
     limits[4].peak_torque = f64::NAN;
     let params = CheckParams {
         feed_forward: FeedForward::None,
