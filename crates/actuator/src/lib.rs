@@ -4,7 +4,7 @@
 //! Pure arithmetic on time series: it depends on none of the other walkspec crates and knows
 //! nothing about robots, gaits or simulation. Inputs are validated views of sampled joint
 //! angle [rad], speed [rad/s], acceleration [rad/s^2] and torque [N m] against time [s]
-//! ([`JointSeries`], or six-joint rows via [`JointColumns`] and [`specs_from_series`]).
+//! ([`JointSeries`], or rows of several joints via [`JointColumns`]).
 //!
 //! - [`joint_spec`]: peak torque, speed and power, RMS torque, positive and negative work,
 //!   energy per step, operating points over a time window.
@@ -44,7 +44,6 @@
 mod drive;
 mod error;
 mod gear;
-mod joints;
 mod motor;
 mod series;
 mod spec;
@@ -52,10 +51,6 @@ mod spec;
 pub use drive::Drive;
 pub use error::ActuatorError;
 pub use gear::{Bound, GearRange, Limit, RatioCheck, check_ratio, gear_range};
-pub use joints::{
-    JointKind, JointName, KindPeaks, MaxOverLegs, SPECS_CSV_HEADER, SpecRow, SpecWindow, Specs,
-    max_over_legs, specs_from_series,
-};
 pub use motor::{Motor, RatioLimits, load_motors_ron};
 pub use series::{JointColumns, JointSeries};
 pub use spec::{JointSpec, Peak, joint_spec};

@@ -159,29 +159,29 @@ pub(crate) fn trapezoid_weight(t: &[f64], first: usize, last: usize, i: usize) -
     0.5 * (left + right)
 }
 
-/// Six joints' series transposed from rows (`&[[f64; 6]]`, the simulation output's shape)
-/// into owned columns, so that each joint can be viewed as a [`JointSeries`].
-///
-/// Joint order is always [`crate::JointName::ALL`]: hip_R, knee_R, ankle_R, hip_L, knee_L,
-/// ankle_L.
+/// `N` joints' series transposed from rows (`&[[f64; N]]`, a simulation output's shape)
+/// into owned columns, so that each joint can be viewed as a [`JointSeries`]. The caller
+/// names the joints (for messages only); their order is the rows' order.
 #[derive(Debug, Clone, PartialEq)]
-pub struct JointColumns {
+pub struct JointColumns<const N: usize> {
     t: Vec<f64>,
     /// Indexed `[quantity][joint][sample]`, quantities angle, speed, accel, torque.
-    columns: [[Vec<f64>; 6]; 4],
+    columns: [[Vec<f64>; N]; 4],
 }
 
-impl JointColumns {
-    /// Transposes and validates six-joint rows: `t` [s] strictly increasing, `angle` [rad],
-    /// `speed` [rad/s], `accel` [rad/s^2], `torque` [N m], each with one row per sample.
+impl<const N: usize> JointColumns<N> {
+    /// Transposes and validates `N`-joint rows: `t` [s] strictly increasing, `angle` [rad],
+    /// `speed` [rad/s], `accel` [rad/s^2], `torque` [N m], each with one row per sample;
+    /// `labels` names the joints in row order.
     ///
     /// Errors as [`JointSeries::new`]; the field names the joint, e.g. `torque[knee_r]`.
     pub fn from_rows(
+        labels: [&str; N],
         t: &[f64],
-        angle: &[[f64; 6]],
-        speed: &[[f64; 6]],
-        accel: &[[f64; 6]],
-        torque: &[[f64; 6]],
+        angle: &[[f64; N]],
+        speed: &[[f64; N]],
+        accel: &[[f64; N]],
+        torque: &[[f64; N]],
     ) -> Result<Self, ActuatorError> {
         validate_time(t)?;
         let names = [
@@ -190,7 +190,8 @@ impl JointColumns {
             ("accel rows", "accel"),
             ("torque rows", "torque"),
         ];
-        let mut columns: [[Vec<f64>; 6]; 4] = Default::default();
+        let mut columns: [[Vec<f64>; N]; 4] =
+            std::array::from_fn(|_| std::array::from_fn(|_| Vec::new()));
         for (q, rows) in [angle, speed, accel, torque].into_iter().enumerate() {
             if rows.len() != t.len() {
                 return Err(ActuatorError::LengthMismatch {
@@ -205,7 +206,7 @@ impl JointColumns {
                     let value = row[j];
                     if !value.is_finite() {
                         return Err(ActuatorError::NonFinite {
-                            field: format!("{}[{}]", names[q].1, crate::JointName::ALL[j].name()),
+                            field: format!("{}[{}]", names[q].1, labels[j]),
                             index,
                             value,
                         });
@@ -220,9 +221,11 @@ impl JointColumns {
         })
     }
 
-    /// The series of one joint (already validated).
-    pub fn series(&self, joint: crate::JointName) -> JointSeries<'_> {
-        let j = joint.index();
+    /// The series of joint `j` (0-based, row order; already validated).
+    ///
+    /// # Panics
+    /// If `j >= N`.
+    pub fn series(&self, j: usize) -> JointSeries<'_> {
         JointSeries {
             t: &self.t,
             angle: &self.columns[0][j],

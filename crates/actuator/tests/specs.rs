@@ -1,13 +1,10 @@
 //! Spec extraction on synthetic signals whose peaks, RMS and work are known exactly:
 //! sine torque against cosine speed over whole periods, a triangle wave, windows that cut
-//! part of a series, energy per step, and the six-joint helpers.
+//! part of a series, energy per step, peak durations.
 
 use std::f64::consts::PI;
 
-use walkspec_actuator::{
-    JointKind, JointName, JointSeries, JointSpec, SPECS_CSV_HEADER, SpecWindow, joint_spec,
-    specs_from_series,
-};
+use walkspec_actuator::{JointSeries, joint_spec};
 
 /// Rounding-level agreement: every quantity below is a sum of at most ~2,000 terms of
 /// size O(1-100), so accumulated rounding stays below 1e-12 relative.
@@ -277,92 +274,6 @@ fn energy_per_step_counts_both_signs_of_work() {
         TOL_ROUND,
         "energy per step over 4 steps",
     );
-}
-
-#[test]
-fn six_joint_rows_and_derived_tables() {
-    let s = sine(30.0, 4.0, 0.8, 80, 2);
-    let n = s.t.len();
-    // Joint j: torque scaled by (j + 1), speed by (6 - j); the left knee is the larger knee
-    // in torque, the right knee in speed.
-    let rows = |x: &[f64], f: &dyn Fn(usize) -> f64| -> Vec<[f64; 6]> {
-        (0..n)
-            .map(|i| std::array::from_fn(|j| x[i] * f(j)))
-            .collect()
-    };
-    let angle = rows(&s.angle, &|_| 1.0);
-    let speed = rows(&s.speed, &|j| (6 - j) as f64);
-    let accel = rows(&s.accel, &|j| (6 - j) as f64);
-    let torque = rows(&s.torque, &|j| (j + 1) as f64);
-    let specs = specs_from_series(
-        &s.t,
-        &angle,
-        &speed,
-        &accel,
-        &torque,
-        (0.0, 0.8),
-        (0.0, 1.6),
-        0.4,
-    )
-    .unwrap();
-    for joint in JointName::ALL {
-        let j = joint.index();
-        let col = |r: &[[f64; 6]]| r.iter().map(|row| row[j]).collect::<Vec<f64>>();
-        let (a, v, c, tq) = (col(&angle), col(&speed), col(&accel), col(&torque));
-        let series = JointSeries::new(&s.t, &a, &v, &c, &tq).unwrap();
-        let steady: JointSpec = joint_spec(&series, (0.0, 0.8), 0.4).unwrap();
-        assert_eq!(specs.joint(SpecWindow::Steady, joint), &steady);
-        assert_eq!(
-            &specs.whole[j],
-            &joint_spec(&series, (0.0, 1.6), 0.4).unwrap()
-        );
-    }
-    let max = specs.max_over_legs();
-    let knee = max.steady[1];
-    assert_eq!(knee.kind, JointKind::Knee);
-    assert_eq!(knee.peak_torque, specs.steady[4].peak_torque.value); // knee_l: 5 x
-    assert_eq!(knee.peak_speed, specs.steady[1].peak_speed.value); // knee_r: 5 x
-    assert_eq!(
-        max.whole[2].peak_power,
-        specs.whole[2]
-            .peak_power
-            .value
-            .max(specs.whole[5].peak_power.value)
-    );
-
-    let rows = specs.csv_rows(SpecWindow::Steady);
-    assert_eq!(
-        rows.each_ref().map(|r| r.joint.as_str()),
-        ["hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"]
-    );
-    assert_eq!(rows[1].values()[0], specs.steady[1].peak_torque.value);
-    assert_eq!(rows[1].values()[5], specs.steady[1].negative_work);
-    // The serde field names of a row are the header's columns, in order.
-    let ron = ron::to_string(&rows[0]).unwrap();
-    let mut at = 0;
-    for column in SPECS_CSV_HEADER.split(',') {
-        let found = ron[at..].find(&format!("{column}:")).expect(column);
-        at += found + column.len();
-    }
-    // Specs round-trip through RON.
-    let text = ron::to_string(&specs).unwrap();
-    let back: walkspec_actuator::Specs = ron::from_str(&text).unwrap();
-    assert_eq!(back, specs);
-}
-
-#[test]
-fn joint_labels_and_kinds() {
-    let names: Vec<&str> = JointName::ALL.iter().map(|j| j.name()).collect();
-    assert_eq!(
-        names,
-        ["hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"]
-    );
-    assert_eq!(JointName::AnkleL.kind(), JointKind::Ankle);
-    assert_eq!(
-        JointKind::Knee.joints(),
-        [JointName::KneeR, JointName::KneeL]
-    );
-    assert_eq!(JointKind::Hip.name(), "hip");
 }
 
 #[test]

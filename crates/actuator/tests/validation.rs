@@ -69,9 +69,10 @@ fn bad_rows() {
     let ok = [[0.0; 6]; 2];
     let mut bad = ok;
     bad[1][4] = f64::NAN;
-    let err = JointColumns::from_rows(&t, &ok, &ok, &ok, &bad).unwrap_err();
+    let labels = ["hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"];
+    let err = JointColumns::from_rows(labels, &t, &ok, &ok, &ok, &bad).unwrap_err();
     assert!(message(&err).contains("`torque[knee_l]`[1] = NaN"), "{err}");
-    let err = JointColumns::from_rows(&t, &ok, &ok[..1], &ok, &ok).unwrap_err();
+    let err = JointColumns::from_rows(labels, &t, &ok, &ok[..1], &ok, &ok).unwrap_err();
     assert!(
         message(&err).contains("`speed rows` has 1 samples"),
         "{err}"

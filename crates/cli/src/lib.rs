@@ -9,6 +9,7 @@ mod commands;
 mod error;
 mod input;
 mod output;
+mod specs_csv;
 mod tables;
 
 use std::ffi::OsString;

@@ -1,7 +1,11 @@
 //! The CSV documents the commands write (exact headers: hidden tests read them) and the
 //! console tables they print.
 
-use walkspec_actuator::{Bound, GearRange, JointName, Limit, SPECS_CSV_HEADER, SpecWindow, Specs};
+use walkspec_actuator::{Bound, GearRange, Limit};
+use walkspec_model::JointName;
+use walkspec_pipeline::{SpecWindow, Specs};
+
+use crate::specs_csv::{SPECS_CSV_HEADER, csv_rows};
 use walkspec_dynamics::SimOutput;
 use walkspec_gait::Pattern;
 use walkspec_model::Side;
@@ -221,11 +225,11 @@ mod console_tests {
 }
 
 /// `specs.csv`: the six joints over the steady window, header
-/// [`walkspec_actuator::SPECS_CSV_HEADER`].
+/// [`SPECS_CSV_HEADER`].
 pub(crate) fn specs_csv(specs: &Specs) -> Vec<u8> {
     let header: Vec<&str> = SPECS_CSV_HEADER.split(',').collect();
     let mut csv = Csv::new(&header);
-    for row in specs.csv_rows(SpecWindow::Steady) {
+    for row in csv_rows(specs, SpecWindow::Steady) {
         let mut fields = vec![row.joint.clone()];
         fields.extend(row.values().iter().map(|&x| num(x)));
         csv.row(&fields);
@@ -241,8 +245,7 @@ pub(crate) fn specs_ron(specs: &Specs) -> Result<Vec<u8>, ron::Error> {
 
 /// The console table of one window's specifications.
 pub(crate) fn specs_table(specs: &Specs, which: SpecWindow) -> String {
-    let rows: Vec<Vec<String>> = specs
-        .csv_rows(which)
+    let rows: Vec<Vec<String>> = csv_rows(specs, which)
         .iter()
         .map(|r| {
             let mut cells = vec![r.joint.clone()];
@@ -267,7 +270,7 @@ pub(crate) fn specs_table(specs: &Specs, which: SpecWindow) -> String {
 /// The simulated specifications beside the inverse-dynamics estimate's (the plan's
 /// torques under its planned ground reaction), with their ratio simulated / estimated.
 pub(crate) fn specs_against_estimate(sim: &Specs, est: &Specs, which: SpecWindow) -> String {
-    let (s, e) = (sim.csv_rows(which), est.csv_rows(which));
+    let (s, e) = (csv_rows(sim, which), csv_rows(est, which));
     let ratio = |a: f64, b: f64| if b > 0.0 { sig(a / b) } else { "-".into() };
     let rows: Vec<Vec<String>> = s
         .iter()

@@ -86,7 +86,7 @@ fn specs_writes_csv_and_ron_and_prints_the_table() {
         ["hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"]
     );
     let ron_text = std::fs::read_to_string(d.path().join("res/specs.ron")).expect("specs.ron");
-    let specs: walkspec_actuator::Specs = ron::from_str(&ron_text).expect("specs.ron parses");
+    let specs: walkspec_pipeline::Specs = ron::from_str(&ron_text).expect("specs.ron parses");
     for (r, s) in rows.iter().zip(&specs.steady) {
         // The CSV holds exactly the numbers of specs.ron's steady window.
         assert_eq!(parse(&r[1]), s.peak_torque.value);

@@ -35,11 +35,13 @@
 mod biped;
 mod error;
 mod ik;
+mod joints;
 mod kinematics;
 
 pub use biped::{Biped, Foot, Link};
 pub use error::ModelError;
 pub use ik::{LegJoints, Motion2, Pose2, leg_ik, whole_body_ik, within_reach};
+pub use joints::{JointKind, JointName};
 pub use kinematics::{
     FootPoint, LinkState, NLINKS, PointState, Side, ankle_motion, center_of_mass,
     center_of_mass_state, foot_point, hip_motion, link_poses, link_states,
@@ -48,3 +50,9 @@ pub use kinematics::{
 /// Number of generalized coordinates (and velocities):
 /// `[x_b, z_b, phi_b, hip_R, knee_R, ankle_R, hip_L, knee_L, ankle_L]`.
 pub const NQ: usize = 9;
+
+/// Number of generalized velocities (the same order as the coordinates).
+pub const NV: usize = 9;
+
+/// Number of actuated joints, `q[3..9]` in [`JointName::ALL`] order.
+pub const NJ: usize = 6;

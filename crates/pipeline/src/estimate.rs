@@ -2,7 +2,7 @@
 //! planned ground reaction (`walkspec_reaction::distribute` with the contact schedule's
 //! weights), the reaction the ground-compensated reference makes the simulated ground carry.
 
-use walkspec_actuator::Specs;
+use crate::specs::Specs;
 use walkspec_dynamics::rnea_with_contacts;
 use walkspec_gait::Pattern;
 use walkspec_reaction::{GroundReference, ReferenceSettings, distribute};

@@ -7,11 +7,11 @@ use walkspec_reaction::GroundReference;
 
 use crate::error::{PipelineError, Stage};
 use crate::estimate::{Estimate, estimate_into};
+use crate::specs::Specs;
 use crate::tracking::Tracking;
 use crate::workspace::{
     Inputs, Workspace, build_reference, joints, simulate_reference, start_state,
 };
-use walkspec_actuator::Specs;
 
 /// The largest deviation of the simulated (free) base from the planned hip, over the walk.
 ///

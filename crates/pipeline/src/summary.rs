@@ -1,8 +1,9 @@
 //! What a sweep keeps of a run: per joint kind the peaks with where they sit in the walk
 //! ([`PeakContext`], [`PeakSite`], [`KindSummary`]) and the point's [`PointSummary`].
 
-use walkspec_actuator::{JointKind, JointName, JointSpec};
+use walkspec_actuator::JointSpec;
 use walkspec_gait::{ContactEvent, Pattern, Phase, WalkParams};
+use walkspec_model::{JointKind, JointName};
 
 use crate::error::PipelineError;
 use crate::estimate::estimate_into;

@@ -2,13 +2,13 @@
 //! pair, series buffers) and the [`Inputs`] it is built for; the stages every driver shares
 //! (the ground-compensated reference, the start state, the motion-driven simulation).
 
-use walkspec_actuator::{Specs, specs_from_series};
 use walkspec_dynamics::{Data, Ground, Model, SimOutput, SimParams, Simulator};
 use walkspec_gait::{Pattern, WalkParams};
 use walkspec_model::Biped;
 use walkspec_reaction::{GroundReference, ReferenceSettings};
 
 use crate::error::{PipelineError, Stage};
+use crate::specs::{Specs, specs_from_series};
 
 /// Everything one pipeline run needs: the robot, the ground, the walk and the simulation
 /// settings.

@@ -4,9 +4,9 @@
 
 use std::sync::OnceLock;
 
-use walkspec_actuator::JointKind;
 use walkspec_dynamics::{Data, Model, contact_points, kinetic_energy, potential_energy};
 use walkspec_gait::Phase;
+use walkspec_model::JointKind;
 use walkspec_pipeline::{
     Inputs, PipelineError, Results, Stage, Workspace, estimate_state, run, run_with,
 };

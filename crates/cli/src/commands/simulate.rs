@@ -3,7 +3,9 @@
 
 use std::io::Write;
 
-use walkspec_actuator::{JointColumns, JointName, SpecWindow, gear_range};
+use walkspec_actuator::{JointColumns, gear_range};
+use walkspec_model::JointName;
+use walkspec_pipeline::SpecWindow;
 use walkspec_pipeline::{Inputs, Results, run as run_pipeline};
 
 use crate::args::{GearsArgs, SimulateArgs};
@@ -153,16 +155,20 @@ pub(crate) fn gears(args: &GearsArgs, out: &mut dyn Write) -> CliResult<()> {
             .map(|x| [x[3], x[4], x[5], x[6], x[7], x[8]])
             .collect()
     };
-    let columns =
-        JointColumns::from_rows(&sim.t, &six(&sim.q), &six(&sim.v), &six(&sim.a), &sim.tau)
-            .map_err(|e| {
-                CliError::failed(format!("the simulated joint series are unusable: {e}"))
-            })?;
+    let columns = JointColumns::from_rows(
+        JointName::ALL.map(JointName::name),
+        &sim.t,
+        &six(&sim.q),
+        &six(&sim.v),
+        &six(&sim.a),
+        &sim.tau,
+    )
+    .map_err(|e| CliError::failed(format!("the simulated joint series are unusable: {e}")))?;
     let mut rows = Vec::with_capacity(motors.len() * 6);
     for motor in &motors {
         for joint in JointName::ALL {
-            let range =
-                gear_range(motor, &columns.series(joint), r.steady_window).map_err(|e| {
+            let range = gear_range(motor, &columns.series(joint.index()), r.steady_window)
+                .map_err(|e| {
                     CliError::failed(format!(
                         "gear range of motor `{}` for {}: {e}",
                         motor.name,
