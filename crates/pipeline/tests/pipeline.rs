@@ -1,4 +1,5 @@
-//! The full default pipeline: specs finite and plausible, the two legs alike, the energy
+//! The full default pipeline: specs finite and equal to the estimate's, the stance ankle's
+//! torque from statics and the ZMP, the two legs alike, the energy
 //! balance of a steady step, the estimate against the simulation in single support, the
 //! base deviation, determinism of a reused workspace, and error context.
 
@@ -6,10 +7,11 @@ use std::sync::OnceLock;
 
 use walkspec_dynamics::{Data, Model, contact_points, kinetic_energy, potential_energy};
 use walkspec_gait::Phase;
-use walkspec_model::JointKind;
+use walkspec_model::{JointKind, Side, ankle_motion, center_of_mass_state, link_states};
 use walkspec_pipeline::{
     Inputs, PipelineError, Results, Stage, Workspace, estimate_state, run, run_with,
 };
+use walkspec_zmp::zmp_x;
 
 fn default_run() -> &'static (Inputs, Results) {
     static RUN: OnceLock<(Inputs, Results)> = OnceLock::new();
@@ -29,9 +31,8 @@ fn samples_in(results: &Results, window: (f64, f64)) -> Vec<usize> {
 }
 
 #[test]
-fn default_specs_are_finite_and_plausible() {
+fn default_specs_are_finite_and_agree_with_the_estimate() {
     let (inputs, r) = default_run();
-    let w = inputs.robot.total_mass() * inputs.robot.gravity;
     let e = r.estimate.as_ref().expect("filled by run");
     for spec in r
         .specs
@@ -59,39 +60,13 @@ fn default_specs_are_finite_and_plausible() {
             s.kind, s.peak_torque, s.peak_speed, s.peak_power, e.peak_torque, e.peak_speed
         );
     }
-    // The stance ankle carries the weight through the sole: the estimate's ankle torque is
-    // the ground reaction's moment about the ankle, at most the weight (times up to 1.3 for
-    // the vertical accelerations of a walk) on the longer sole arm (toe, 0.13 m), and at
-    // least a quarter of it (the centre of pressure travels along the sole).
-    let arm = inputs
-        .robot
-        .foot
-        .toe_length
-        .max(inputs.robot.foot.heel_length);
-    assert!(est[2].peak_torque < 1.3 * w * arm, "{:?}", est[2]);
-    assert!(est[2].peak_torque > 0.25 * w * arm, "{:?}", est[2]);
-    // Knee: the weight above it on a lever of a few cm to a couple of decimetres (the
-    // default hip at 0.74-0.78 m bends the 0.8 m leg a lot): tens to a few hundred N m.
-    assert!(
-        est[1].peak_torque > 20.0 && est[1].peak_torque < 0.5 * w,
-        "{:?}",
-        est[1]
-    );
-    // Hip: balances the upright trunk and swings the leg: tens of N m.
-    assert!(
-        est[0].peak_torque > 10.0 && est[0].peak_torque < 0.25 * w,
-        "{:?}",
-        est[0]
-    );
-    // The simulation carries the same body weight: the knees' and ankles' RMS torques (set
-    // by the weight they hold) within 50 % of the estimate's. Its peaks are set by impacts
-    // and the hips by the free trunk's pitching (printed, not asserted).
+    // The simulation carries the same body weight: every joint's steady RMS torque within
+    // 5 % of the inverse dynamics of the plan (the drive torques are the plan's; the whole
+    // comparison, peaks included, is `the_simulated_robot_walks_the_plan`).
     for j in 0..6 {
         let (a, b) = (r.specs.steady[j].rms_torque, e.specs.steady[j].rms_torque);
         println!("joint {j}: RMS torque simulated {a:.2} N m, estimate {b:.2} N m");
-        if j % 3 != 0 {
-            assert!((a - b).abs() < 0.5 * b, "joint {j}: {a} vs {b}");
-        }
+        assert!((a - b).abs() <= 0.05 * b, "joint {j}: {a} vs {b}");
     }
     // Speeds are prescribed: simulation and estimate agree to the sampling (1 ms vs 5 ms).
     for (s, e) in sim.iter().zip(&est) {
@@ -100,6 +75,50 @@ fn default_specs_are_finite_and_plausible() {
             "{s:?} {e:?}"
         );
     }
+}
+
+/// In single support the stance foot rests flat: the estimate's ankle torque must balance,
+/// about the ankle, the whole ground reaction acting at the ZMP (its force from the centre
+/// of mass acceleration, `F = M (a_com + g z)`; `walkspec_zmp::zmp_x`) and the foot's weight.
+/// An independent statics check of the inverse dynamics and the force distribution.
+#[test]
+fn stance_ankle_torque_balances_the_reaction_at_the_zmp() {
+    let (inputs, r) = default_run();
+    let robot = &inputs.robot;
+    let e = r.estimate.as_ref().expect("filled by run");
+    let (m, g) = (robot.total_mass(), robot.gravity);
+    let m_foot = robot.foot.mass;
+    let mut worst = 0.0_f64;
+    let mut peak = 0.0_f64;
+    let mut checked = 0;
+    for (k, &t) in e.t.iter().enumerate() {
+        let s = r.pattern.eval(t);
+        let (side, joint, foot_link) = match s.phase {
+            Phase::SingleRight => (Side::Right, 2, 3),
+            Phase::SingleLeft => (Side::Left, 5, 6),
+            _ => continue,
+        };
+        let com = center_of_mass_state(robot, &s.q, &s.v, &s.a);
+        let (fx, fz) = (m * com.acc[0], m * (com.acc[1] + g));
+        let xp = zmp_x(robot, &s.q, &s.v, &s.a, inputs.ground.height).unwrap();
+        let ankle = ankle_motion(robot, &s.q, &s.v, &s.a, side).pos;
+        let foot = link_states(robot, &s.q, &s.v, &s.a)[foot_link];
+        // Moments about +y at the ankle: ground force (fx, fz) at (xp, ground), the foot's
+        // weight at its centre of mass; the joint torque acts on the foot and cancels both.
+        let rz = inputs.ground.height - ankle.z;
+        let ground = rz * fx - (xp - ankle.x) * fz;
+        let weight = (foot.com[0] - ankle.x) * m_foot * g;
+        let expected = -(ground + weight);
+        worst = worst.max((e.tau[k][joint] - expected).abs());
+        peak = peak.max(expected.abs());
+        checked += 1;
+    }
+    println!(
+        "{checked} single-support samples: worst |tau_ankle - statics| {worst:.2e} N m (peak {peak:.1} N m)"
+    );
+    assert!(checked > 100);
+    // The foot is at rest and its inertia plays no part: agreement to round-off.
+    assert!(worst <= 1e-9 * peak, "{worst} N m of {peak} N m");
 }
 
 #[test]
