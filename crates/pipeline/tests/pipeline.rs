@@ -32,7 +32,7 @@ fn samples_in(results: &Results, window: (f64, f64)) -> Vec<usize> {
 
 #[test]
 fn default_specs_are_finite_and_agree_with_the_estimate() {
-    let (inputs, r) = default_run();
+    let (_, r) = default_run();
     let e = r.estimate.as_ref().expect("filled by run");
     for spec in r
         .specs
