@@ -23,6 +23,7 @@ mod hip;
 mod params;
 mod pattern;
 mod plan;
+mod qp;
 mod search;
 mod timeline;
 mod transition;

@@ -26,6 +26,7 @@ use rayon::prelude::*;
 use walkspec_zmp::signed_margin;
 
 use crate::plan::{HipCoefficients, HipParams, TRANSITION_KNOTS, Transition, ramp_knots};
+use crate::qp::{QpWork, solve_qp};
 use crate::search::{Evaluator, frame_state};
 
 /// Parameters of one transition: rest x, inner knots x, rest z.
@@ -426,7 +427,7 @@ impl Problem<'_, '_> {
         at: &Sampled,
         jac: &[Sampled; NV],
         trust: f64,
-        qp: &mut QpWork,
+        qp: &mut QpWork<NY>,
     ) -> Option<[f64; NV]> {
         // Constraints s = b + a . y >= 0 with y = (delta, m), over the box
         // -down_k <= delta_k <= up_k and m <= cap. A constraint whose smallest slack over
@@ -545,173 +546,10 @@ struct Work {
     cur: Sampled,
     trial: Sampled,
     jac: [Sampled; NV],
-    qp: QpWork,
-}
-
-/// Buffers of [`solve_qp`]: the constraints `(a_i, b_i)` and per-constraint slacks,
-/// multipliers and the steps of both (affine predictor and corrected).
-#[derive(Default)]
-pub(crate) struct QpWork {
-    cons: Vec<([f64; NY], f64)>,
-    s: Vec<f64>,
-    lam: Vec<f64>,
-    ds_aff: Vec<f64>,
-    dlam_aff: Vec<f64>,
-    ds: Vec<f64>,
-    dlam: Vec<f64>,
-}
-
-/// [m] Interior-point stopping tolerance on the mean complementarity `s . lambda / m` and
-/// on the dual residual: far below what a trust-region step needs.
-const QP_TOL: f64 = 1e-12;
-const QP_MAX_ITER: usize = 60;
-
-/// Maximises `lin . y - y^T Q y / 2` subject to `b_i + a_i . y >= 0` (`qp.cons`) from the
-/// strictly feasible `y0`, by Mehrotra's predictor-corrector primal-dual interior-point
-/// method (Nocedal & Wright, Numerical Optimization, 2nd ed., Algorithm 16.4 for convex
-/// QPs): each iteration solves the 7x7 normal equations `(Q + A^T S^-1 Lambda A) dy = r`
-/// by one Cholesky factorisation, for the affine direction and for the centred, corrected
-/// one, and takes one step length for primal and dual (fraction 0.99 to the boundary), so
-/// the iterates stay feasible. `None` if `y0` is not strictly feasible or the normal
-/// matrix is not positive definite. 10-25 iterations; no allocation once `qp` has grown
-/// to the problem's size.
-fn solve_qp(
-    q: &SMatrix<f64, NY, NY>,
-    lin: &SVector<f64, NY>,
-    mut y: SVector<f64, NY>,
-    qp: &mut QpWork,
-) -> Option<SVector<f64, NY>> {
-    let QpWork {
-        cons,
-        s,
-        lam,
-        ds_aff,
-        dlam_aff,
-        ds,
-        dlam,
-    } = qp;
-    let m = cons.len();
-    let dot = |a: &[f64; NY], y: &SVector<f64, NY>| (0..NY).map(|k| a[k] * y[k]).sum::<f64>();
-    s.clear();
-    s.extend(cons.iter().map(|c| c.1 + dot(&c.0, &y)));
-    if s.iter().any(|&x| x.is_nan() || x <= 0.0) {
-        return None;
-    }
-    // Multipliers on the central path of mu0 [m].
-    let mu0 = 1e-4;
-    lam.clear();
-    lam.extend(s.iter().map(|&x| mu0 / x));
-    for b in [&mut *ds_aff, &mut *dlam_aff, &mut *ds, &mut *dlam] {
-        b.clear();
-        b.resize(m, 0.0);
-    }
-    // The longest step in (0, 1] along (ds, dlam) keeping s, lambda >= (1 - frac) of theirs.
-    let max_step = |s: &[f64], lam: &[f64], ds: &[f64], dlam: &[f64], frac: f64| {
-        let mut alpha: f64 = 1.0;
-        for i in 0..s.len() {
-            if ds[i] < 0.0 {
-                alpha = alpha.min(-frac * s[i] / ds[i]);
-            }
-            if dlam[i] < 0.0 {
-                alpha = alpha.min(-frac * lam[i] / dlam[i]);
-            }
-        }
-        alpha
-    };
-    for _ in 0..QP_MAX_ITER {
-        // Minimise f = y^T Q y / 2 - lin . y: dual residual r_d = Q y - lin - A^T lambda.
-        let mut rd = q * y - lin;
-        let mut n = *q;
-        for (i, c) in cons.iter().enumerate() {
-            let a = SVector::<f64, NY>::from_row_slice(&c.0);
-            rd -= lam[i] * a;
-            n += (lam[i] / s[i]) * a * a.transpose();
-        }
-        let mu = s.iter().zip(lam.iter()).map(|(a, b)| a * b).sum::<f64>() / m as f64;
-        if mu < QP_TOL && rd.amax() < QP_TOL {
-            break;
-        }
-        let chol = n.cholesky()?;
-        // The Newton direction for complementarity targets `s_i lambda_i + r_c(i)`: dy from
-        // the normal equations, then ds = A dy and dlambda = (r_c - lambda ds) / s.
-        let direction = |rc: &dyn Fn(usize) -> f64, ds: &mut [f64], dlam: &mut [f64]| {
-            let mut r = -rd;
-            for (i, c) in cons.iter().enumerate() {
-                let a = SVector::<f64, NY>::from_row_slice(&c.0);
-                r += (rc(i) / s[i]) * a;
-            }
-            let dy = chol.solve(&r);
-            for (i, c) in cons.iter().enumerate() {
-                ds[i] = dot(&c.0, &dy);
-                dlam[i] = (rc(i) - lam[i] * ds[i]) / s[i];
-            }
-            dy
-        };
-        // Predictor (affine scaling): drive every s_i lambda_i to zero.
-        direction(&|i| -s[i] * lam[i], ds_aff, dlam_aff);
-        let alpha_aff = max_step(s, lam, ds_aff, dlam_aff, 1.0);
-        let mu_aff = (0..m)
-            .map(|i| (s[i] + alpha_aff * ds_aff[i]) * (lam[i] + alpha_aff * dlam_aff[i]))
-            .sum::<f64>()
-            / m as f64;
-        let sigma = (mu_aff / mu).powi(3).min(1.0);
-        // Corrector: centre on sigma mu and cancel the predictor's second-order term.
-        let dy = direction(
-            &|i| sigma * mu - s[i] * lam[i] - ds_aff[i] * dlam_aff[i],
-            ds,
-            dlam,
-        );
-        let alpha = max_step(s, lam, ds, dlam, 0.99);
-        y += alpha * dy;
-        for i in 0..m {
-            s[i] += alpha * ds[i];
-            lam[i] += alpha * dlam[i];
-        }
-    }
-    Some(y)
+    qp: QpWork<NY>,
 }
 
 fn describe(v: &[f64; NV]) -> String {
     let parts: Vec<String> = v.iter().map(|x| format!("{x:.4}")).collect();
     format!("rest_x, knots_x, rest_z = {} m", parts.join(", "))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A separable QP with a known optimum: maximise `sum_k l_k y_k - q_k y_k^2 / 2` over
-    /// the box `|y_k| <= 1`, the last unknown (q = 0, l = 1) capped at 0.5: `y_k =
-    /// clamp(l_k / q_k, -1, 1)`, `y_m = 0.5`. The interior-point iterate approaches the
-    /// optimum to ~sqrt(QP_TOL) on active bounds; 1e-6 tests it.
-    #[test]
-    fn solve_qp_finds_the_optimum_of_a_separable_qp() {
-        let qk = [2.0, 1.0, 4.0, 0.5, 3.0, 1.0];
-        let lk = [1.0, -3.0, 0.4, 2.0, -0.9, 0.0];
-        let mut q = SMatrix::<f64, NY, NY>::zeros();
-        let mut lin = SVector::<f64, NY>::zeros();
-        for k in 0..NV {
-            q[(k, k)] = qk[k];
-            lin[k] = lk[k];
-        }
-        lin[NV] = 1.0;
-        let mut qp = QpWork::default();
-        for k in 0..NY {
-            let mut a = [0.0; NY];
-            a[k] = 1.0;
-            qp.cons.push((a, 1.0));
-            a[k] = -1.0;
-            qp.cons.push((a, if k == NV { 0.5 } else { 1.0 }));
-        }
-        let y = solve_qp(&q, &lin, SVector::zeros(), &mut qp).expect("solves");
-        for k in 0..NV {
-            let want = (lk[k] / qk[k]).clamp(-1.0, 1.0);
-            assert!((y[k] - want).abs() < 1e-6, "y[{k}] = {} vs {want}", y[k]);
-        }
-        assert!((y[NV] - 0.5).abs() < 1e-6, "m = {}", y[NV]);
-        // Not strictly feasible at the start: refused.
-        let mut y0 = SVector::<f64, NY>::zeros();
-        y0[0] = 1.0;
-        assert!(solve_qp(&q, &lin, y0, &mut qp).is_none());
-    }
 }
