@@ -17,6 +17,7 @@
 
 mod curve;
 mod error;
+mod evaluator;
 mod foot;
 mod highest;
 mod hip;

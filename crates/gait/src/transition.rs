@@ -25,9 +25,9 @@ use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
 use walkspec_zmp::signed_margin;
 
+use crate::evaluator::{Evaluator, frame_state};
 use crate::plan::{HipCoefficients, HipParams, TRANSITION_KNOTS, Transition, ramp_knots};
 use crate::qp::{QpWork, solve_qp};
-use crate::search::{Evaluator, frame_state};
 
 /// Parameters of one transition: rest x, inner knots x, rest z.
 pub(crate) const NV: usize = TRANSITION_KNOTS + 2;
