@@ -6,6 +6,7 @@
 //! data (values and end slopes), so the two free values solve a 2x2 linear system built
 //! from three auxiliary splines. The result is one C2 cubic spline.
 
+use nalgebra::{DMatrix, DVector};
 use walkspec_spline::{Boundary, CubicSpline};
 
 use crate::GaitError;
@@ -148,47 +149,48 @@ pub(crate) fn spline_with_conditions(
         f[i] = 0.0;
     }
     let base = clamped(&f, start_slope, end_slope)?;
-    // a[c][j]: condition c (without its target) of the unit response of free value j.
-    let mut a = vec![vec![0.0; m + 1]; m];
+    // a[(c, j)]: condition c (without its target) of the unit response of free value j.
+    let mut a = DMatrix::zeros(m, m);
     let mut unit = vec![0.0; knots.len()];
     for (j, &i) in free.iter().enumerate() {
         unit[i] = 1.0;
         let s = clamped(&unit, 0.0, 0.0)?;
         unit[i] = 0.0;
         for (c, cond) in conds.iter().enumerate() {
-            a[c][j] = cond.apply(&s);
+            a[(c, j)] = cond.apply(&s);
         }
     }
-    for (c, cond) in conds.iter().enumerate() {
-        a[c][m] = cond.target - cond.apply(&base);
-    }
-    let u = solve_dense(a);
+    let b = DVector::from_iterator(m, conds.iter().map(|c| c.target - c.apply(&base)));
+    let u = solve_checked(a, b)?;
     for (j, &i) in free.iter().enumerate() {
         f[i] = u[j];
     }
     Ok(clamped(&f, start_slope, end_slope)?)
 }
 
-/// Gaussian elimination with partial pivoting of an augmented `m x (m+1)` system.
-fn solve_dense(mut a: Vec<Vec<f64>>) -> Vec<f64> {
-    let m = a.len();
-    for col in 0..m {
-        let piv = (col..m)
-            .max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))
-            .unwrap_or(col);
-        a.swap(col, piv);
-        let pivot_row = a[col].clone();
-        for row in a.iter_mut().skip(col + 1) {
-            let factor = row[col] / pivot_row[col];
-            for (x, p) in row.iter_mut().zip(pivot_row.iter()).skip(col) {
-                *x -= factor * p;
-            }
-        }
+/// Pivots of the LU factorization at or below this fraction of the largest one (times the
+/// dimension) make the system numerically singular: its solution would be rounding noise.
+const SINGULAR_PIVOT: f64 = f64::EPSILON;
+
+/// Solves the square system `a u = b` by LU with partial pivoting; a singular or
+/// numerically singular `a` (a zero pivot, or one below [`SINGULAR_PIVOT`] relative to the
+/// largest) is [`GaitError::SingularSystem`], never a division by zero.
+pub(crate) fn solve_checked(a: DMatrix<f64>, b: DVector<f64>) -> Result<DVector<f64>, GaitError> {
+    let m = a.nrows();
+    if m == 0 {
+        return Ok(b);
     }
-    let mut x = vec![0.0; m];
-    for r in (0..m).rev() {
-        let s: f64 = (r + 1..m).map(|k| a[r][k] * x[k]).sum();
-        x[r] = (a[r][m] - s) / a[r][r];
+    let lu = a.lu();
+    let pivots = lu.u().diagonal().map(f64::abs);
+    let (smallest, largest) = (pivots.min(), pivots.max());
+    let singular = |reason: String| GaitError::SingularSystem { size: m, reason };
+    if !(largest.is_finite() && smallest > SINGULAR_PIVOT * m as f64 * largest) {
+        return Err(singular(format!(
+            "smallest LU pivot {smallest:e}, largest {largest:e}"
+        )));
     }
-    x
+    match lu.solve(&b) {
+        Some(u) if u.iter().all(|x| x.is_finite()) => Ok(u),
+        _ => Err(singular("non-finite solution".into())),
+    }
 }

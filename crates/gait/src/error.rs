@@ -103,6 +103,15 @@ pub enum GaitError {
         /// What failed, with the numbers.
         reason: String,
     },
+    /// The linear system fixing a spline's free knot values is singular: its conditions are
+    /// not independent (only with degenerate knots or conditions).
+    #[error("singular {size}x{size} system for a spline's free knot values: {reason}")]
+    SingularSystem {
+        /// Number of unknowns (free knot values).
+        size: usize,
+        /// What the factorization found, with the numbers.
+        reason: String,
+    },
     /// A trajectory spline could not be built (only with inputs that passed validation but
     /// are numerically extreme).
     #[error("trajectory spline: {0}")]

@@ -486,3 +486,40 @@ fn baked_hip_equals_the_basis() {
         }
     }
 }
+
+#[test]
+fn singular_conditions_are_an_error() {
+    use crate::GaitError;
+    use crate::curve::{Condition, solve_checked, spline_with_conditions};
+    use nalgebra::{DMatrix, DVector};
+    // The same condition twice: the 2x2 system is exactly singular.
+    let cond = Condition {
+        t: 0.0,
+        t_ref: None,
+        order: 2,
+        target: 0.0,
+    };
+    let e = spline_with_conditions(
+        &[0.0, 0.3, 0.6, 1.0],
+        &[0.0, 0.0, 0.0, 1.0],
+        0.0,
+        0.0,
+        &[1, 2],
+        &[cond, cond],
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, GaitError::SingularSystem { size: 2, .. }),
+        "{e}"
+    );
+    assert!(e.to_string().starts_with("singular 2x2 system"), "{e}");
+    // Zero matrix, and a pivot at rounding level of the largest: refused.
+    let b = DVector::from_vec(vec![1.0, 2.0]);
+    assert!(solve_checked(DMatrix::zeros(2, 2), b.clone()).is_err());
+    let near = DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 1.0, 1.0 + f64::EPSILON]);
+    assert!(solve_checked(near, b.clone()).is_err());
+    // A regular system solves.
+    let a = DMatrix::from_row_slice(2, 2, &[2.0, 1.0, 1.0, 3.0]);
+    let u = solve_checked(a, b).unwrap();
+    assert!((u[0] - 0.2).abs() < 1e-15 && (u[1] - 0.6).abs() < 1e-15);
+}
