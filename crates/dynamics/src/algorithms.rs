@@ -551,7 +551,7 @@ pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> [f64; 2] {
 ///
 /// # Panics
 /// If `q` or `v` does not have length 9.
-pub fn kinetic_energy(model: &Model, _data: &mut Data, q: &[f64], v: &[f64]) -> f64 {
+pub fn kinetic_energy(model: &Model, q: &[f64], v: &[f64]) -> f64 {
     let (q, v) = (as9("q", q), as9("v", v));
     let pos = positions(model, q);
     let (vel, _) = velocities(&pos, v);
@@ -569,7 +569,7 @@ pub fn kinetic_energy(model: &Model, _data: &mut Data, q: &[f64], v: &[f64]) -> 
 ///
 /// # Panics
 /// If `q` does not have length 9.
-pub fn potential_energy(model: &Model, _data: &mut Data, q: &[f64]) -> f64 {
+pub fn potential_energy(model: &Model, q: &[f64]) -> f64 {
     let q = as9("q", q);
     let h = first_moment(&positions(model, q));
     model.gravity * (model.total_mass * q[1] + h[1])
@@ -580,7 +580,7 @@ pub fn potential_energy(model: &Model, _data: &mut Data, q: &[f64]) -> f64 {
 ///
 /// # Panics
 /// If `q` or `v` does not have length 9.
-pub fn momentum(model: &Model, _data: &mut Data, q: &[f64], v: &[f64]) -> ([f64; 2], f64) {
+pub fn momentum(model: &Model, q: &[f64], v: &[f64]) -> ([f64; 2], f64) {
     let (q, v) = (as9("q", q), as9("v", v));
     let pos = positions(model, q);
     let (vel, _) = velocities(&pos, v);
@@ -600,7 +600,7 @@ pub fn momentum(model: &Model, _data: &mut Data, q: &[f64], v: &[f64]) -> ([f64;
 ///
 /// # Panics
 /// If `q` does not have length 9.
-pub fn base_inertia(model: &Model, _data: &mut Data, q: &[f64]) -> [[f64; 3]; 3] {
+pub fn base_inertia(model: &Model, q: &[f64]) -> [[f64; 3]; 3] {
     let q = as9("q", q);
     let pos = positions(model, q);
     let mut t = [0.0; 4];

@@ -1,6 +1,20 @@
 //! walkspec-dynamics: planar floating-base multibody dynamics of the seven-link biped, ground
 //! contact laws, integrators and simulation (Huang et al. 1999, eqs. 6-9).
 //!
+//! # What this crate owns, and what it must not know
+//!
+//! It owns the physics of the robot on the ground: the equations of motion
+//! `M(q) qdd + H(q, qd) = T + D(q) F` (eq. 9) and their algorithms, the contact laws of
+//! eqs. (6)-(8) [N, m, m/s], the integrators [s], the two simulation modes with their
+//! settings, guards and output, and the static base height [m]. Everything is in SI units
+//! (lengths [m], angles [rad], masses [kg], forces [N], torques [N m], times [s]).
+//!
+//! It must not know the walking pattern, the gait parameters, the ZMP criterion, the
+//! actuators or any file layout: the robot comes in as a [`walkspec_model::Biped`], joint
+//! motions and controllers as closures (or a [`Controller`]), settings as values or RON
+//! strings; results go out as plain arrays and [`SimOutput`]. The algorithms and an
+//! integrator step never allocate.
+//!
 //! # Multibody core: eq. (9)
 //!
 //! `M(q) qdd + H(q, qd) = T + D(q) F` for the planar biped with a floating base, in the
@@ -11,8 +25,8 @@
 //! - [`rnea`] (inverse dynamics `M a + h`), [`nonlinear_effects`] (`h = H(q, qd)`),
 //!   [`crba`] (`M(q)`), [`aba`] (forward dynamics), and the contact variants
 //!   [`rnea_with_contacts`] (`rnea - D F`) and [`aba_with_contacts`];
-//! - [`center_of_mass`], [`kinetic_energy`], [`potential_energy`], [`momentum`],
-//!   [`base_inertia`] (the 3x3 base block of `M`);
+//! - [`center_of_mass`] (needs the workspace), and the workspace-free [`kinetic_energy`],
+//!   [`potential_energy`], [`momentum`] and [`base_inertia`] (the 3x3 base block of `M`);
 //! - contact-point kinematics [`contact_points`] and the contact Jacobian
 //!   [`contact_jacobian`] (`D(q)` is its transpose).
 //!
@@ -23,6 +37,14 @@
 //! about +y at the hip point [N m] (what Pinocchio gives for the same URDF chain). Contact
 //! points are `[heel_R, toe_R, heel_L, toe_L]`, contact forces world-frame `(f_x, f_z)` [N].
 //! Slices of the wrong length panic (documented under `# Panics`); nothing else does.
+//!
+//! # Contact, integration and simulation
+//!
+//! [`Ground`] with its normal laws ([`SpringDamper`] eq. 6, [`Hertz`] eq. 7) and [`Friction`]
+//! (eq. 8); [`Integrator`] (RK4, semi-implicit Euler, Dormand-Prince) over any [`OdeSystem`];
+//! [`Simulator`] runs the motion-driven mode (joints follow a reference, base free, drive
+//! torques measured) and the torque-driven mode (all coordinates free under a controller),
+//! configured by [`SimParams`]; errors are [`DynamicsError`].
 //!
 //! ```
 //! use walkspec_dynamics::{aba, crba, rnea, Data, Model};
@@ -42,13 +64,16 @@
 //! assert!((m[(0, 0)] - 60.0).abs() < 1e-12 && (m[(1, 1)] - 60.0).abs() < 1e-12);
 //! ```
 
-// ---- multibody core: Model, Data, rnea / crba / aba / nonlinear_effects, energies,
-// ---- contact-point kinematics and Jacobians (owner: dyncore helper; edit only this block)
 mod algorithms;
+mod contact;
 mod core_trig;
 mod data;
+mod error;
+mod integrate;
 mod model;
+mod sim;
 
+// Multibody core: model, workspace and the algorithms of eq. (9).
 pub use algorithms::{
     aba, aba_with_contacts, base_inertia, center_of_mass, check_data, contact_jacobian,
     contact_points, crba, kinetic_energy, momentum, nonlinear_effects, potential_energy, rnea,
@@ -56,18 +81,15 @@ pub use algorithms::{
 };
 pub use data::{ContactPointState, Data};
 pub use model::Model;
-
-// ---- contact laws, ground, integrators, simulation, errors (owner: dynsim helper; edit only this block)
-mod contact;
-mod error;
-mod integrate;
-mod simulate;
-
+// Ground and contact laws, eqs. (6)-(8).
 pub use contact::{
     Friction, Ground, HERTZ_FACTOR, Hertz, NormalLaw, NormalLawConfig, PointContact, SpringDamper,
 };
-pub use error::{DynamicsError, StateSnapshot};
+// Integrators.
 pub use integrate::{AdaptiveControl, Integrator, IntegratorKind, IntegratorStats, OdeSystem};
-pub use simulate::{
+// Simulation.
+pub use sim::{
     Controller, JointTarget, PdFeedForward, SimOutput, SimParams, Simulator, static_base_height,
 };
+// Errors.
+pub use error::{DynamicsError, StateSnapshot};

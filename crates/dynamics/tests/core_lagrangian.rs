@@ -176,15 +176,14 @@ fn gravity_is_the_gradient_of_potential_energy() {
             qp[c] += H2;
             qm[c] -= H2;
             dv_ref[c] = (potential_ref(&b, &qp) - potential_ref(&b, &qm)) / (2.0 * H2);
-            dv_ours[c] = (potential_energy(&model, &mut data, &qp)
-                - potential_energy(&model, &mut data, &qm))
-                / (2.0 * H2);
+            dv_ours[c] =
+                (potential_energy(&model, &qp) - potential_energy(&model, &qm)) / (2.0 * H2);
         }
         check("g = dV/dq (independent V)", &g, &dv_ref, TOL_H);
         check("g = dV/dq (our V)", &g, &dv_ours, TOL_H);
         check(
             "V",
-            &[potential_energy(&model, &mut data, &q)],
+            &[potential_energy(&model, &q)],
             &[potential_ref(&b, &q)],
             1e-13,
         );

@@ -167,7 +167,7 @@ fn base_inertia_is_the_base_block_of_m() {
     let (model, mut data) = setup();
     for (q, _, _) in states(7) {
         let m = *crba(&model, &mut data, &q);
-        let b = base_inertia(&model, &mut data, &q);
+        let b = base_inertia(&model, &q);
         for i in 0..3 {
             for j in 0..3 {
                 assert!((b[i][j] - m[(i, j)]).abs() <= EXACT * 60.0, "({i},{j})");
@@ -184,10 +184,10 @@ fn energy_and_momentum_agree_with_m() {
         let m = *crba(&model, &mut data, &q);
         let vv = SVector::<f64, 9>::from(v);
         let mv = m * vv;
-        let t = kinetic_energy(&model, &mut data, &q, &v);
+        let t = kinetic_energy(&model, &q, &v);
         let t_ref = 0.5 * vv.dot(&mv);
         check("kinetic energy", &[t], &[t_ref], EXACT, t_ref);
-        let (p, l) = momentum(&model, &mut data, &q, &v);
+        let (p, l) = momentum(&model, &q, &v);
         check(
             "linear momentum",
             &p,
@@ -206,7 +206,7 @@ fn energy_and_momentum_agree_with_m() {
             EXACT,
             max_abs(mv.as_slice()),
         );
-        let pe = potential_energy(&model, &mut data, &q);
+        let pe = potential_energy(&model, &q);
         let pe_ref = model.total_mass() * model.gravity() * c[1];
         check("potential energy", &[pe], &[pe_ref], EXACT, pe_ref.abs());
     }
@@ -220,13 +220,13 @@ fn flight_momentum_rates_from_aba() {
     let mg = model.total_mass() * model.gravity();
     for (q, v, _) in states(9) {
         let a = *aba(&model, &mut data, &q, &v, &[0.0; 9]);
-        let at = |s: f64, data: &mut Data| {
+        let at = |s: f64| {
             let qs: [f64; 9] = std::array::from_fn(|i| q[i] + s * v[i] + 0.5 * s * s * a[i]);
             let vs: [f64; 9] = std::array::from_fn(|i| v[i] + s * a[i]);
-            momentum(&model, data, &qs, &vs)
+            momentum(&model, &qs, &vs)
         };
-        let (p1, l1) = at(H, &mut data);
-        let (p0, l0) = at(-H, &mut data);
+        let (p1, l1) = at(H);
+        let (p0, l0) = at(-H);
         let dp = [(p1[0] - p0[0]) / (2.0 * H), (p1[1] - p0[1]) / (2.0 * H)];
         let dl = (l1 - l0) / (2.0 * H);
         check("d p/dt in flight", &dp, &[0.0, -mg], FD, mg);

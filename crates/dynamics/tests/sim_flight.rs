@@ -3,7 +3,7 @@
 //! RK4's error falls by ~16 when the step halves.
 
 use walkspec_dynamics::{
-    Data, Ground, IntegratorKind, Model, SimOutput, SimParams, Simulator, kinetic_energy, momentum,
+    Ground, IntegratorKind, Model, SimOutput, SimParams, Simulator, kinetic_energy, momentum,
     potential_energy,
 };
 use walkspec_model::Biped;
@@ -47,14 +47,12 @@ fn run(kind: IntegratorKind, dt: f64) -> SimOutput {
 
 fn max_energy_drift(out: &SimOutput) -> f64 {
     let model = Model::new(&Biped::huang1999());
-    let mut data = Data::new(&model);
-    let energy = |data: &mut Data, k: usize| {
-        kinetic_energy(&model, data, &out.q[k], &out.v[k])
-            + potential_energy(&model, data, &out.q[k])
+    let energy = |k: usize| {
+        kinetic_energy(&model, &out.q[k], &out.v[k]) + potential_energy(&model, &out.q[k])
     };
-    let e0 = energy(&mut data, 0);
+    let e0 = energy(0);
     (0..out.len())
-        .map(|k| (energy(&mut data, k) - e0).abs())
+        .map(|k| (energy(k) - e0).abs())
         .fold(0.0, f64::max)
 }
 
@@ -104,14 +102,13 @@ fn momentum_in_flight() {
     let out = run(IntegratorKind::Rk4, 1e-3);
     let biped = Biped::huang1999();
     let model = Model::new(&biped);
-    let mut data = Data::new(&model);
     let m = biped.total_mass();
-    let (p0, l0) = momentum(&model, &mut data, &out.q[0], &out.v[0]);
+    let (p0, l0) = momentum(&model, &out.q[0], &out.v[0]);
     // Linear momentum ~ 60 kg m/s, angular ~ 10 kg m^2/s: RK4 at 1e-3 keeps both to ~1e-9;
     // 1e-8 leaves room for rounding over 500 steps.
     const TOL: f64 = 1e-8;
     for k in 0..out.len() {
-        let (p, l) = momentum(&model, &mut data, &out.q[k], &out.v[k]);
+        let (p, l) = momentum(&model, &out.q[k], &out.v[k]);
         let t = out.t[k];
         assert!(
             (p[0] - p0[0]).abs() < TOL,

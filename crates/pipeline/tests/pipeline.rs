@@ -252,12 +252,11 @@ fn energy_balance_closes_over_a_steady_step() {
             .map(|i| 0.5 * (p[i] + p[i - 1]) * (sim.t[idx[i]] - sim.t[idx[i - 1]]))
             .sum::<f64>()
     };
-    let energy = |k: usize, data: &mut Data| {
-        kinetic_energy(&model, data, &sim.q[k], &sim.v[k])
-            + potential_energy(&model, data, &sim.q[k])
+    let energy = |k: usize| {
+        kinetic_energy(&model, &sim.q[k], &sim.v[k]) + potential_energy(&model, &sim.q[k])
     };
     let (first, last) = (idx[0], idx[idx.len() - 1]);
-    let de = energy(last, &mut data) - energy(first, &mut data);
+    let de = energy(last) - energy(first);
     let w_joint = trapz(&p_joint);
     let w_contact = trapz(&p_contact);
     let abs_work = trapz(&p_joint.iter().map(|p| p.abs()).collect::<Vec<_>>());

@@ -1,0 +1,241 @@
+//! The two driving modes of eq. (9) as ODE systems over their own state:
+//!
+//! - motion-driven ([`MotionDriven`], state `[x_b, z_b, phi_b, vx_b, vz_b, w_b]`): the
+//!   joints follow a reference, the base is free; the base acceleration solves
+//!   `M_bb a_b = (J^T F)_b - rnea(q, v, [0, 0, 0, a_j])_b` and the drive torques are
+//!   measured by inverse dynamics;
+//! - torque-driven ([`TorqueDriven`], state `[q (9), v (9)]`): all nine coordinates are free
+//!   under a controller's joint torques (`aba_with_contacts`).
+//!
+//! Both share a [`Plant`] (model, workspace, ground, guards) and implement
+//! [`DrivenSystem`], which the single run/step loop of the simulator is generic over.
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::controller::{Controller, JointTarget};
+use super::guards::{Guards, diverged};
+use super::output::Sample;
+use super::pressure::contacts;
+use crate::algorithms::{aba_with_contacts, base_inertia, rnea_with_contacts};
+use crate::contact::Ground;
+use crate::data::Data;
+use crate::error::DynamicsError;
+use crate::integrate::OdeSystem;
+use crate::model::Model;
+
+/// What both driving modes act on: the model and its workspace, the ground and the guards.
+pub(super) struct Plant<'a> {
+    pub(super) model: &'a Model,
+    pub(super) data: &'a mut Data,
+    pub(super) ground: &'a Ground,
+    pub(super) guards: Guards,
+}
+
+impl Plant<'_> {
+    /// The guard check of the full state `q`, `v` at `t` [s].
+    #[inline]
+    fn check(&mut self, t: f64, q: &[f64; 9], v: &[f64; 9]) -> Result<(), DynamicsError> {
+        self.guards
+            .check(self.model, self.data, self.ground, t, q, v)
+    }
+
+    /// A sample at `(t, q, v)` with the contact forces, depths, centre of pressure and total
+    /// normal force filled in (accelerations and torques zero).
+    #[inline]
+    fn contact_sample(&mut self, t: f64, q: [f64; 9], v: [f64; 9]) -> Sample {
+        let mut s = Sample {
+            t,
+            q,
+            v,
+            ..Sample::default()
+        };
+        let (cop, total) = contacts(
+            self.model,
+            self.data,
+            self.ground,
+            &q,
+            &v,
+            &mut s.forces,
+            &mut s.depth,
+        );
+        s.cop_x = cop;
+        s.normal_force = total;
+        s
+    }
+}
+
+/// A driving mode: an ODE system over its own state of `N` entries that can also check a
+/// state against the guards and evaluate a full output sample at it.
+pub(super) trait DrivenSystem<const N: usize>: OdeSystem<N> {
+    /// The guard check of state `x` at `t` [s] ([`DynamicsError::Diverged`] on failure).
+    fn check(&mut self, t: f64, x: &[f64; N]) -> Result<(), DynamicsError>;
+
+    /// Everything at state `x` and time `t` [s], drive torques included.
+    fn sample(&mut self, t: f64, x: &[f64; N]) -> Result<Sample, DynamicsError>;
+}
+
+/// Solves `M_bb a_b = r_b` for the base acceleration [m/s^2, m/s^2, rad/s^2] by a stack
+/// Cholesky factorization of the 3x3 base inertia (lower triangle read); `None` when `M_bb`
+/// is not positive definite (only at a non-finite state: it is the composite inertia of
+/// bodies with positive masses and inertias).
+#[inline]
+fn base_acceleration(mbb: &[[f64; 3]; 3], rb: &[f64; 3]) -> Option<[f64; 3]> {
+    let m = Matrix3::from_fn(|i, j| mbb[i][j]);
+    let chol = m.cholesky()?;
+    Some(chol.solve(&Vector3::from(*rb)).into())
+}
+
+/// Motion-driven system: state `[x_b, z_b, phi_b, vx_b, vz_b, w_b]` [m, m, rad, m/s, m/s,
+/// rad/s]; the joints follow `joints(t, target)`.
+pub(super) struct MotionDriven<'a, J> {
+    plant: Plant<'a>,
+    joints: &'a mut J,
+    target: JointTarget,
+}
+
+impl<'a, J: FnMut(f64, &mut JointTarget)> MotionDriven<'a, J> {
+    pub(super) fn new(plant: Plant<'a>, joints: &'a mut J) -> Self {
+        MotionDriven {
+            plant,
+            joints,
+            target: JointTarget::default(),
+        }
+    }
+
+    /// The full state `(q, v)` at `t` [s]: the base from `x`, the joints from the reference.
+    fn full_state(&mut self, t: f64, x: &[f64; 6]) -> ([f64; 9], [f64; 9]) {
+        (self.joints)(t, &mut self.target);
+        let mut q = [0.0; 9];
+        let mut v = [0.0; 9];
+        q[..3].copy_from_slice(&x[..3]);
+        v[..3].copy_from_slice(&x[3..]);
+        q[3..].copy_from_slice(&self.target.q);
+        v[3..].copy_from_slice(&self.target.v);
+        (q, v)
+    }
+
+    /// Full evaluation: base acceleration and, if `torques`, the drive torques. The flag is
+    /// false when the base inertia could not be factorized (the base accelerations are then
+    /// NaN, which the guards report as divergence).
+    fn evaluate(&mut self, t: f64, x: &[f64; 6], torques: bool) -> (Sample, bool) {
+        let (q, v) = self.full_state(t, x);
+        let mut s = self.plant.contact_sample(t, q, v);
+        let Plant { model, data, .. } = &mut self.plant;
+        let mut a = [0.0; 9];
+        a[3..].copy_from_slice(&self.target.a);
+        // rnea_with_contacts(q, v, [0, a_j], F)_b = rnea_b - (J^T F)_b.
+        let r = rnea_with_contacts(model, data, &q, &v, &a, &s.forces);
+        let rb = [-r[0], -r[1], -r[2]];
+        let ab = base_acceleration(&base_inertia(model, &q), &rb);
+        a[..3].copy_from_slice(&ab.unwrap_or([f64::NAN; 3]));
+        s.a = a;
+        if torques {
+            let tau = rnea_with_contacts(model, data, &q, &v, &a, &s.forces);
+            s.tau.copy_from_slice(&tau[3..]);
+        }
+        (s, ab.is_some())
+    }
+}
+
+impl<J: FnMut(f64, &mut JointTarget)> OdeSystem<6> for MotionDriven<'_, J> {
+    #[inline]
+    fn rhs(&mut self, t: f64, x: &[f64; 6], dxdt: &mut [f64; 6]) {
+        let (s, _) = self.evaluate(t, x, false);
+        dxdt[..3].copy_from_slice(&x[3..]);
+        dxdt[3..].copy_from_slice(&s.a[..3]);
+    }
+}
+
+impl<J: FnMut(f64, &mut JointTarget)> DrivenSystem<6> for MotionDriven<'_, J> {
+    fn check(&mut self, t: f64, x: &[f64; 6]) -> Result<(), DynamicsError> {
+        let (q, v) = self.full_state(t, x);
+        self.plant.check(t, &q, &v)
+    }
+
+    fn sample(&mut self, t: f64, x: &[f64; 6]) -> Result<Sample, DynamicsError> {
+        match self.evaluate(t, x, true) {
+            (s, true) => Ok(s),
+            (s, false) => Err(diverged(
+                t,
+                &s.q,
+                &s.v,
+                "the base inertia M_bb is not positive definite (Cholesky failed)".into(),
+            )),
+        }
+    }
+}
+
+/// Torque-driven system: state `[q (9), v (9)]` [m, m, rad x 7, m/s, m/s, rad/s x 7]; the
+/// joint torques come from the controller.
+pub(super) struct TorqueDriven<'a, C> {
+    plant: Plant<'a>,
+    controller: &'a mut C,
+}
+
+impl<'a, C: Controller> TorqueDriven<'a, C> {
+    pub(super) fn new(plant: Plant<'a>, controller: &'a mut C) -> Self {
+        TorqueDriven { plant, controller }
+    }
+
+    fn evaluate(&mut self, t: f64, x: &[f64; 18]) -> Sample {
+        let (q, v) = split18(x);
+        let mut tau = [0.0; 6];
+        self.controller.torque(t, &q, &v, &mut tau);
+        let mut s = self.plant.contact_sample(t, q, v);
+        s.tau = tau;
+        let mut tau9 = [0.0; 9];
+        tau9[3..].copy_from_slice(&s.tau);
+        let Plant { model, data, .. } = &mut self.plant;
+        s.a = *aba_with_contacts(model, data, &q, &v, &tau9, &s.forces);
+        s
+    }
+}
+
+impl<C: Controller> OdeSystem<18> for TorqueDriven<'_, C> {
+    #[inline]
+    fn rhs(&mut self, t: f64, x: &[f64; 18], dxdt: &mut [f64; 18]) {
+        let s = self.evaluate(t, x);
+        dxdt[..9].copy_from_slice(&x[9..]);
+        dxdt[9..].copy_from_slice(&s.a);
+    }
+}
+
+impl<C: Controller> DrivenSystem<18> for TorqueDriven<'_, C> {
+    fn check(&mut self, t: f64, x: &[f64; 18]) -> Result<(), DynamicsError> {
+        let (q, v) = split18(x);
+        self.plant.check(t, &q, &v)
+    }
+
+    fn sample(&mut self, t: f64, x: &[f64; 18]) -> Result<Sample, DynamicsError> {
+        Ok(self.evaluate(t, x))
+    }
+}
+
+#[inline]
+fn split18(x: &[f64; 18]) -> ([f64; 9], [f64; 9]) {
+    let mut q = [0.0; 9];
+    let mut v = [0.0; 9];
+    q.copy_from_slice(&x[..9]);
+    v.copy_from_slice(&x[9..]);
+    (q, v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn base_acceleration_solves_and_refuses_indefinite() {
+        let m = [[4.0, 1.0, 0.5], [1.0, 3.0, -0.2], [0.5, -0.2, 2.0]];
+        let b = [1.0, -2.0, 0.3];
+        let x = base_acceleration(&m, &b).unwrap();
+        for i in 0..3 {
+            let r: f64 = (0..3).map(|j| m[i][j] * x[j]).sum();
+            assert!((r - b[i]).abs() < 1e-14);
+        }
+        let indefinite = [[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        assert_eq!(base_acceleration(&indefinite, &b), None);
+        let nan = [[f64::NAN, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        assert_eq!(base_acceleration(&nan, &b), None);
+    }
+}
