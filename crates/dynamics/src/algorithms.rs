@@ -12,7 +12,7 @@
 // parents): an index loop is the clear form here.
 #![allow(clippy::needless_range_loop)]
 
-use nalgebra::SMatrix;
+use nalgebra::{Matrix3, SMatrix, Vector3};
 
 use crate::core_trig::sin_cos7;
 use crate::data::{ContactPointState, Data};
@@ -84,23 +84,17 @@ fn sym_mul(a: &[f64; 6], s: &[f64; 3]) -> [f64; 3] {
     ]
 }
 
-/// Solves the symmetric 3x3 system `A x = r` (`A` positive definite) by its adjugate: one
-/// division, short dependency chains.
+/// Solves the symmetric 3x3 system `A x = r`, `A` given as `(xx, xz, xw, zz, zw, ww)`, by a
+/// stack Cholesky factorization. `A` (the articulated inertia of the base) is positive
+/// definite for every finite state; otherwise the result is NaN, as for any non-finite
+/// input (never a panic).
 #[inline(always)]
 fn sym_solve(a: &[f64; 6], r: &[f64; 3]) -> [f64; 3] {
     let [xx, xz, xw, zz, zw, ww] = *a;
-    let c00 = zz * ww - zw * zw;
-    let c01 = xw * zw - xz * ww;
-    let c02 = xz * zw - xw * zz;
-    let c11 = xx * ww - xw * xw;
-    let c12 = xz * xw - xx * zw;
-    let c22 = xx * zz - xz * xz;
-    let inv = 1.0 / (xx * c00 + xz * c01 + xw * c02);
-    [
-        (c00 * r[0] + c01 * r[1] + c02 * r[2]) * inv,
-        (c01 * r[0] + c11 * r[1] + c12 * r[2]) * inv,
-        (c02 * r[0] + c12 * r[1] + c22 * r[2]) * inv,
-    ]
+    match Matrix3::new(xx, xz, xw, xz, zz, zw, xw, zw, ww).cholesky() {
+        Some(chol) => chol.solve(&Vector3::from(*r)).into(),
+        None => [f64::NAN; 3],
+    }
 }
 
 /// Per-call kinematic state, kept in locals (registers and stack) rather than in [`Data`]:
