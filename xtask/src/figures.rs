@@ -27,6 +27,23 @@ use crate::rows::{self, Detail, JOINTS, Measured, PARAMS, Row, short};
 /// The figures, in order.
 pub(crate) const FIGURES: [&str; 3] = ["fig7", "fig8", "fig9"];
 
+/// The title of each figure's plots and of its line in report.md's settings, by sweep name.
+/// Presentation lives here, not in the sweep files (`fixtures/sweeps/*.ron` say what to run).
+const TITLES: [(&str, &str); 3] = [
+    ("fig7", "Fig. 7: foot clearance H_ao"),
+    ("fig8", "Fig. 8: hip height (H_hmax, H_hmin)"),
+    ("fig9", "Fig. 9: foot slopes q_b, q_f"),
+];
+
+/// The title of the figure whose sweep is `name` ([`TITLES`]).
+fn title_of(name: &str) -> anyhow::Result<&'static str> {
+    TITLES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, t)| *t)
+        .ok_or_else(|| anyhow!("no plot title for the sweep `{name}` (see TITLES in figures.rs)"))
+}
+
 /// A gait set: how the sweep points' walks are read, and the suffix of its files.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct GaitSet {
@@ -133,7 +150,7 @@ fn load_sweep(root: &Path, name: &str, opts: &Options) -> anyhow::Result<Sweep> 
     }
     Ok(Sweep {
         name: name.to_string(),
-        title: spec.title.clone(),
+        title: title_of(name)?.to_string(),
         points,
         dense,
     })
@@ -811,12 +828,12 @@ mod tests {
     #[test]
     fn bad_sweep_files_are_clear_errors() {
         let path = Path::new("fixtures/sweeps/bad.ron");
-        let err = parse_sweep(path, "(\n  name: \"x\",\n  title: 3,\n)").unwrap_err();
+        let err = parse_sweep(path, "(\n  name: \"x\",\n  set: 3,\n)").unwrap_err();
         let msg = format!("{err:#}");
         assert!(msg.starts_with("fixtures/sweeps/bad.ron:3:"), "{msg}");
         let err = parse_sweep(
             path,
-            "(name: \"x\", title: \"t\", series: [(label: \"a\", points: [{\"H_zz\": 1.0}])])",
+            "(name: \"x\", series: [(label: \"a\", points: [{\"H_zz\": 1.0}])])",
         )
         .unwrap_err();
         let msg = format!("{err:#}");

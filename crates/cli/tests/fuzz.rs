@@ -32,7 +32,7 @@ type Loader = fn(&str) -> Result<(), String>;
 
 /// A one-point sweep: the base of the mutated sweeps the command line runs (a full sweep per
 /// case would be slow).
-const MINI_SWEEP: &str = "(name: \"mini\", title: \"one point\", set: {\"D_s\": 0.5}, hip: [Fixed], series: [(label: \"H_ao\", points: [{\"H_ao\": 0.18}])], dense: 0)";
+const MINI_SWEEP: &str = "(name: \"mini\", set: {\"D_s\": 0.5}, hip: [Fixed], series: [(label: \"H_ao\", points: [{\"H_ao\": 0.18}])], dense: 0)";
 
 fn robot(t: &str) -> Result<(), String> {
     walkspec_model::Biped::from_ron_str(t)

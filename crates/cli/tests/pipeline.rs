@@ -209,7 +209,7 @@ fn gears_prints_ranges_and_explains_empty_ones() {
 
 fn sweep_text(points: &str) -> String {
     format!(
-        "(name: \"mini\", title: \"test\", series: [(label: \"H_ao\", points: [{points}])], dense: 3)"
+        "(name: \"mini\", series: [(label: \"H_ao\", points: [{points}])], dense: 3)"
     )
 }
 
@@ -280,7 +280,7 @@ fn failed_sweep_points_are_marked_and_exit_1() {
 #[test]
 fn an_unreachable_point_fails_alone_and_the_others_finish() {
     let d = tmp();
-    let text = "(name: \"mix\", title: \"t\", series: [(label: \"D_s\", points: [{\"D_s\": 0.4}, {\"D_s\": 1.0}, {\"D_s\": 0.5}])])";
+    let text = "(name: \"mix\", series: [(label: \"D_s\", points: [{\"D_s\": 0.4}, {\"D_s\": 1.0}, {\"D_s\": 0.5}])])";
     let s = put(d.path(), "s.ron", text);
     let o = exec(d.path(), &["sweep", "--sweep", &s, "--out", "res"]);
     assert_eq!(o.code, 1, "{}", o.stderr);
@@ -313,11 +313,11 @@ fn bad_sweeps_exit_2_before_running() {
         (sweep_text("{\"H_ao\": NaN}"), "H_ao"),
         (sweep_text("{\"T_d\": 0.95}"), "T_d"),
         (
-            "(name: \"x\", title: \"y\", series: [])".to_string(),
+            "(name: \"x\", series: [])".to_string(),
             "series",
         ),
         (
-            "(name: \"x\", title: \"y\", series: [], colour: 1)".to_string(),
+            "(name: \"x\", series: [], colour: 1)".to_string(),
             "colour",
         ),
     ] {
@@ -333,7 +333,7 @@ fn bad_sweeps_exit_2_before_running() {
     let s = put(
         d.path(),
         "s.ron",
-        "(name: \"x\", title: \"y\", series: [(label: \"a\", points: [{\"H_ao\": 0.16}])])",
+        "(name: \"x\", series: [(label: \"a\", points: [{\"H_ao\": 0.16}])])",
     );
     let o = exec(d.path(), &["sweep", "--sweep", &s, "--dense"]);
     assert_eq!(o.code, 2, "{}", o.stderr);

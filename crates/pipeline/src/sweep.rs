@@ -46,7 +46,7 @@ fn default_hip() -> Vec<HipMode> {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SweepSeries {
-    /// Label of the curve (legend text, CSV column).
+    /// Label of the curve (the `series` column of the outputs, the plots' legend).
     pub label: String,
     /// Each point maps walk-parameter names (paper symbols, e.g. `"H_ao"`) to values in the
     /// parameter's unit ([m], [s], [rad]).
@@ -59,7 +59,6 @@ pub struct SweepSeries {
 /// use walkspec_pipeline::{SweepSpec, expand};
 /// let spec = SweepSpec::from_ron_str(r#"(
 ///     name: "clearance",
-///     title: "Foot clearance",
 ///     series: [(label: "H_ao", points: [{"H_ao": 0.12}, {"H_ao": 0.16}])],
 ///     dense: 5,
 /// )"#).unwrap();
@@ -71,8 +70,6 @@ pub struct SweepSeries {
 pub struct SweepSpec {
     /// Short name (file stem, output directory).
     pub name: String,
-    /// Human-readable title (plot title).
-    pub title: String,
     /// Base walk; `None` (the default) means `WalkParams::huang1999()`. In RON write
     /// `walk: Some((...))`, or enable `#![enable(implicit_some)]`.
     #[serde(default)]

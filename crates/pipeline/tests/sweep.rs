@@ -15,7 +15,6 @@ fn spec(text: &str) -> Result<SweepSpec, PipelineError> {
 
 const SMALL: &str = r#"(
     name: "small",
-    title: "Small sweep",
     set: {"steps": 4},
     hip: [Fixed, Highest(min_knee_bend: 0.1)],
     series: [
@@ -151,7 +150,7 @@ fn bad_values_and_shapes_are_errors() {
     let e = spec(&SMALL.replace("dense: 4", "dense: 1")).unwrap_err();
     assert!(e.to_string().contains("`dense` = 1"), "{e}");
     // Unknown fields of the file are parse errors with a position.
-    let e = spec(&SMALL.replace("title:", "titel:")).unwrap_err();
+    let e = spec(&SMALL.replace("set:", "sett:")).unwrap_err();
     assert!(matches!(e, PipelineError::Parse { line: 3, .. }), "{e}");
     // No hip modes.
     let e = spec(&SMALL.replace("[Fixed, Highest(min_knee_bend: 0.1)]", "[]")).unwrap_err();
@@ -227,7 +226,6 @@ fn walkspec_pipeline_bits(s: &walkspec_pipeline::PointSummary) -> Vec<u64> {
 fn run_sweep_is_bitwise_identical_for_one_and_two_threads() {
     let text = r#"(
         name: "det",
-        title: "Determinism",
         set: {"steps": 4},
         hip: [Fixed],
         series: [(label: "clearance", points: [{"H_ao": 0.12}, {"H_ao": 0.15}, {"H_hmax": 2.0}])],
@@ -285,7 +283,7 @@ fn an_inline_base_walk_replaces_the_default() {
     walk.steps = 6;
     walk.apex_height = 0.17;
     let text = format!(
-        "(name: \"inline\", title: \"Inline walk\", walk: Some({}), series: [(label: \"q\", points: [{{\"q_b\": 0.2}}])])",
+        "(name: \"inline\", walk: Some({}), series: [(label: \"q\", points: [{{\"q_b\": 0.2}}])])",
         walk.to_ron_string()
     );
     let s = spec(&text).unwrap();
