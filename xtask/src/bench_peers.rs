@@ -515,15 +515,18 @@ fn run_walkspec_multibody(p: &Paths, s: &Sizes, rows: &mut Rows) -> Result<()> {
 
 /// The median's point estimate [ns] of a criterion `estimates.json`.
 fn criterion_median(json: &str) -> Option<f64> {
-    let at = json.find("\"median\"")?;
-    let rest = &json[at..];
-    let at = rest.find("\"point_estimate\"")?;
-    let rest = rest[at + "\"point_estimate\"".len()..].trim_start();
-    let rest = rest.strip_prefix(':')?.trim_start();
-    let end = rest
-        .find(|c: char| !(c.is_ascii_digit() || matches!(c, '.' | '-' | '+' | 'e' | 'E')))
-        .unwrap_or(rest.len());
-    rest[..end].parse().ok()
+    /// The part of `estimates.json` read here (criterion writes more).
+    #[derive(serde::Deserialize)]
+    struct Estimates {
+        median: Estimate,
+    }
+    #[derive(serde::Deserialize)]
+    struct Estimate {
+        point_estimate: f64,
+    }
+    serde_json::from_str::<Estimates>(json)
+        .ok()
+        .map(|e| e.median.point_estimate)
 }
 
 /// The two walkspec simulation modes.
