@@ -20,6 +20,7 @@ use walkspec_pipeline::{
 };
 
 use crate::anim::{self, Motion};
+use crate::golden;
 use crate::plots::{self, Cycle};
 use crate::report::{self, FigureRows, SetReport};
 use crate::rows::{self, Detail, JOINTS, Measured, PARAMS, Row, short};
@@ -115,6 +116,8 @@ pub(crate) struct Summary {
     pub(crate) figures: Vec<(String, usize, usize)>,
     /// The claims of each gait set (in [`SETS`] order), with the set's title.
     pub(crate) claims: Vec<(&'static str, report::Claim)>,
+    /// report.md as a run without `--dense` writes it (the golden report).
+    pub(crate) report_plain: String,
     /// Sweep points run.
     pub(crate) points: usize,
     /// [s] Wall time of the sweep points alone.
@@ -325,7 +328,8 @@ fn write(path: &Path, text: &str, files: &mut Vec<PathBuf>) -> anyhow::Result<()
     Ok(())
 }
 
-fn settings_text(base: &Inputs, sweeps: &[Sweep]) -> anyhow::Result<String> {
+/// The report's settings list; `dense`: name the dense sweeps' sizes (when they ran).
+fn settings_text(base: &Inputs, sweeps: &[Sweep], dense: bool) -> anyhow::Result<String> {
     let w = &base.walk;
     let p = walk_params(w)?;
     let mut s = format!(
@@ -348,7 +352,7 @@ fn settings_text(base: &Inputs, sweeps: &[Sweep]) -> anyhow::Result<String> {
             sw.name,
             sw.title,
             sw.points.len(),
-            if sw.dense.is_empty() {
+            if !dense || sw.dense.is_empty() {
                 String::new()
             } else {
                 format!(", dense {} points", sw.dense.len())
@@ -358,9 +362,68 @@ fn settings_text(base: &Inputs, sweeps: &[Sweep]) -> anyhow::Result<String> {
     Ok(s)
 }
 
-/// Runs the reproduction: see the module docs.
+/// Runs the reproduction: see the module docs. The stages, in order: [`select_sweeps`],
+/// [`run_points`] (the default walk, every sweep point and the animation), [`figures_of`],
+/// [`claims_of`], [`write_data`] (CSVs and report.md), [`draw`] (the plots).
 pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> {
     let started = Instant::now();
+    if opts.jobs == Some(0) {
+        bail!("--jobs 0 is invalid: must be at least 1");
+    }
+    let sweeps = select_sweeps(root, opts)?;
+    fs::create_dir_all(&opts.out)
+        .with_context(|| format!("cannot create the output folder {}", opts.out.display()))?;
+    let base = Inputs::huang1999();
+    let threads = opts.jobs.unwrap_or_else(rayon::current_num_threads);
+    let all = all_points(&sweeps);
+    let ran = run_points(&base, &all, opts, threads)?;
+
+    let mut stages = vec![
+        ("default walk", ran.default_seconds),
+        ("sweep points", ran.sweep_seconds),
+    ];
+    if threads < 2 {
+        stages.push(("animation", ran.gif_seconds));
+    }
+    let mut clock = Instant::now();
+    let mut lap = |name: &'static str, stages: &mut Vec<(&'static str, f64)>| {
+        stages.push((name, clock.elapsed().as_secs_f64()));
+        clock = Instant::now();
+    };
+
+    let figs = figures_of(&sweeps, &ran.outcomes)?;
+    let set_claims = claims_of(&figs);
+    let claims: Vec<(&'static str, report::Claim)> = SETS
+        .iter()
+        .zip(&set_claims)
+        .flat_map(|(set, cs)| cs.iter().map(|c| (set.title, c.clone())))
+        .collect();
+    lap("claims", &mut stages);
+
+    let data = write_data(&opts.out, &base, &sweeps, &figs, &set_claims)?;
+    let mut files = data.files;
+    let mut drawn = vec![("walk.gif".to_string(), ran.gif_seconds)];
+    let (drawings, timings) = draw(&opts.out, &ran.default, &base, &figs, threads)?;
+    drawn.extend(timings);
+    files.extend(drawings);
+    files.extend([opts.out.join("walk.gif"), opts.out.join("walk_still.png")]);
+    lap("plots", &mut stages);
+    Ok(Summary {
+        files,
+        figures: data.figures,
+        claims,
+        report_plain: data.report_plain,
+        points: all.len(),
+        sweep_seconds: ran.sweep_seconds,
+        total_seconds: started.elapsed().as_secs_f64(),
+        threads,
+        stages,
+        drawn,
+    })
+}
+
+/// The sweeps `--only` selects (all by default), loaded and expanded.
+fn select_sweeps(root: &Path, opts: &Options) -> anyhow::Result<Vec<Sweep>> {
     let names: Vec<&str> = match &opts.only {
         Some(only) => {
             let Some(name) = FIGURES.iter().find(|f| **f == only.as_str()) else {
@@ -370,28 +433,42 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
         }
         None => FIGURES.to_vec(),
     };
-    if opts.jobs == Some(0) {
-        bail!("--jobs 0 is invalid: must be at least 1");
-    }
-    let sweeps = names
-        .iter()
-        .map(|n| load_sweep(root, n, opts))
-        .collect::<anyhow::Result<Vec<_>>>()?;
-    fs::create_dir_all(&opts.out)
-        .with_context(|| format!("cannot create the output folder {}", opts.out.display()))?;
-    let base = Inputs::huang1999();
-    let step = base.walk.step_period;
+    names.iter().map(|n| load_sweep(root, n, opts)).collect()
+}
 
-    // Every point of every figure of both gait sets in one parallel run (better load
-    // balance).
-    let all: Vec<SweepPoint> = SETS
-        .iter()
+/// Every point of every figure of both gait sets, set by set, figure by figure, the dense
+/// points after the figure's own: one parallel run balances the load best.
+fn all_points(sweeps: &[Sweep]) -> Vec<SweepPoint> {
+    SETS.iter()
         .flat_map(|set| {
             sweeps
                 .iter()
                 .flat_map(move |s| s.points.iter().chain(&s.dense).map(move |p| set.apply(p)))
         })
-        .collect();
+        .collect()
+}
+
+/// What [`run_points`] computed, and how long it took.
+struct Ran {
+    /// The default walk's run (the animation's and the time series' source).
+    default: Results,
+    /// One outcome per point of [`all_points`], in its order.
+    outcomes: Vec<PointOutcome>,
+    /// [s] Wall times of the default walk, the sweep points and the animation.
+    default_seconds: f64,
+    sweep_seconds: f64,
+    gif_seconds: f64,
+}
+
+/// Runs the default walk, then every sweep point on `threads` workers with a progress bar;
+/// writes the animation of the default walk (`walk.gif`, `walk_still.png`), beside the
+/// sweep on its own thread when there are two or more workers (so it costs no wall time).
+fn run_points(
+    base: &Inputs,
+    all: &[SweepPoint],
+    opts: &Options,
+    threads: usize,
+) -> anyhow::Result<Ran> {
     let bar = if opts.progress {
         ProgressBar::with_draw_target(Some(all.len() as u64), ProgressDrawTarget::stderr())
     } else {
@@ -403,16 +480,16 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
             .progress_chars("=> "),
     );
     bar.set_prefix("sweeps");
-    let threads = opts.jobs.unwrap_or_else(rayon::current_num_threads);
 
     // The default walk first: the animation needs it.
     let default_start = Instant::now();
-    let default = run(&base).map_err(|e| anyhow!("the default walk failed: {e}"))?;
+    let default = run(base).map_err(|e| anyhow!("the default walk failed: {e}"))?;
     let default_seconds = default_start.elapsed().as_secs_f64();
     let gif = opts.out.join("walk.gif");
     let still = opts.out.join("walk_still.png");
     // The still: mid single support of the first steady step.
-    let still_at = default.steady_window.0 + 0.5 * (step + base.walk.double_support);
+    let still_at =
+        default.steady_window.0 + 0.5 * (base.walk.step_period + base.walk.double_support);
     plots::register_font()?;
     let animate = || -> anyhow::Result<f64> {
         let t0 = Instant::now();
@@ -425,12 +502,10 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
         Ok(t0.elapsed().as_secs_f64())
     };
 
-    // The sweeps; with two or more workers the (serial) GIF encoding runs beside them on its
-    // own thread, so it costs no wall time of its own.
     let sweep_start = Instant::now();
     let (outcomes, gif_seconds) = std::thread::scope(|scope| {
         let side = (threads >= 2).then(|| scope.spawn(animate));
-        let outcomes = run_sweep(&all, &base, Some(threads), &|n| bar.set_position(n as u64));
+        let outcomes = run_sweep(all, base, Some(threads), &|n| bar.set_position(n as u64));
         let gif_seconds = match side {
             Some(handle) => handle
                 .join()
@@ -447,75 +522,79 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
         Err(_) if threads < 2 => animate()?,
         Err(e) => return Err(e),
     };
+    Ok(Ran {
+        default,
+        outcomes,
+        default_seconds,
+        sweep_seconds,
+        gif_seconds,
+    })
+}
 
-    let mut stages = vec![
-        ("default walk", default_seconds),
-        ("sweep points", sweep_seconds),
-    ];
-    if threads < 2 {
-        stages.push(("animation", gif_seconds));
-    }
-    let mut clock = Instant::now();
-    let mut lap = |name: &'static str, stages: &mut Vec<(&'static str, f64)>| {
-        stages.push((name, clock.elapsed().as_secs_f64()));
-        clock = Instant::now();
+/// The outcomes of [`all_points`] as rows, one [`Fig`] per gait set and figure.
+fn figures_of<'a>(sweeps: &'a [Sweep], outcomes: &[PointOutcome]) -> anyhow::Result<Vec<Fig<'a>>> {
+    let rows_of = |outcomes: &[PointOutcome]| -> anyhow::Result<Vec<Row>> {
+        outcomes.iter().map(to_row).collect()
     };
-
-    // Rows per figure, set by set.
-    let mut figs: Vec<Fig<'_>> = Vec::new();
+    let mut figs = Vec::new();
     let mut offset = 0;
     for set in &SETS {
-        for sw in &sweeps {
+        for sw in sweeps {
             let (n, m) = (sw.points.len(), sw.dense.len());
-            let rows = outcomes[offset..offset + n]
-                .iter()
-                .map(to_row)
-                .collect::<anyhow::Result<Vec<_>>>()?;
-            let dense = outcomes[offset + n..offset + n + m]
-                .iter()
-                .map(to_row)
-                .collect::<anyhow::Result<Vec<_>>>()?;
-            offset += n + m;
             figs.push(Fig {
                 set: *set,
                 sweep: sw,
-                rows,
-                dense,
+                rows: rows_of(&outcomes[offset..offset + n])?,
+                dense: rows_of(&outcomes[offset + n..offset + n + m])?,
             });
+            offset += n + m;
         }
     }
+    Ok(figs)
+}
 
-    // The claims of each set, with the peaks located from the points' details.
+/// The claims of each gait set (in [`SETS`] order), with the peaks located from the points'
+/// details.
+fn claims_of(figs: &[Fig<'_>]) -> Vec<Vec<report::Claim>> {
     let locate = |row: &Row, quantity: usize, joint: usize| locate_peak(row, quantity, joint);
-    let set_claims: Vec<Vec<report::Claim>> = SETS
-        .iter()
-        .map(|set| {
-            let rows: Vec<FigureRows<'_>> = figs
-                .iter()
-                .filter(|f| f.set == *set)
-                .map(Fig::figure_rows)
-                .collect();
-            report::claims(&rows, &locate)
-        })
-        .collect();
-    let claims: Vec<(&'static str, report::Claim)> = SETS
-        .iter()
-        .zip(&set_claims)
-        .flat_map(|(set, cs)| cs.iter().map(|c| (set.title, c.clone())))
-        .collect();
-    lap("claims", &mut stages);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| anyhow!("cannot start {threads} worker threads: {e}"))?;
+    SETS.iter()
+        .map(|set| report::claims(&set_rows(figs, set), &locate))
+        .collect()
+}
 
-    // Data files and the report (cheap, serial).
+/// The figures of one gait set, as the report reads them.
+fn set_rows<'f>(figs: &'f [Fig<'_>], set: &GaitSet) -> Vec<FigureRows<'f>> {
+    figs.iter()
+        .filter(|f| f.set == *set)
+        .map(Fig::figure_rows)
+        .collect()
+}
+
+/// What [`write_data`] wrote.
+struct Data {
+    /// The files written, and the plots' files to come (in the listing's order).
+    files: Vec<PathBuf>,
+    /// Per figure: name, points, failed points.
+    figures: Vec<(String, usize, usize)>,
+    /// report.md as a run without `--dense` writes it (what `fixtures/golden/` keeps).
+    report_plain: String,
+}
+
+/// Writes the data files (one CSV per figure and set, and per dense sweep) and report.md
+/// (cheap, serial).
+fn write_data(
+    out: &Path,
+    base: &Inputs,
+    sweeps: &[Sweep],
+    figs: &[Fig<'_>],
+    set_claims: &[Vec<report::Claim>],
+) -> anyhow::Result<Data> {
     let mut files = Vec::new();
     let mut figures = Vec::new();
-    for fig in &figs {
+    for fig in figs {
         let name = &fig.name();
         let with_hip = fig.sweep.name == "fig9";
-        let stem = opts.out.join(name);
+        let stem = out.join(name);
         write(
             &stem.with_extension("csv"),
             &rows::to_csv(&fig.rows, with_hip)?,
@@ -523,7 +602,7 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
         )?;
         files.extend([stem.with_extension("png"), stem.with_extension("svg")]);
         if !fig.dense.is_empty() {
-            let dstem = opts.out.join(format!("{name}_dense"));
+            let dstem = out.join(format!("{name}_dense"));
             write(
                 &dstem.with_extension("csv"),
                 &rows::to_csv(&fig.dense, with_hip)?,
@@ -541,25 +620,41 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
     }
     let set_reports: Vec<SetReport<'_>> = SETS
         .iter()
-        .zip(&set_claims)
+        .zip(set_claims)
         .map(|(set, claims)| SetReport {
             title: set.title,
             suffix: set.suffix,
-            figures: figs
-                .iter()
-                .filter(|f| f.set == *set)
-                .map(Fig::figure_rows)
-                .collect(),
+            figures: set_rows(figs, set),
             claims,
         })
         .collect();
-    let md = report::markdown(&set_reports, &settings_text(&base, &sweeps)?);
-    write(&opts.out.join("report.md"), &md, &mut files)?;
+    let md = report::markdown(&set_reports, &settings_text(base, sweeps, true)?);
+    write(&out.join("report.md"), &md, &mut files)?;
+    let report_plain = report::markdown(&set_reports, &settings_text(base, sweeps, false)?);
+    Ok(Data {
+        files,
+        figures,
+        report_plain,
+    })
+}
 
-    // The drawings, in parallel: one task per file group.
-    let cycle = cycle_of(&default, step);
-    let torque_stem = opts.out.join("torques_cycle");
-    let zmp_stem = opts.out.join("zmp_cycle");
+/// Draws the plots in parallel on `threads` workers, one task per file group: the default
+/// walk's torque and ZMP time series over one steady cycle, and every figure's grid. Returns
+/// the files written and each task's time.
+fn draw(
+    out: &Path,
+    default: &Results,
+    base: &Inputs,
+    figs: &[Fig<'_>],
+    threads: usize,
+) -> anyhow::Result<(Vec<PathBuf>, Vec<(String, f64)>)> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| anyhow!("cannot start {threads} worker threads: {e}"))?;
+    let cycle = cycle_of(default, base.walk.step_period);
+    let torque_stem = out.join("torques_cycle");
+    let zmp_stem = out.join("zmp_cycle");
     type Task<'t> = (String, Box<dyn Fn() -> anyhow::Result<()> + Sync + 't>);
     let mut tasks: Vec<Task<'_>> = Vec::new();
     tasks.push((
@@ -570,15 +665,15 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
         "zmp_cycle".into(),
         Box::new(|| plots::zmp_series(&zmp_stem, &cycle)),
     ));
-    for fig in &figs {
-        let stem = opts.out.join(fig.name());
+    for fig in figs {
+        let stem = out.join(fig.name());
         let title = fig.title();
         tasks.push((
             fig.name(),
             Box::new(move || plots::bar_grid(&stem, &title, &fig.rows)),
         ));
         if !fig.dense.is_empty() {
-            let dstem = opts.out.join(format!("{}_dense", fig.name()));
+            let dstem = out.join(format!("{}_dense", fig.name()));
             let title = format!("{} (dense)", fig.title());
             tasks.push((
                 format!("{}_dense", fig.name()),
@@ -586,8 +681,7 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
             ));
         }
     }
-    let mut drawn = vec![("walk.gif".to_string(), gif_seconds)];
-    drawn.extend(pool.install(|| {
+    let drawn = pool.install(|| {
         tasks
             .par_iter()
             .map(|(name, task)| {
@@ -595,28 +689,15 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
                 task().map(|()| (name.clone(), t0.elapsed().as_secs_f64()))
             })
             .collect::<anyhow::Result<Vec<(String, f64)>>>()
-    })?);
+    })?;
     drop(tasks);
-    files.extend([
+    let files = vec![
         torque_stem.with_extension("png"),
         torque_stem.with_extension("svg"),
         zmp_stem.with_extension("png"),
         zmp_stem.with_extension("svg"),
-        gif,
-        still,
-    ]);
-    lap("plots", &mut stages);
-    Ok(Summary {
-        files,
-        figures,
-        claims,
-        points: all.len(),
-        sweep_seconds,
-        total_seconds: started.elapsed().as_secs_f64(),
-        threads,
-        stages,
-        drawn,
-    })
+    ];
+    Ok((files, drawn))
 }
 
 /// One figure of one gait set: its sweep and rows.
@@ -661,7 +742,7 @@ pub(crate) fn command(root: &Path, flags: &crate::flags::ReproduceFigures) -> an
         only: flags.only.clone(),
         out,
         jobs: flags.jobs,
-        dense: flags.dense,
+        dense: flags.dense || flags.bless,
         limit: None,
         progress: true,
     };
@@ -710,6 +791,45 @@ pub(crate) fn command(root: &Path, flags: &crate::flags::ReproduceFigures) -> an
         .map(|(name, secs)| format!("{name} {secs:.2} s"))
         .collect();
     println!("drawing: {}", drawn.join(", "));
+    if flags.bless {
+        let changed = golden::bless(root, &s.files, &s.report_plain)?;
+        if changed.is_empty() {
+            println!(
+                "bless: the golden files and {} were already up to date",
+                golden::RESULTS
+            );
+        } else {
+            println!("bless: rewrote {}", changed.join(", "));
+        }
+    } else if flags.check {
+        let t0 = Instant::now();
+        let report = opts.only.is_none().then_some(s.report_plain.as_str());
+        let (problems, compared) = golden::check(root, &s.files, report)?;
+        if !problems.is_empty() {
+            for p in &problems {
+                eprintln!("{p}");
+            }
+            bail!(
+                "golden check failed: {} difference(s) from {} (tolerance: relative {:e}, \
+                 absolute {:e}); if the change is intended, run `cargo xtask reproduce-figures \
+                 --bless` and commit the files with the reason",
+                problems.len(),
+                golden::DIR,
+                golden::REL_TOL,
+                golden::ABS_TOL
+            );
+        }
+        println!(
+            "check: {compared} files agree with {}{} ({:.2} s)",
+            golden::DIR,
+            if opts.dense {
+                ""
+            } else {
+                " (dense CSVs not run: add --dense)"
+            },
+            t0.elapsed().as_secs_f64()
+        );
+    }
     Ok(())
 }
 
@@ -781,6 +901,18 @@ mod tests {
                         }
                     }
                 }
+                // The same values as the golden files' first two points.
+                let golden =
+                    fs::read_to_string(root().join(golden::DIR).join(format!("{stem}.csv")))
+                        .unwrap();
+                let d =
+                    golden::compare_csv(&format!("{stem}.csv"), &golden, &text, Some(2)).unwrap();
+                assert!(
+                    d.is_empty(),
+                    "differs from {}:\n{}",
+                    golden::DIR,
+                    d.join("\n")
+                );
                 // Byte-identical data whatever the thread count.
                 let other = fs::read(two.join(format!("{stem}.csv"))).unwrap();
                 assert_eq!(

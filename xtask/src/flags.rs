@@ -19,7 +19,9 @@ pub(crate) enum Command {
     /// full pipeline in parallel and write CSV data, plots, an animation and report.md.
     ReproduceFigures(ReproduceFigures),
     /// Check house rules over the source tree: every .rs file opens with `//!`, no
-    /// `#[ignore]` or `#[should_panic]`, no trailing whitespace, no tabs in Rust sources.
+    /// `#[ignore]` or `#[should_panic]`, no trailing whitespace, no tabs in Rust sources; no
+    /// machine-specific absolute paths (under /work, /home, /tmp or /Users) in any tracked text
+    /// file.
     Tidy,
     /// Time walkspec side by side with Pinocchio and MuJoCo on the same robot (interleaved
     /// rounds, medians) and print one table; not part of CI.
@@ -62,4 +64,14 @@ pub(crate) struct ReproduceFigures {
     /// Also run the dense sweeps (about 25 points per parameter) drawn as curves.
     #[arg(long)]
     pub(crate) dense: bool,
+    /// Then compare the run with the reference files in fixtures/golden/ (the CSVs it wrote,
+    /// within a relative 1e-9 with an absolute floor of 1e-12; report.md, the default walk's
+    /// `walkspec specs` output and docs/results.md's generated tables exactly) and exit 1
+    /// listing every difference. With --dense the dense CSVs are compared too.
+    #[arg(long, conflicts_with = "bless")]
+    pub(crate) check: bool,
+    /// Then rewrite fixtures/golden/ and docs/results.md's generated tables from the run
+    /// (implies --dense; not with --only). Commit them with the reason for the change.
+    #[arg(long, conflicts_with = "only")]
+    pub(crate) bless: bool,
 }

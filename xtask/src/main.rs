@@ -8,6 +8,7 @@ mod anim;
 mod bench_peers;
 mod figures;
 mod flags;
+mod golden;
 mod plots;
 mod report;
 mod rows;
