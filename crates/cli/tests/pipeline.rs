@@ -208,9 +208,7 @@ fn gears_prints_ranges_and_explains_empty_ones() {
 }
 
 fn sweep_text(points: &str) -> String {
-    format!(
-        "(name: \"mini\", series: [(label: \"H_ao\", points: [{points}])], dense: 3)"
-    )
+    format!("(name: \"mini\", series: [(label: \"H_ao\", points: [{points}])], dense: 3)")
 }
 
 #[test]
@@ -312,14 +310,8 @@ fn bad_sweeps_exit_2_before_running() {
         (sweep_text(""), "no points"),
         (sweep_text("{\"H_ao\": NaN}"), "H_ao"),
         (sweep_text("{\"T_d\": 0.95}"), "T_d"),
-        (
-            "(name: \"x\", series: [])".to_string(),
-            "series",
-        ),
-        (
-            "(name: \"x\", series: [], colour: 1)".to_string(),
-            "colour",
-        ),
+        ("(name: \"x\", series: [])".to_string(), "series"),
+        ("(name: \"x\", series: [], colour: 1)".to_string(), "colour"),
     ] {
         let s = put(d.path(), "s.ron", &text);
         let o = exec(d.path(), &["sweep", "--sweep", &s]);
