@@ -37,7 +37,67 @@ fn check_tree(root: &Path) -> anyhow::Result<Vec<String>> {
             .to_string();
         problems.extend(check_source(&rel, &text));
     }
+    for rel in tracked_files(root)? {
+        // Binary files (images, the GIF) are not text: skipped.
+        if let Ok(text) = fs::read_to_string(root.join(&rel)) {
+            problems.extend(check_paths(&rel, &text));
+        }
+    }
     Ok(problems)
+}
+
+/// The files git tracks, relative to the root.
+fn tracked_files(root: &Path) -> anyhow::Result<Vec<String>> {
+    let out = std::process::Command::new("git")
+        .args(["ls-files", "-z"])
+        .current_dir(root)
+        .output()
+        .map_err(|e| anyhow::anyhow!("tidy needs git to list the tracked files: {e}"))?;
+    if !out.status.success() {
+        anyhow::bail!(
+            "`git ls-files` failed: {}",
+            String::from_utf8_lossy(&out.stderr).trim()
+        );
+    }
+    Ok(String::from_utf8_lossy(&out.stdout)
+        .split('\0')
+        .filter(|s| !s.is_empty())
+        .map(String::from)
+        .collect())
+}
+
+/// Machine-specific absolute paths: a tracked file names files relative to the repository
+/// (or `../shared` beside it), never where one machine keeps them. Split so that this file
+/// does not flag itself.
+const MACHINE_PATHS: [&str; 4] = [
+    concat!("/", "work/"),
+    concat!("/", "home/"),
+    concat!("/", "tmp/"),
+    concat!("/", "Users/"),
+];
+
+/// The machine paths in one tracked text file: a pattern of [`MACHINE_PATHS`] that starts a
+/// path (not preceded by a name character, as in `target/tmp/`).
+fn check_paths(path: &str, text: &str) -> Vec<String> {
+    let mut problems = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        for pattern in MACHINE_PATHS {
+            let starts_path = line.match_indices(pattern).any(|(at, _)| {
+                !line[..at]
+                    .chars()
+                    .next_back()
+                    .is_some_and(|c| c.is_alphanumeric() || matches!(c, '.' | '_' | '-' | '~'))
+            });
+            if starts_path {
+                problems.push(format!(
+                    "{path}:{}: machine-specific absolute path `{pattern}...`: name files \
+                     relative to the repository (or `../shared` beside it)",
+                    i + 1
+                ));
+            }
+        }
+    }
+    problems
 }
 
 fn collect_rs(dir: &Path, out: &mut Vec<PathBuf>) -> anyhow::Result<()> {
@@ -109,5 +169,16 @@ mod tests {
         assert!(problems.iter().any(|p| p.contains("trailing whitespace")));
         assert!(problems.iter().any(|p| p.contains("not allowed")));
         assert!(check_source("b.rs", "//! Fine.\nfn main() {}\n").is_empty());
+    }
+
+    #[test]
+    fn flags_machine_paths() {
+        let bad = format!(
+            "see `{}shared/x`\nok: target{}x, ../shared/x\n",
+            MACHINE_PATHS[0], MACHINE_PATHS[2]
+        );
+        let problems = check_paths("docs/a.md", &bad);
+        assert_eq!(problems.len(), 1, "{problems:?}");
+        assert!(problems[0].starts_with("docs/a.md:1: machine-specific absolute path"));
     }
 }

@@ -1,6 +1,6 @@
 //! Cross-check of the multibody core against Pinocchio 4.1 on the same robot
-//! (`/work/shared/peers/models/biped7.urdf`, joints reordered to the project's order):
-//! rnea, nonlinear effects, crba, aba, centre of mass, contact Jacobian and rnea with contact
+//! (`../shared/peers/models/biped7.urdf` beside the repository, joints reordered to the
+//! project's order): rnea, nonlinear effects, crba, aba, centre of mass, contact Jacobian and rnea with contact
 //! forces at fixed random states. The numbers and the script that made them are in
 //! `tests/data/`.
 

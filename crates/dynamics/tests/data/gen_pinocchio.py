@@ -9,12 +9,16 @@ fixed random states: q, v, a, rnea, nle, crba (row-major), tau_in and aba(tau_in
 of mass, the contact Jacobian of [heel_R, toe_R, heel_L, toe_L] (world-aligned rows x, z) and
 rnea with world-frame contact forces F on those points (rnea - J^T F).
 """
+import os
 import sys
 
 import numpy as np
 import pinocchio as pin
 
-URDF = sys.argv[1] if len(sys.argv) > 1 else "/work/shared/peers/models/biped7.urdf"
+# Default: ../shared/peers/models/biped7.urdf beside the repository.
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "..", ".."))
+URDF = (sys.argv[1] if len(sys.argv) > 1
+        else os.path.join(ROOT, "..", "shared", "peers", "models", "biped7.urdf"))
 OURS = ["base_x", "base_z", "base_pitch", "right_hip", "right_knee", "right_ankle",
         "left_hip", "left_knee", "left_ankle"]
 POINTS = ["right_heel", "right_toe", "left_heel", "left_toe"]
