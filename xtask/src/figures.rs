@@ -638,6 +638,9 @@ fn write_data(
     })
 }
 
+/// [s] The time of each named task.
+type Timings = Vec<(String, f64)>;
+
 /// Draws the plots in parallel on `threads` workers, one task per file group: the default
 /// walk's torque and ZMP time series over one steady cycle, and every figure's grid. Returns
 /// the files written and each task's time.
@@ -647,7 +650,7 @@ fn draw(
     base: &Inputs,
     figs: &[Fig<'_>],
     threads: usize,
-) -> anyhow::Result<(Vec<PathBuf>, Vec<(String, f64)>)> {
+) -> anyhow::Result<(Vec<PathBuf>, Timings)> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
