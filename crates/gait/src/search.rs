@@ -82,7 +82,19 @@ fn batch(
     cands.par_iter().map(|c| ev.eval(c, threshold)).collect()
 }
 
-/// Index and margin of the best evaluated outcome, ties going to the first in `order`.
+/// [m] Margins closer than this count as equal. Candidates often tie exactly (the margin
+/// set by a sample the candidates do not move), and round-off would then pick among them
+/// at random: with the tolerance, ties go to the first in order whatever the rounding.
+const MARGIN_TIE: f64 = 1e-12;
+
+/// Whether margin `m` beats `best` [m] by more than [`MARGIN_TIE`].
+#[inline]
+fn better(m: f64, best: f64) -> bool {
+    m > best + MARGIN_TIE
+}
+
+/// Index and margin of the best evaluated outcome, ties (within [`MARGIN_TIE`]) going to
+/// the first in `order`.
 fn best_in_order(
     outcomes: &[(Outcome, Critical)],
     order: impl IntoIterator<Item = usize>,
@@ -90,7 +102,7 @@ fn best_in_order(
     let mut best: Option<(usize, f64)> = None;
     for i in order {
         if let Outcome::Margin(m) = outcomes[i].0
-            && best.is_none_or(|b| m > b.1)
+            && best.is_none_or(|b| better(m, b.1))
         {
             best = Some((i, m));
         }
@@ -246,7 +258,7 @@ fn search_box<const D: usize>(
             .filter(|o| matches!(o.0, Outcome::Infeasible(..)))
             .count();
         match best_in_order(&out, 0..out.len()) {
-            Some((i, m)) if m > cur_m => {
+            Some((i, m)) if better(m, cur_m) => {
                 cur = pts[i];
                 cur_m = m;
                 ev.try_first(&out[i].1);

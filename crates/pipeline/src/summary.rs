@@ -63,6 +63,9 @@ pub struct PeakSite {
     pub feet_force: [f64; 2],
 }
 
+/// [-] Relative difference under which the two legs' peaks count as equal.
+const LEG_TIE: f64 = 1e-9;
+
 impl PeakSite {
     /// `[quantity][kind]` sites of the steady window: quantity 0 torque, 1 speed, 2 power;
     /// kind hip, knee, ankle.
@@ -80,11 +83,16 @@ impl PeakSite {
                     }
                 };
                 let [jr, jl] = kind.joints();
-                let (joint, p) = if pick(jr).value >= pick(jl).value {
-                    (jr, pick(jr))
+                let (r, l) = (pick(jr), pick(jl));
+                // The larger leg's peak; when both legs peak alike (within LEG_TIE, as in a
+                // symmetric gait) the earlier one, so that round-off cannot flip the site.
+                let tie = (r.value - l.value).abs() <= LEG_TIE * r.value.abs().max(l.value.abs());
+                let right = if tie {
+                    r.time <= l.time
                 } else {
-                    (jl, pick(jl))
+                    r.value > l.value
                 };
+                let (joint, p) = if right { (jr, r) } else { (jl, l) };
                 let k = sim
                     .t
                     .partition_point(|&t| t < p.time)
