@@ -5,6 +5,7 @@
 //! the time of quantising every frame on its own, as plotters' GIF backend does.
 
 use std::path::Path;
+use walkspec_model::NQ;
 
 use anyhow::anyhow;
 use plotters::coord::Shift;
@@ -26,7 +27,7 @@ pub(crate) struct Motion {
     /// [s] Sample times (increasing).
     pub(crate) t: Vec<f64>,
     /// Generalized coordinates per sample.
-    pub(crate) q: Vec<[f64; 9]>,
+    pub(crate) q: Vec<[f64; NQ]>,
     /// [N] Contact forces `[fx, fz]` on `[heel_R, toe_R, heel_L, toe_L]` per sample.
     pub(crate) force: Vec<[[f64; 2]; 4]>,
 }
@@ -52,7 +53,7 @@ fn place(origin: [f64; 2], pitch: f64, p: [f64; 2]) -> [f64; 2] {
 }
 
 /// The stick figure of `robot` at `q` (from `walkspec_model::link_poses`).
-pub(crate) fn stick(robot: &Biped, q: &[f64; 9]) -> Stick {
+pub(crate) fn stick(robot: &Biped, q: &[f64; NQ]) -> Stick {
     let links = link_poses(robot, q);
     let trunk = links[0];
     let head = place(trunk.origin, trunk.pitch, [0.0, robot.trunk.length]);

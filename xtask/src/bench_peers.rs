@@ -19,6 +19,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
+use walkspec_model::{NJ, NQ, NV};
 
 use anyhow::{Context, Result, bail};
 use walkspec_dynamics::{Ground, IntegratorKind, JointTarget, SimParams, Simulator};
@@ -31,7 +32,7 @@ const REEXEC_ENV: &str = "WALKSPEC_BENCH_PEERS_RELEASE";
 
 /// The crouch of MuJoCo's `stand` scenario [rad]: hip -0.25, knee 0.5, ankle -0.25 per leg
 /// (soles flat, ankle under the hip), as in `bench_mujoco.c`.
-const POSE: [f64; 6] = [-0.25, 0.5, -0.25, -0.25, 0.5, -0.25];
+const POSE: [f64; NJ] = [-0.25, 0.5, -0.25, -0.25, 0.5, -0.25];
 /// [rad] The symmetry break of `bench_mujoco.c` on the right hip.
 const HIP_NUDGE: f64 = 1e-3;
 /// [N m/rad] and [N m s/rad]: the PD servos of `biped7.xml` (kp = 1000, kv = 10).
@@ -542,7 +543,7 @@ enum Mode {
 /// (`lift = 0`) or dropped from `lift` [m].
 struct Episode {
     sim: Simulator,
-    q0: [f64; 9],
+    q0: [f64; NQ],
 }
 
 impl Episode {
@@ -584,7 +585,7 @@ impl Episode {
             j.v = [0.0; 6];
             j.a = [0.0; 6];
         };
-        let mut pd = |_t: f64, q: &[f64; 9], v: &[f64; 9], tau: &mut [f64; 6]| {
+        let mut pd = |_t: f64, q: &[f64; NQ], v: &[f64; NV], tau: &mut [f64; NJ]| {
             for j in 0..6 {
                 let r = if j == 0 { POSE[0] + HIP_NUDGE } else { POSE[j] };
                 tau[j] = KP * (r - q[3 + j]) - KD * v[3 + j];

@@ -6,6 +6,7 @@
 
 use std::path::Path;
 use std::sync::OnceLock;
+use walkspec_model::NJ;
 
 use anyhow::{Context, anyhow};
 use plotters::coord::Shift;
@@ -363,7 +364,7 @@ pub(crate) struct Cycle {
     /// [s] Simulation sample times inside the cycle.
     pub(crate) t: Vec<f64>,
     /// [N m] Simulated joint torques `[hip_R, knee_R, ankle_R, hip_L, knee_L, ankle_L]`.
-    pub(crate) tau: Vec<[f64; 6]>,
+    pub(crate) tau: Vec<[f64; NJ]>,
     /// [m] Simulated centre of pressure x (None: no contact).
     pub(crate) cop: Vec<Option<f64>>,
     /// [s] Pattern sample times inside the cycle.

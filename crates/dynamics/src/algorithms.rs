@@ -17,29 +17,13 @@ use nalgebra::{Matrix3, SMatrix, Vector3};
 use crate::core_trig::sin_cos7;
 use crate::data::{ContactPointState, Data};
 use crate::model::{Model, NB, PARENT};
+use walkspec_model::{NQ, NV};
 
 /// Foot body index and point of each contact, in the order `[heel_R, toe_R, heel_L, toe_L]`.
 const CONTACT_BODY: [usize; 4] = [3, 3, 6, 6];
 
 /// Ancestor bodies of each foot with a revolute joint (the base pitch is handled apart).
 const LEG_CHAIN: [[usize; 3]; 2] = [[1, 2, 3], [4, 5, 6]];
-
-/// Views a slice as the nine generalized entries, or panics naming it.
-#[inline(always)]
-#[track_caller]
-fn as9<'a>(name: &str, s: &'a [f64]) -> &'a [f64; 9] {
-    match s.try_into() {
-        Ok(a) => a,
-        Err(_) => wrong_length(name, s.len()),
-    }
-}
-
-#[cold]
-#[inline(never)]
-#[track_caller]
-fn wrong_length(name: &str, len: usize) -> ! {
-    panic!("walkspec-dynamics: `{name}` has length {len} but must have length 9 (nv)")
-}
 
 /// `S^T f` for a revolute joint at `o`: the moment of `f` about `o`.
 #[inline(always)]
@@ -113,7 +97,7 @@ struct Pos {
 /// Position pass: sines and cosines of the absolute pitches, joint origins, centres of mass
 /// and inertias about the hip point.
 #[inline(always)]
-fn positions(model: &Model, q: &[f64; 9]) -> Pos {
+fn positions(model: &Model, q: &[f64; NQ]) -> Pos {
     let t0 = q[2];
     let t1 = t0 + q[3];
     let t2 = t1 + q[4];
@@ -153,7 +137,7 @@ fn positions(model: &Model, q: &[f64; 9]) -> Pos {
 /// Velocity pass: spatial velocities and velocity-product accelerations `c_i = v_parent x S qd`
 /// (`c_0` is the base's `(-zd phid, xd phid, 0)`).
 #[inline(always)]
-fn velocities(pos: &Pos, v: &[f64; 9]) -> ([[f64; 3]; NB], [[f64; 3]; NB]) {
+fn velocities(pos: &Pos, v: &[f64; NV]) -> ([[f64; 3]; NB], [[f64; 3]; NB]) {
     let mut vel = [[0.0; 3]; NB];
     let mut c = [[0.0; 3]; NB];
     vel[0] = [v[0], v[1], v[2]];
@@ -187,11 +171,11 @@ fn contact_offset(model: &Model, pos: &Pos, k: usize) -> [f64; 2] {
 #[inline(always)]
 fn rnea_core(
     model: &Model,
-    q: &[f64; 9],
-    v: &[f64; 9],
-    a: &[f64; 9],
+    q: &[f64; NQ],
+    v: &[f64; NV],
+    a: &[f64; NV],
     forces: Option<&[[f64; 2]; 4]>,
-) -> [f64; 9] {
+) -> [f64; NV] {
     let pos = positions(model, q);
     let (vel, c) = velocities(&pos, v);
     let g = model.gravity;
@@ -228,7 +212,7 @@ fn rnea_core(
     }
     let mut tau = [0.0; 9];
     // Leaves to root, spelled out so every index is a constant.
-    let back = |i: usize, f: &mut [[f64; 3]; NB], tau: &mut [f64; 9]| {
+    let back = |i: usize, f: &mut [[f64; 3]; NB], tau: &mut [f64; NV]| {
         let fi = f[i];
         tau[i + 2] = s_dot(&pos.origin[i], &fi);
         let p = PARENT[i];
@@ -252,17 +236,13 @@ fn rnea_core(
 /// `q` [m, m, rad x7], `v` [m/s, m/s, rad/s x7], `a` [m/s^2, m/s^2, rad/s^2 x7]. Returns
 /// `[f_x [N], f_z [N], n_y [N m] at the hip point, then the six joint torques [N m]]`: the
 /// base's entries are the world-frame force and moment the base joint would have to supply.
-///
-/// # Panics
-/// If `q`, `v` or `a` does not have length 9.
 pub fn rnea<'a>(
     model: &Model,
     data: &'a mut Data,
-    q: &[f64],
-    v: &[f64],
-    a: &[f64],
-) -> &'a [f64; 9] {
-    let (q, v, a) = (as9("q", q), as9("v", v), as9("a", a));
+    q: &[f64; NQ],
+    v: &[f64; NV],
+    a: &[f64; NV],
+) -> &'a [f64; NV] {
     data.tau = rnea_core(model, q, v, a, None);
     &data.tau
 }
@@ -274,33 +254,25 @@ pub fn rnea<'a>(
 /// `forces[k] = (f_x, f_z)` [N] is the world-frame force the ground exerts on contact point `k`
 /// of `[heel_R, toe_R, heel_L, toe_L]`. The forces are applied to the foot bodies inside the
 /// recursion; the Jacobian is not formed.
-///
-/// # Panics
-/// If `q`, `v` or `a` does not have length 9.
 pub fn rnea_with_contacts<'a>(
     model: &Model,
     data: &'a mut Data,
-    q: &[f64],
-    v: &[f64],
-    a: &[f64],
+    q: &[f64; NQ],
+    v: &[f64; NV],
+    a: &[f64; NV],
     forces: &[[f64; 2]; 4],
-) -> &'a [f64; 9] {
-    let (q, v, a) = (as9("q", q), as9("v", v), as9("a", a));
+) -> &'a [f64; NV] {
     data.tau = rnea_core(model, q, v, a, Some(forces));
     &data.tau
 }
 
 /// Coriolis, centrifugal and gravity forces `h(q, v) = rnea(q, v, 0)` [N, N, N m x7].
-///
-/// # Panics
-/// If `q` or `v` does not have length 9.
 pub fn nonlinear_effects<'a>(
     model: &Model,
     data: &'a mut Data,
-    q: &[f64],
-    v: &[f64],
-) -> &'a [f64; 9] {
-    let (q, v) = (as9("q", q), as9("v", v));
+    q: &[f64; NQ],
+    v: &[f64; NV],
+) -> &'a [f64; NV] {
     data.nle = rnea_core(model, q, v, &[0.0; 9], None);
     &data.nle
 }
@@ -308,11 +280,7 @@ pub fn nonlinear_effects<'a>(
 /// Joint-space mass matrix `M(q)` of eq. (9) by the composite rigid body algorithm, both
 /// triangles filled. Units: [kg] on the translational block, [kg m] between translation and
 /// rotation, [kg m^2] between rotations.
-///
-/// # Panics
-/// If `q` does not have length 9.
-pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a SMatrix<f64, 9, 9> {
-    let q = as9("q", q);
+pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64; NQ]) -> &'a SMatrix<f64, NV, NV> {
     let pos = positions(model, q);
     let mut comp = pos.inertia;
     for i in (1..NB).rev() {
@@ -372,7 +340,7 @@ fn aba_backward_step(
     art: &mut Articulated,
     pos: &Pos,
     c: &[[f64; 3]; NB],
-    tau: &[f64; 9],
+    tau: &[f64; NV],
     i: usize,
 ) {
     let o = pos.origin[i];
@@ -408,11 +376,11 @@ fn aba_backward_step(
 #[inline(always)]
 fn aba_core(
     model: &Model,
-    q: &[f64; 9],
-    v: &[f64; 9],
-    tau: &[f64; 9],
+    q: &[f64; NQ],
+    v: &[f64; NV],
+    tau: &[f64; NV],
     forces: Option<&[[f64; 2]; 4]>,
-) -> [f64; 9] {
+) -> [f64; NV] {
     let pos = positions(model, q);
     let (vel, c) = velocities(&pos, v);
     let mut ia = [[0.0; 6]; NB];
@@ -462,7 +430,7 @@ fn aba_core(
     ddq[1] = acc[0][1] - model.gravity - c[0][1];
     ddq[2] = acc[0][2];
     // Root to leaves, spelled out like the backward pass.
-    let fwd = |i: usize, acc: &mut [[f64; 3]; NB], ddq: &mut [f64; 9]| {
+    let fwd = |i: usize, acc: &mut [[f64; 3]; NB], ddq: &mut [f64; NV]| {
         let o = pos.origin[i];
         let ap = add3(&acc[PARENT[i]], &c[i]);
         let u = uvec[i];
@@ -482,17 +450,13 @@ fn aba_core(
 /// Forward dynamics (articulated body algorithm): the accelerations `a` solving
 /// `M(q) a + h(q, v) = tau` [m/s^2, m/s^2, rad/s^2 x7], with `tau` [N, N, N m x7] laid out as
 /// [`rnea`]'s result (base entries are zero for an unactuated floating base).
-///
-/// # Panics
-/// If `q`, `v` or `tau` does not have length 9.
 pub fn aba<'a>(
     model: &Model,
     data: &'a mut Data,
-    q: &[f64],
-    v: &[f64],
-    tau: &[f64],
-) -> &'a [f64; 9] {
-    let (q, v, tau) = (as9("q", q), as9("v", v), as9("tau", tau));
+    q: &[f64; NQ],
+    v: &[f64; NV],
+    tau: &[f64; NV],
+) -> &'a [f64; NV] {
     data.ddq = aba_core(model, q, v, tau, None);
     &data.ddq
 }
@@ -500,18 +464,14 @@ pub fn aba<'a>(
 /// Forward dynamics with ground contact: the accelerations solving
 /// `M(q) a + h(q, v) = tau + D(q) F` [m/s^2, m/s^2, rad/s^2 x7]; `forces` as in
 /// [`rnea_with_contacts`] [N].
-///
-/// # Panics
-/// If `q`, `v` or `tau` does not have length 9.
 pub fn aba_with_contacts<'a>(
     model: &Model,
     data: &'a mut Data,
-    q: &[f64],
-    v: &[f64],
-    tau: &[f64],
+    q: &[f64; NQ],
+    v: &[f64; NV],
+    tau: &[f64; NV],
     forces: &[[f64; 2]; 4],
-) -> &'a [f64; 9] {
-    let (q, v, tau) = (as9("q", q), as9("v", v), as9("tau", tau));
+) -> &'a [f64; NV] {
     data.ddq = aba_core(model, q, v, tau, Some(forces));
     &data.ddq
 }
@@ -528,11 +488,7 @@ fn first_moment(pos: &Pos) -> [f64; 2] {
 }
 
 /// [m] World position `(x, z)` of the whole robot's centre of mass.
-///
-/// # Panics
-/// If `q` does not have length 9.
-pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> [f64; 2] {
-    let q = as9("q", q);
+pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64; NQ]) -> [f64; 2] {
     let h = first_moment(&positions(model, q));
     data.com = [
         q[0] + h[0] / model.total_mass,
@@ -542,11 +498,7 @@ pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> [f64; 2] {
 }
 
 /// [J] Kinetic energy `v^T M(q) v / 2`.
-///
-/// # Panics
-/// If `q` or `v` does not have length 9.
-pub fn kinetic_energy(model: &Model, q: &[f64], v: &[f64]) -> f64 {
-    let (q, v) = (as9("q", q), as9("v", v));
+pub fn kinetic_energy(model: &Model, q: &[f64; NQ], v: &[f64; NV]) -> f64 {
     let pos = positions(model, q);
     let (vel, _) = velocities(&pos, v);
     let mut e = 0.0;
@@ -560,22 +512,14 @@ pub fn kinetic_energy(model: &Model, q: &[f64], v: &[f64]) -> f64 {
 
 /// [J] Gravitational potential energy `g sum m_i z_i`, zero when the centre of mass is at
 /// `z = 0`.
-///
-/// # Panics
-/// If `q` does not have length 9.
-pub fn potential_energy(model: &Model, q: &[f64]) -> f64 {
-    let q = as9("q", q);
+pub fn potential_energy(model: &Model, q: &[f64; NQ]) -> f64 {
     let h = first_moment(&positions(model, q));
     model.gravity * (model.total_mass * q[1] + h[1])
 }
 
 /// Momentum of the whole robot: linear momentum `(p_x, p_z)` [kg m/s] and angular momentum
 /// about +y at the centre of mass [kg m^2/s].
-///
-/// # Panics
-/// If `q` or `v` does not have length 9.
-pub fn momentum(model: &Model, q: &[f64], v: &[f64]) -> ([f64; 2], f64) {
-    let (q, v) = (as9("q", q), as9("v", v));
+pub fn momentum(model: &Model, q: &[f64; NQ], v: &[f64; NV]) -> ([f64; 2], f64) {
     let pos = positions(model, q);
     let (vel, _) = velocities(&pos, v);
     let mut h = [0.0; 3];
@@ -591,11 +535,7 @@ pub fn momentum(model: &Model, q: &[f64], v: &[f64]) -> ([f64; 2], f64) {
 /// The 3x3 base block of `M(q)`: the composite inertia of the whole robot at the hip point,
 /// rows and columns `(x_b, z_b, phi_b)`: `[[m, 0, m c_z], [0, m, -m c_x], [m c_z, -m c_x,
 /// I_hip]]` [kg, kg m, kg m^2], with `c` the centre of mass relative to the hip point.
-///
-/// # Panics
-/// If `q` does not have length 9.
-pub fn base_inertia(model: &Model, q: &[f64]) -> [[f64; 3]; 3] {
-    let q = as9("q", q);
+pub fn base_inertia(model: &Model, q: &[f64; NQ]) -> [[f64; 3]; 3] {
     let pos = positions(model, q);
     let mut t = [0.0; 4];
     for i in 0..NB {
@@ -608,16 +548,12 @@ pub fn base_inertia(model: &Model, q: &[f64]) -> [[f64; 3]; 3] {
 
 /// Contact-point kinematics of `[heel_R, toe_R, heel_L, toe_L]`: world position [m],
 /// velocity [m/s] and the bias acceleration `Jdot v` [m/s^2].
-///
-/// # Panics
-/// If `q` or `v` does not have length 9.
 pub fn contact_points<'a>(
     model: &Model,
     data: &'a mut Data,
-    q: &[f64],
-    v: &[f64],
+    q: &[f64; NQ],
+    v: &[f64; NV],
 ) -> &'a [ContactPointState; 4] {
-    let (q, v) = (as9("q", q), as9("v", v));
     let pos = positions(model, q);
     let (vel, c) = velocities(&pos, v);
     // Spatial accelerations at zero generalized acceleration and without gravity.
@@ -649,15 +585,11 @@ pub fn contact_points<'a>(
 /// Contact Jacobian `J_c(q)` (8 x 9): rows `(x, z)` of `[heel_R, toe_R, heel_L, toe_L]`, so a
 /// point's world velocity is `J_c v` [m/s] and `D(q) = J_c^T` in eq. (9). Units: [1] on the
 /// base translation columns, [m/rad] on the rotation columns.
-///
-/// # Panics
-/// If `q` does not have length 9.
 pub fn contact_jacobian<'a>(
     model: &Model,
     data: &'a mut Data,
-    q: &[f64],
+    q: &[f64; NQ],
 ) -> &'a SMatrix<f64, 8, 9> {
-    let q = as9("q", q);
     let pos = positions(model, q);
     let j = &mut data.jc;
     // Columns of the other leg are structurally zero (zeroed in Data::new, never written).

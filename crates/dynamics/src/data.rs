@@ -2,6 +2,7 @@
 //! contact-point state type.
 
 use nalgebra::SMatrix;
+use walkspec_model::NV;
 
 use crate::model::Model;
 
@@ -28,15 +29,15 @@ pub struct Data {
     pub(crate) nv: usize,
     pub(crate) nbodies: usize,
     /// [N, N, N m] Output of rnea and its variants.
-    pub(crate) tau: [f64; 9],
+    pub(crate) tau: [f64; NV],
     /// [N, N, N m] Output of nonlinear_effects.
-    pub(crate) nle: [f64; 9],
+    pub(crate) nle: [f64; NV],
     /// [m/s^2, m/s^2, rad/s^2] Output of aba.
-    pub(crate) ddq: [f64; 9],
+    pub(crate) ddq: [f64; NV],
     /// [m] Output of center_of_mass.
     pub(crate) com: [f64; 2],
     /// Output of crba.
-    pub(crate) m: SMatrix<f64, 9, 9>,
+    pub(crate) m: SMatrix<f64, NV, NV>,
     /// Output of contact_jacobian.
     pub(crate) jc: SMatrix<f64, 8, 9>,
     /// Output of contact_points.
@@ -49,9 +50,9 @@ impl Data {
         Data {
             nv: Model::NV,
             nbodies: model.mass.len(),
-            tau: [0.0; 9],
-            nle: [0.0; 9],
-            ddq: [0.0; 9],
+            tau: [0.0; NV],
+            nle: [0.0; NV],
+            ddq: [0.0; NV],
             com: [0.0; 2],
             m: SMatrix::zeros(),
             jc: SMatrix::zeros(),

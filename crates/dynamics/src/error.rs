@@ -2,6 +2,7 @@
 //! failures and divergence of a simulation.
 
 use std::fmt;
+use walkspec_model::{NQ, NV};
 
 /// A snapshot of the simulated state, carried by [`DynamicsError::Diverged`] so the caller
 /// sees where the simulation went wrong.
@@ -9,9 +10,9 @@ use std::fmt;
 pub struct StateSnapshot {
     /// [m, m, rad, rad x 6] Generalized coordinates
     /// `[x_b, z_b, phi_b, hip_R, knee_R, ankle_R, hip_L, knee_L, ankle_L]`.
-    pub q: [f64; 9],
+    pub q: [f64; NQ],
     /// [m/s, m/s, rad/s, rad/s x 6] Generalized velocities, same order as `q`.
-    pub v: [f64; 9],
+    pub v: [f64; NV],
 }
 
 impl fmt::Display for StateSnapshot {

@@ -63,6 +63,17 @@
 //! let m = crba(&model, &mut data, &q);
 //! assert!((m[(0, 0)] - 60.0).abs() < 1e-12 && (m[(1, 1)] - 60.0).abs() < 1e-12);
 //! ```
+//!
+//! The robot's size is in the types (`&[f64; NQ]` coordinates, `&[f64; NV]` velocities and
+//! forces, `walkspec_model::{NQ, NV, NJ}`): a vector of the wrong length does not compile.
+//!
+//! ```compile_fail
+//! # use walkspec_dynamics::{Data, Model, rnea};
+//! # let model = Model::new(&walkspec_model::Biped::huang1999());
+//! # let mut data = Data::new(&model);
+//! let short = [0.0; 8];
+//! let _ = rnea(&model, &mut data, &[0.0; 9], &short, &[0.0; 9]);
+//! ```
 
 mod algorithms;
 mod contact;

@@ -34,9 +34,9 @@ pub struct Model {
 
 impl Model {
     /// Number of generalized coordinates.
-    pub const NQ: usize = 9;
+    pub const NQ: usize = walkspec_model::NQ;
     /// Number of generalized velocities (equal to [`Model::NQ`]: the base pitch is an angle).
-    pub const NV: usize = 9;
+    pub const NV: usize = walkspec_model::NV;
     /// Number of bodies with mass: trunk, two thighs, two shins, two feet.
     pub const NBODIES: usize = NB;
     /// Number of contact points: `[heel_R, toe_R, heel_L, toe_L]`.

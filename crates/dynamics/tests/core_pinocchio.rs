@@ -29,6 +29,13 @@ impl State {
             .unwrap_or_else(|| panic!("field {name} missing"))
             .1
     }
+
+    /// A nine-entry field (q, v, a, tau), its length checked once here.
+    fn get9(&self, name: &str) -> [f64; 9] {
+        let x = self.get(name);
+        x.try_into()
+            .unwrap_or_else(|_| panic!("field {name} has {} entries, not 9", x.len()))
+    }
 }
 
 fn states() -> Vec<State> {
@@ -72,7 +79,7 @@ fn matches_pinocchio_at_reference_states() {
     let mut data = Data::new(&model);
     let mut worst = [0.0_f64; 7];
     for (k, s) in states().iter().enumerate() {
-        let (q, v, a) = (s.get("q"), s.get("v"), s.get("a"));
+        let (q, v, a) = (&s.get9("q"), &s.get9("v"), &s.get9("a"));
         worst[0] = worst[0].max(check(
             &format!("state {k} rnea"),
             rnea(&model, &mut data, q, v, a),
@@ -93,7 +100,7 @@ fn matches_pinocchio_at_reference_states() {
         worst[2] = worst[2].max(check(&format!("state {k} crba"), &rows, s.get("crba")));
         worst[3] = worst[3].max(check(
             &format!("state {k} aba"),
-            aba(&model, &mut data, q, v, s.get("tau_in")),
+            aba(&model, &mut data, q, v, &s.get9("tau_in")),
             s.get("aba"),
         ));
         worst[4] = worst[4].max(check(

@@ -313,26 +313,6 @@ fn rnea_with_contacts_is_rnea_minus_jt_f() {
 }
 
 #[test]
-fn slices_of_wrong_length_panic_with_a_clear_message() {
-    let (model, mut data) = setup();
-    let q = [0.0; 9];
-    let short = [0.0; 8];
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        let _ = rnea(&model, &mut data, &q, &short, &q);
-    }));
-    let err = result.expect_err("a length-8 v must panic");
-    let msg = err.downcast_ref::<String>().cloned().unwrap_or_default();
-    assert!(
-        msg.contains("`v` has length 8 but must have length 9"),
-        "message: {msg}"
-    );
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        let _ = crba(&model, &mut data, &[0.0; 10]);
-    }));
-    assert!(result.is_err(), "a length-10 q must panic");
-}
-
-#[test]
 fn non_finite_inputs_give_non_finite_outputs_without_panicking() {
     let (model, mut data) = setup();
     let mut q = [0.1; 9];

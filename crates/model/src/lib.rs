@@ -56,3 +56,10 @@ pub const NV: usize = 9;
 
 /// Number of actuated joints, `q[3..9]` in [`JointName::ALL`] order.
 pub const NJ: usize = 6;
+
+/// The joint entries `x[3..9]` of a generalized vector (coordinates [rad], velocities
+/// [rad/s], accelerations [rad/s^2] or forces [N m]), in [`JointName::ALL`] order.
+#[inline]
+pub fn joint_part(x: &[f64; NQ]) -> [f64; NJ] {
+    std::array::from_fn(|j| x[3 + j])
+}

@@ -5,12 +5,11 @@
 use walkspec_actuator::{ActuatorError, Drive};
 use walkspec_dynamics::{IntegratorKind, SimOutput, SimParams};
 use walkspec_gait::Pattern;
+use walkspec_model::{NJ, NQ, NV, joint_part};
 
 use crate::error::{PipelineError, Stage};
 use crate::estimate::estimate_into;
-use crate::workspace::{
-    Inputs, Workspace, build_reference, joints, simulate_reference, start_state,
-};
+use crate::workspace::{Inputs, Workspace, build_reference, simulate_reference, start_state};
 
 /// Checks the six drives, naming a bad field as `limits[j].field`.
 fn validate_limits(limits: &[Drive; 6]) -> Result<(), PipelineError> {
@@ -100,7 +99,7 @@ pub struct ActuatorCheck {
     /// [rad] RMS of q_j - q_ref,j over the six joints and the samples before a fall.
     pub rms_tracking_error: f64,
     /// [-] Per joint, the fraction of samples whose torque sat at the limit.
-    pub saturated_fraction: [f64; 6],
+    pub saturated_fraction: [f64; NJ],
     /// The torque-driven simulation (its `tau` are the saturated torques applied).
     pub simulation: SimOutput,
 }
@@ -139,7 +138,7 @@ pub fn check_actuators_with(
     let reference = build_reference(ws, inputs, pattern)?;
     let q0 = start_state(ws, inputs, &reference)?;
     // Feed-forward samples on a uniform grid.
-    let (ff_t0, ff_dt, ff): (f64, f64, Vec<[f64; 6]>) = match params.feed_forward {
+    let (ff_t0, ff_dt, ff): (f64, f64, Vec<[f64; NJ]>) = match params.feed_forward {
         FeedForward::Estimate => {
             let e = estimate_into(ws, inputs, &reference)?;
             let dt = 1.0 / inputs.walk.sample_rate;
@@ -168,9 +167,9 @@ pub fn check_actuators_with(
         params.kd[2],
     ];
     let duration = pattern.duration();
-    let mut controller = |t: f64, q: &[f64; 9], v: &[f64; 9], tau: &mut [f64; 6]| {
+    let mut controller = |t: f64, q: &[f64; NQ], v: &[f64; NV], tau: &mut [f64; NJ]| {
         let s = reference.eval(t);
-        let (qr, vr, ar) = (joints(&s.q), joints(&s.v), joints(&s.a));
+        let (qr, vr, ar) = (joint_part(&s.q), joint_part(&s.v), joint_part(&s.a));
         let u = interpolate(&ff, ff_t0, ff_dt, t);
         for j in 0..6 {
             let cmd = u[j] + kp[j] * (qr[j] - q[3 + j]) + kd[j] * (vr[j] - v[3 + j]);
@@ -230,7 +229,7 @@ pub fn check_actuators_with(
     let mut saturated = [0usize; 6];
     for (k, q) in used.iter().enumerate() {
         let s = reference.eval(out.t[k]);
-        let (qr, ar) = (joints(&s.q), joints(&s.a));
+        let (qr, ar) = (joint_part(&s.q), joint_part(&s.a));
         for j in 0..6 {
             let e = q[3 + j] - qr[j];
             max_err = max_err.max(e.abs());
@@ -268,7 +267,7 @@ pub fn check_actuators_with(
 }
 
 /// Linear interpolation in uniformly sampled rows (`t0 + k dt`), held at the ends.
-fn interpolate(rows: &[[f64; 6]], t0: f64, dt: f64, t: f64) -> [f64; 6] {
+fn interpolate(rows: &[[f64; NJ]], t0: f64, dt: f64, t: f64) -> [f64; NJ] {
     let s = ((t - t0) / dt).max(0.0);
     let k = s.floor() as usize;
     if k + 1 >= rows.len() {

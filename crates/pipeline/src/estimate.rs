@@ -5,10 +5,11 @@
 use crate::specs::Specs;
 use walkspec_dynamics::rnea_with_contacts;
 use walkspec_gait::Pattern;
+use walkspec_model::{NJ, NQ, NV, joint_part};
 use walkspec_reaction::{GroundReference, ReferenceSettings, distribute};
 
 use crate::error::{PipelineError, Stage};
-use crate::workspace::{Inputs, Workspace, joints};
+use crate::workspace::{Inputs, Workspace};
 
 /// Joint torques and ground forces along the planned motion, from inverse dynamics alone.
 ///
@@ -18,7 +19,7 @@ pub struct Estimate {
     /// [s] Sample times.
     pub t: Vec<f64>,
     /// [N m] Joint torques `[hip_R, knee_R, ankle_R, hip_L, knee_L, ankle_L]` per sample.
-    pub tau: Vec<[f64; 6]>,
+    pub tau: Vec<[f64; NJ]>,
     /// [N] Ground force `(f_x, f_z)` on `[heel_R, toe_R, heel_L, toe_L]` per sample.
     pub forces: Vec<[[f64; 2]; 4]>,
     /// [N, N, N m] The wrench at the hip point the distributed forces fail to supply
@@ -38,7 +39,7 @@ impl Estimate {
 
     /// [N m] The estimated joint torques at `t` [s], linearly interpolated between samples
     /// (held at the ends).
-    pub fn tau_at(&self, t: f64) -> [f64; 6] {
+    pub fn tau_at(&self, t: f64) -> [f64; NJ] {
         let n = self.t.len();
         if n == 0 {
             return [0.0; 6];
@@ -106,15 +107,15 @@ pub(crate) fn estimate_into(
         let s = pattern.eval(t);
         let r = reference.reaction(&ws.model, &mut ws.data, t);
         let tau = *rnea_with_contacts(&ws.model, &mut ws.data, &s.q, &s.v, &s.a, &r.forces);
-        let tj = joints(&tau);
+        let tj = joint_part(&tau);
         t_out.push(t);
         tau_out.push(tj);
         forces_out.push(r.forces);
         residual_out.push([tau[0], tau[1], tau[2]]);
         ws.t.push(t);
-        ws.angle.push(joints(&s.q));
-        ws.speed.push(joints(&s.v));
-        ws.accel.push(joints(&s.a));
+        ws.angle.push(joint_part(&s.q));
+        ws.speed.push(joint_part(&s.v));
+        ws.accel.push(joint_part(&s.a));
         ws.torque.push(tj);
     }
     let specs = ws.specs(
@@ -136,7 +137,7 @@ pub(crate) fn estimate_into(
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StateEstimate {
     /// [N m] Joint torques `[hip_R, knee_R, ankle_R, hip_L, knee_L, ankle_L]`.
-    pub tau: [f64; 6],
+    pub tau: [f64; NJ],
     /// [N] Ground force `(f_x, f_z)` on `[heel_R, toe_R, heel_L, toe_L]`.
     pub forces: [[f64; 2]; 4],
     /// [N, N, N m] What the distributed forces fail to supply at the hip point.
@@ -148,9 +149,9 @@ pub struct StateEstimate {
 /// able to carry load, each fully weighted, as springs of the ground law's exponent.
 pub fn estimate_state(
     ws: &mut Workspace,
-    q: &[f64; 9],
-    v: &[f64; 9],
-    a: &[f64; 9],
+    q: &[f64; NQ],
+    v: &[f64; NV],
+    a: &[f64; NV],
     contact: [bool; 4],
 ) -> StateEstimate {
     use walkspec_dynamics::NormalLaw;
@@ -159,7 +160,7 @@ pub fn estimate_state(
     let r = distribute(&ws.model, &mut ws.data, q, v, a, w, p);
     let tau = *rnea_with_contacts(&ws.model, &mut ws.data, q, v, a, &r.forces);
     StateEstimate {
-        tau: joints(&tau),
+        tau: joint_part(&tau),
         forces: r.forces,
         residual: [tau[0], tau[1], tau[2]],
     }

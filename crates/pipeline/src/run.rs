@@ -3,15 +3,14 @@
 
 use walkspec_dynamics::SimOutput;
 use walkspec_gait::{Pattern, Trajectory};
+use walkspec_model::{NQ, joint_part};
 use walkspec_reaction::GroundReference;
 
 use crate::error::{PipelineError, Stage};
 use crate::estimate::{Estimate, estimate_into};
 use crate::specs::Specs;
 use crate::tracking::Tracking;
-use crate::workspace::{
-    Inputs, Workspace, build_reference, joints, simulate_reference, start_state,
-};
+use crate::workspace::{Inputs, Workspace, build_reference, simulate_reference, start_state};
 
 /// The largest deviation of the simulated (free) base from the planned hip, over the walk.
 ///
@@ -46,7 +45,7 @@ pub struct Results {
     /// in static equilibrium (the base on the planned hip, each point sunk for its planned
     /// load); without compensation, the pattern's pose with the base height from the
     /// static-height helper.
-    pub initial_q: [f64; 9],
+    pub initial_q: [f64; NQ],
     /// The motion-driven simulation (base free, joints driven along the pattern).
     pub simulation: SimOutput,
     /// [s] The steady window (start and stop steps excluded), from the pattern.
@@ -101,9 +100,9 @@ pub fn run_pattern(
     for (k, &t) in simulation.t.iter().enumerate() {
         let target = reference.eval(t);
         ws.t.push(t);
-        ws.angle.push(joints(&target.q));
-        ws.speed.push(joints(&target.v));
-        ws.accel.push(joints(&target.a));
+        ws.angle.push(joint_part(&target.q));
+        ws.speed.push(joint_part(&target.v));
+        ws.accel.push(joint_part(&target.a));
         ws.torque.push(simulation.tau[k]);
     }
     let specs = ws.specs(steady_window, whole_window, step_period, Stage::Specs)?;

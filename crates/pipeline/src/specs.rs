@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 use walkspec_actuator::{ActuatorError, JointColumns, JointSpec, joint_spec};
+use walkspec_model::NJ;
 use walkspec_model::{JointKind, JointName};
 
 /// Which of the two windows of [`Specs`].
@@ -89,7 +90,7 @@ pub fn max_over_legs(specs: &[JointSpec; 6]) -> [KindPeaks; 3] {
 }
 
 /// The six joints' specifications from six-joint rows (the simulation output's shape: one
-/// `[f64; 6]` row per sample, joints in [`JointName::ALL`] order), over `steady_window`
+/// `[f64; NJ]` row per sample, joints in [`JointName::ALL`] order), over `steady_window`
 /// and `whole_window` [s] (time spans), with `step_period` [s] for the energy per step.
 ///
 /// `t` [s] strictly increasing; `angle` [rad], `speed` [rad/s], `accel` [rad/s^2],
@@ -97,10 +98,10 @@ pub fn max_over_legs(specs: &[JointSpec; 6]) -> [KindPeaks; 3] {
 #[allow(clippy::too_many_arguments)]
 pub fn specs_from_series(
     t: &[f64],
-    angle: &[[f64; 6]],
-    speed: &[[f64; 6]],
-    accel: &[[f64; 6]],
-    torque: &[[f64; 6]],
+    angle: &[[f64; NJ]],
+    speed: &[[f64; NJ]],
+    accel: &[[f64; NJ]],
+    torque: &[[f64; NJ]],
     steady_window: (f64, f64),
     whole_window: (f64, f64),
     step_period: f64,

@@ -5,6 +5,7 @@
 use walkspec_dynamics::{Data, Ground, Model, SimOutput, SimParams, Simulator};
 use walkspec_gait::{Pattern, WalkParams};
 use walkspec_model::Biped;
+use walkspec_model::{NJ, NQ, NV};
 use walkspec_reaction::{GroundReference, ReferenceSettings};
 
 use crate::error::{PipelineError, Stage};
@@ -56,10 +57,10 @@ pub struct Workspace {
     pub(crate) model: Model,
     pub(crate) data: Data,
     pub(crate) t: Vec<f64>,
-    pub(crate) angle: Vec<[f64; 6]>,
-    pub(crate) speed: Vec<[f64; 6]>,
-    pub(crate) accel: Vec<[f64; 6]>,
-    pub(crate) torque: Vec<[f64; 6]>,
+    pub(crate) angle: Vec<[f64; NJ]>,
+    pub(crate) speed: Vec<[f64; NJ]>,
+    pub(crate) accel: Vec<[f64; NJ]>,
+    pub(crate) torque: Vec<[f64; NJ]>,
 }
 
 impl Workspace {
@@ -158,11 +159,6 @@ impl Workspace {
     }
 }
 
-/// The six joint entries `q[3..9]` of a generalized vector.
-pub(crate) fn joints(x: &[f64; 9]) -> [f64; 6] {
-    [x[3], x[4], x[5], x[6], x[7], x[8]]
-}
-
 /// The ground-compensated reference of `pattern` with the inputs' ground and settings.
 pub(crate) fn build_reference(
     ws: &mut Workspace,
@@ -186,7 +182,7 @@ pub(crate) fn start_state(
     ws: &mut Workspace,
     inputs: &Inputs,
     reference: &GroundReference,
-) -> Result<[f64; 9], PipelineError> {
+) -> Result<[f64; NV], PipelineError> {
     let mut q = reference.eval(0.0).q;
     if !inputs.reference.compensate {
         let sim = ws.simulator(Stage::Settle)?;
@@ -200,7 +196,7 @@ pub(crate) fn start_state(
 pub(crate) fn simulate_reference(
     ws: &mut Workspace,
     reference: &GroundReference,
-    q0: &[f64; 9],
+    q0: &[f64; NQ],
 ) -> Result<SimOutput, PipelineError> {
     let sim = ws.simulator(Stage::Simulate)?;
     let duration = reference.pattern().duration();

@@ -21,6 +21,7 @@
 //! residual.
 
 use walkspec_dynamics::{Data, Model, contact_points, rnea};
+use walkspec_model::{NQ, NV};
 
 use crate::schedule::POINTS;
 
@@ -54,9 +55,9 @@ const NEWTON_ITERATIONS: usize = 60;
 pub fn distribute(
     model: &Model,
     data: &mut Data,
-    q: &[f64; 9],
-    v: &[f64; 9],
-    a: &[f64; 9],
+    q: &[f64; NQ],
+    v: &[f64; NV],
+    a: &[f64; NV],
     weights: [f64; POINTS],
     exponent: f64,
 ) -> Reaction {

@@ -19,6 +19,7 @@
 use walkspec_dynamics::{Data, Ground, JointTarget, Model, NormalLaw};
 use walkspec_gait::{FootContact, Pattern};
 use walkspec_model::{Biped, Motion2, Pose2, leg_ik, within_reach};
+use walkspec_model::{NQ, NV};
 use walkspec_spline::UniformBSpline;
 
 use crate::ReactionError;
@@ -117,11 +118,11 @@ impl ReferenceSettings {
 pub struct ReferenceState {
     /// Generalized coordinates [m, m, rad x7]: the planned hip and the joints that put the
     /// feet where the ground carries the planned reaction.
-    pub q: [f64; 9],
+    pub q: [f64; NQ],
     /// Their rates [m/s, rad/s].
-    pub v: [f64; 9],
+    pub v: [f64; NV],
     /// Their accelerations [m/s^2, rad/s^2].
-    pub a: [f64; 9],
+    pub a: [f64; NV],
 }
 
 /// The ground-compensated joint reference of a pattern (see the module docs).
@@ -397,7 +398,7 @@ impl GroundReference {
     /// The six joints of [`GroundReference::eval`] as a motion driver's target.
     pub fn joint_target(&self, t: f64) -> JointTarget {
         let s = self.eval(t);
-        let j = |x: &[f64; 9]| [x[3], x[4], x[5], x[6], x[7], x[8]];
+        let j = walkspec_model::joint_part;
         JointTarget {
             q: j(&s.q),
             v: j(&s.v),

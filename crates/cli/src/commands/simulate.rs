@@ -2,6 +2,7 @@
 //! motion-driven simulation, specifications), then the outputs of each command.
 
 use std::io::Write;
+use walkspec_model::{NJ, NV};
 
 use walkspec_actuator::{JointColumns, gear_range};
 use walkspec_model::JointName;
@@ -150,10 +151,8 @@ pub(crate) fn gears(args: &GearsArgs, out: &mut dyn Write) -> CliResult<()> {
     let motors = super::motors(args.motors.as_deref())?;
     let r = pipeline(&inputs)?;
     let sim = &r.simulation;
-    let six = |rows: &[[f64; 9]]| -> Vec<[f64; 6]> {
-        rows.iter()
-            .map(|x| [x[3], x[4], x[5], x[6], x[7], x[8]])
-            .collect()
+    let six = |rows: &[[f64; NV]]| -> Vec<[f64; NJ]> {
+        rows.iter().map(walkspec_model::joint_part).collect()
     };
     let columns = JointColumns::from_rows(
         JointName::ALL.map(JointName::name),

@@ -1,29 +1,31 @@
 //! Joint references and controllers of the torque-driven mode: [`JointTarget`], the
 //! [`Controller`] trait and the PD controller with feed-forward [`PdFeedForward`].
 
+use walkspec_model::{NJ, NQ, NV};
+
 /// Joint angles, speeds and accelerations in the order
 /// `[hip_R, knee_R, ankle_R, hip_L, knee_L, ankle_L]`.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct JointTarget {
     /// [rad] Joint angles.
-    pub q: [f64; 6],
+    pub q: [f64; NJ],
     /// [rad/s] Joint speeds.
-    pub v: [f64; 6],
+    pub v: [f64; NJ],
     /// [rad/s^2] Joint accelerations.
-    pub a: [f64; 6],
+    pub a: [f64; NJ],
 }
 
 /// A joint-torque controller of the torque-driven mode: writes the six joint torques [N m]
 /// at time `t` [s] from the state `q`, `v` (nine each). Closures
-/// `FnMut(f64, &[f64; 9], &[f64; 9], &mut [f64; 6])` are controllers.
+/// `FnMut(f64, &[f64; NQ], &[f64; NV], &mut [f64; NJ])` are controllers.
 pub trait Controller {
     /// Writes the joint torques [N m] `[hip_R, knee_R, ankle_R, hip_L, knee_L, ankle_L]`.
-    fn torque(&mut self, t: f64, q: &[f64; 9], v: &[f64; 9], tau: &mut [f64; 6]);
+    fn torque(&mut self, t: f64, q: &[f64; NQ], v: &[f64; NV], tau: &mut [f64; NJ]);
 }
 
-impl<F: FnMut(f64, &[f64; 9], &[f64; 9], &mut [f64; 6])> Controller for F {
+impl<F: FnMut(f64, &[f64; NQ], &[f64; NV], &mut [f64; NJ])> Controller for F {
     #[inline]
-    fn torque(&mut self, t: f64, q: &[f64; 9], v: &[f64; 9], tau: &mut [f64; 6]) {
+    fn torque(&mut self, t: f64, q: &[f64; NQ], v: &[f64; NV], tau: &mut [f64; NJ]) {
         self(t, q, v, tau)
     }
 }
@@ -36,19 +38,19 @@ impl<F: FnMut(f64, &[f64; 9], &[f64; 9], &mut [f64; 6])> Controller for F {
 #[derive(Debug, Clone)]
 pub struct PdFeedForward<R> {
     /// [N m/rad] Proportional gains per joint.
-    pub kp: [f64; 6],
+    pub kp: [f64; NJ],
     /// [N m s/rad] Derivative gains per joint.
-    pub kd: [f64; 6],
+    pub kd: [f64; NJ],
     /// [N m] Torque limits per joint (symmetric, > 0; `f64::INFINITY` for none).
-    pub torque_limit: [f64; 6],
-    /// The reference: `FnMut(t [s], &mut JointTarget, &mut [f64; 6] feed-forward [N m])`.
+    pub torque_limit: [f64; NJ],
+    /// The reference: `FnMut(t [s], &mut JointTarget, &mut [f64; NJ] feed-forward [N m])`.
     pub reference: R,
     target: JointTarget,
 }
 
-impl<R: FnMut(f64, &mut JointTarget, &mut [f64; 6])> PdFeedForward<R> {
+impl<R: FnMut(f64, &mut JointTarget, &mut [f64; NJ])> PdFeedForward<R> {
     /// A controller from gains, limits and a reference.
-    pub fn new(kp: [f64; 6], kd: [f64; 6], torque_limit: [f64; 6], reference: R) -> Self {
+    pub fn new(kp: [f64; NJ], kd: [f64; NJ], torque_limit: [f64; NJ], reference: R) -> Self {
         PdFeedForward {
             kp,
             kd,
@@ -59,9 +61,9 @@ impl<R: FnMut(f64, &mut JointTarget, &mut [f64; 6])> PdFeedForward<R> {
     }
 }
 
-impl<R: FnMut(f64, &mut JointTarget, &mut [f64; 6])> Controller for PdFeedForward<R> {
-    fn torque(&mut self, t: f64, q: &[f64; 9], v: &[f64; 9], tau: &mut [f64; 6]) {
-        *tau = [0.0; 6];
+impl<R: FnMut(f64, &mut JointTarget, &mut [f64; NJ])> Controller for PdFeedForward<R> {
+    fn torque(&mut self, t: f64, q: &[f64; NQ], v: &[f64; NV], tau: &mut [f64; NJ]) {
+        *tau = [0.0; NJ];
         (self.reference)(t, &mut self.target, tau);
         for j in 0..6 {
             let u = tau[j]
@@ -85,7 +87,7 @@ mod tests {
         let mut tau = [0.0; 6];
         pd.torque(0.0, &[0.0; 9], &[0.0; 9], &mut tau);
         assert_eq!(tau, [5.0; 6]);
-        let mut q = [0.0; 9];
+        let mut q = [0.0; NQ];
         q[3..].copy_from_slice(&[1.0; 6]);
         pd.torque(0.0, &q, &[0.0; 9], &mut tau);
         assert_eq!(tau, [1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);

@@ -7,6 +7,7 @@ use crate::contact::Ground;
 use crate::data::Data;
 use crate::error::{DynamicsError, StateSnapshot};
 use crate::model::Model;
+use walkspec_model::{NQ, NV};
 
 /// The divergence guards of [`SimParams`].
 #[derive(Debug, Clone, Copy)]
@@ -36,8 +37,8 @@ impl Guards {
         data: &mut Data,
         ground: &Ground,
         t: f64,
-        q: &[f64; 9],
-        v: &[f64; 9],
+        q: &[f64; NQ],
+        v: &[f64; NV],
     ) -> Result<(), DynamicsError> {
         let diverged = |reason: String| diverged(t, q, v, reason);
         if let Some(i) = q.iter().chain(v).position(|x| !x.is_finite()) {
@@ -74,7 +75,7 @@ impl Guards {
 }
 
 /// [`DynamicsError::Diverged`] at `t` [s] in the state `q`, `v`, for `reason`.
-pub(super) fn diverged(t: f64, q: &[f64; 9], v: &[f64; 9], reason: String) -> DynamicsError {
+pub(super) fn diverged(t: f64, q: &[f64; NQ], v: &[f64; NV], reason: String) -> DynamicsError {
     DynamicsError::Diverged {
         time: t,
         reason,

@@ -3,6 +3,7 @@
 
 use crate::error::{DynamicsError, StateSnapshot};
 use crate::integrate::IntegratorStats;
+use walkspec_model::{NJ, NQ, NV};
 
 /// The output of a simulation: samples at a fixed interval, independent of the steps.
 ///
@@ -13,14 +14,14 @@ pub struct SimOutput {
     /// [s] Sample times.
     pub t: Vec<f64>,
     /// [m, m, rad, rad x 6] Generalized coordinates.
-    pub q: Vec<[f64; 9]>,
+    pub q: Vec<[f64; NQ]>,
     /// [m/s, m/s, rad/s x 7] Generalized velocities.
-    pub v: Vec<[f64; 9]>,
+    pub v: Vec<[f64; NV]>,
     /// [m/s^2, m/s^2, rad/s^2 x 7] Generalized accelerations.
-    pub a: Vec<[f64; 9]>,
+    pub a: Vec<[f64; NV]>,
     /// [N m] Joint torques `[hip_R, knee_R, ankle_R, hip_L, knee_L, ankle_L]`: those the
     /// drives must supply (motion-driven) or the controller applied (torque-driven).
-    pub tau: Vec<[f64; 6]>,
+    pub tau: Vec<[f64; NJ]>,
     /// [N] World-frame contact forces `[fx, fz]` on `[heel_R, toe_R, heel_L, toe_L]`.
     pub contact_force: Vec<[[f64; 2]; 4]>,
     /// [m] Penetration depth per point (negative: above the ground).
@@ -118,13 +119,13 @@ pub(super) struct Sample {
     /// [s] Time.
     pub(super) t: f64,
     /// [m, m, rad x 7] Generalized coordinates.
-    pub(super) q: [f64; 9],
+    pub(super) q: [f64; NQ],
     /// [m/s, m/s, rad/s x 7] Generalized velocities.
-    pub(super) v: [f64; 9],
+    pub(super) v: [f64; NV],
     /// [m/s^2, m/s^2, rad/s^2 x 7] Generalized accelerations.
-    pub(super) a: [f64; 9],
+    pub(super) a: [f64; NV],
     /// [N m] Joint torques.
-    pub(super) tau: [f64; 6],
+    pub(super) tau: [f64; NJ],
     /// [N] Contact forces `(fx, fz)` of the four points.
     pub(super) forces: [[f64; 2]; 4],
     /// [m] Penetration depths of the four points.

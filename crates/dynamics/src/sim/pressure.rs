@@ -5,6 +5,7 @@ use crate::algorithms::contact_points;
 use crate::contact::{Ground, PointContact};
 use crate::data::Data;
 use crate::model::Model;
+use walkspec_model::{NQ, NV};
 
 /// Smallest total normal force [N] for which the centre of pressure is defined: below it
 /// the ratio is dominated by rounding (the robot weighs ~600 N).
@@ -18,8 +19,8 @@ pub(super) fn contacts(
     model: &Model,
     data: &mut Data,
     ground: &Ground,
-    q: &[f64; 9],
-    v: &[f64; 9],
+    q: &[f64; NQ],
+    v: &[f64; NV],
     forces: &mut [[f64; 2]; 4],
     depth: &mut [f64; 4],
 ) -> (Option<f64>, f64) {

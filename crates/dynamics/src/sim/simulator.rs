@@ -2,13 +2,14 @@
 //! the one run/step loop shared by both driving modes.
 
 use walkspec_model::Biped;
+use walkspec_model::{NQ, NV};
 
 use super::controller::{Controller, JointTarget};
 use super::guards::Guards;
 use super::output::SimOutput;
 use super::settings::SimParams;
 use super::static_height::static_base_height;
-use super::system::{DrivenSystem, MotionDriven, Plant, TorqueDriven};
+use super::system::{DrivenSystem, MotionDriven, NX_MOTION, NX_TORQUE, Plant, TorqueDriven};
 use crate::contact::Ground;
 use crate::data::Data;
 use crate::error::DynamicsError;
@@ -40,8 +41,8 @@ pub struct Simulator {
     data: Data,
     ground: Ground,
     params: SimParams,
-    motion: Integrator<6>,
-    torque: Integrator<18>,
+    motion: Integrator<NX_MOTION>,
+    torque: Integrator<NX_TORQUE>,
 }
 
 /// Relative slack on the number of output samples, so that a span that is an integer
@@ -109,7 +110,13 @@ impl Simulator {
     }
 
     /// The plant both modes act on and the two integrators, borrowed apart.
-    fn parts(&mut self) -> (Plant<'_>, &mut Integrator<6>, &mut Integrator<18>) {
+    fn parts(
+        &mut self,
+    ) -> (
+        Plant<'_>,
+        &mut Integrator<NX_MOTION>,
+        &mut Integrator<NX_TORQUE>,
+    ) {
         let plant = Plant {
             model: &self.model,
             data: &mut self.data,
@@ -152,7 +159,7 @@ impl Simulator {
     pub fn step_motion_driven<J: FnMut(f64, &mut JointTarget)>(
         &mut self,
         t: &mut f64,
-        x: &mut [f64; 6],
+        x: &mut [f64; NX_MOTION],
         dt: f64,
         mut joints: J,
     ) -> Result<(), DynamicsError> {
@@ -167,15 +174,15 @@ impl Simulator {
     pub fn run_torque_driven<C: Controller>(
         &mut self,
         t0: f64,
-        q0: [f64; 9],
-        v0: [f64; 9],
+        q0: [f64; NQ],
+        v0: [f64; NV],
         t_end: f64,
         mut controller: C,
         out: &mut SimOutput,
     ) -> Result<(), DynamicsError> {
         let n = self.checked_sample_count(t0, t_end)?;
         let interval = self.params.output_interval;
-        let mut x = [0.0; 18];
+        let mut x = [0.0; NX_TORQUE];
         x[..9].copy_from_slice(&q0);
         x[9..].copy_from_slice(&v0);
         let (plant, _, torque) = self.parts();
@@ -188,7 +195,7 @@ impl Simulator {
     pub fn step_torque_driven<C: Controller>(
         &mut self,
         t: &mut f64,
-        x: &mut [f64; 18],
+        x: &mut [f64; NX_TORQUE],
         dt: f64,
         mut controller: C,
     ) -> Result<(), DynamicsError> {
@@ -205,7 +212,7 @@ impl Simulator {
     /// [m] The hip height `z_b` at which the robot in pose `q` (its `z_b` ignored), at
     /// rest, is carried by the ground: the vertical contact forces sum to its weight.
     /// Bisection between first touch and a penetration of `SimParams::max_penetration`.
-    pub fn static_base_height(&mut self, q: &[f64; 9]) -> Result<f64, DynamicsError> {
+    pub fn static_base_height(&mut self, q: &[f64; NQ]) -> Result<f64, DynamicsError> {
         static_base_height(
             &self.model,
             &mut self.data,

@@ -6,6 +6,7 @@ use crate::contact::Ground;
 use crate::data::Data;
 use crate::error::DynamicsError;
 use crate::model::Model;
+use walkspec_model::{NQ, NV};
 
 /// Bisection steps of [`static_base_height`]: the bracket (<= 5 cm) shrinks below 1e-15 m.
 const STATIC_ITERATIONS: usize = 60;
@@ -17,7 +18,7 @@ pub fn static_base_height(
     model: &Model,
     data: &mut Data,
     ground: &Ground,
-    q: &[f64; 9],
+    q: &[f64; NQ],
     max_penetration: f64,
 ) -> Result<f64, DynamicsError> {
     if let Some(i) = q.iter().position(|x| !x.is_finite()) {
@@ -31,7 +32,7 @@ pub fn static_base_height(
         ));
     }
     let weight = model.total_mass() * model.gravity();
-    let v = [0.0; 9];
+    let v = [0.0; NV];
     let mut qz = *q;
     let mut vertical = |z: f64, data: &mut Data| {
         qz[1] = z;

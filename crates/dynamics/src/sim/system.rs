@@ -11,6 +11,14 @@
 //! [`DrivenSystem`], which the single run/step loop of the simulator is generic over.
 
 use nalgebra::{Matrix3, Vector3};
+use walkspec_model::{NJ, NQ, NV};
+
+/// Size of the motion-driven ODE state: the base's coordinates and velocities
+/// (`[x_b, z_b, phi_b, xd_b, zd_b, phid_b]`; the joints are prescribed).
+pub(super) const NX_MOTION: usize = 2 * (NQ - NJ);
+
+/// Size of the torque-driven ODE state: every coordinate, then every velocity.
+pub(super) const NX_TORQUE: usize = NQ + NV;
 
 use super::controller::{Controller, JointTarget};
 use super::guards::{Guards, diverged};
@@ -34,7 +42,7 @@ pub(super) struct Plant<'a> {
 impl Plant<'_> {
     /// The guard check of the full state `q`, `v` at `t` [s].
     #[inline]
-    fn check(&mut self, t: f64, q: &[f64; 9], v: &[f64; 9]) -> Result<(), DynamicsError> {
+    fn check(&mut self, t: f64, q: &[f64; NQ], v: &[f64; NV]) -> Result<(), DynamicsError> {
         self.guards
             .check(self.model, self.data, self.ground, t, q, v)
     }
@@ -42,7 +50,7 @@ impl Plant<'_> {
     /// A sample at `(t, q, v)` with the contact forces, depths, centre of pressure and total
     /// normal force filled in (accelerations and torques zero).
     #[inline]
-    fn contact_sample(&mut self, t: f64, q: [f64; 9], v: [f64; 9]) -> Sample {
+    fn contact_sample(&mut self, t: f64, q: [f64; NQ], v: [f64; NV]) -> Sample {
         let mut s = Sample {
             t,
             q,
@@ -103,10 +111,10 @@ impl<'a, J: FnMut(f64, &mut JointTarget)> MotionDriven<'a, J> {
     }
 
     /// The full state `(q, v)` at `t` [s]: the base from `x`, the joints from the reference.
-    fn full_state(&mut self, t: f64, x: &[f64; 6]) -> ([f64; 9], [f64; 9]) {
+    fn full_state(&mut self, t: f64, x: &[f64; NX_MOTION]) -> ([f64; NQ], [f64; NV]) {
         (self.joints)(t, &mut self.target);
-        let mut q = [0.0; 9];
-        let mut v = [0.0; 9];
+        let mut q = [0.0; NQ];
+        let mut v = [0.0; NV];
         q[..3].copy_from_slice(&x[..3]);
         v[..3].copy_from_slice(&x[3..]);
         q[3..].copy_from_slice(&self.target.q);
@@ -117,11 +125,11 @@ impl<'a, J: FnMut(f64, &mut JointTarget)> MotionDriven<'a, J> {
     /// Full evaluation: base acceleration and, if `torques`, the drive torques. The flag is
     /// false when the base inertia could not be factorized (the base accelerations are then
     /// NaN, which the guards report as divergence).
-    fn evaluate(&mut self, t: f64, x: &[f64; 6], torques: bool) -> (Sample, bool) {
+    fn evaluate(&mut self, t: f64, x: &[f64; NX_MOTION], torques: bool) -> (Sample, bool) {
         let (q, v) = self.full_state(t, x);
         let mut s = self.plant.contact_sample(t, q, v);
         let Plant { model, data, .. } = &mut self.plant;
-        let mut a = [0.0; 9];
+        let mut a = [0.0; NV];
         a[3..].copy_from_slice(&self.target.a);
         // rnea_with_contacts(q, v, [0, a_j], F)_b = rnea_b - (J^T F)_b.
         let r = rnea_with_contacts(model, data, &q, &v, &a, &s.forces);
@@ -137,22 +145,22 @@ impl<'a, J: FnMut(f64, &mut JointTarget)> MotionDriven<'a, J> {
     }
 }
 
-impl<J: FnMut(f64, &mut JointTarget)> OdeSystem<6> for MotionDriven<'_, J> {
+impl<J: FnMut(f64, &mut JointTarget)> OdeSystem<NX_MOTION> for MotionDriven<'_, J> {
     #[inline]
-    fn rhs(&mut self, t: f64, x: &[f64; 6], dxdt: &mut [f64; 6]) {
+    fn rhs(&mut self, t: f64, x: &[f64; NX_MOTION], dxdt: &mut [f64; NX_MOTION]) {
         let (s, _) = self.evaluate(t, x, false);
         dxdt[..3].copy_from_slice(&x[3..]);
         dxdt[3..].copy_from_slice(&s.a[..3]);
     }
 }
 
-impl<J: FnMut(f64, &mut JointTarget)> DrivenSystem<6> for MotionDriven<'_, J> {
-    fn check(&mut self, t: f64, x: &[f64; 6]) -> Result<(), DynamicsError> {
+impl<J: FnMut(f64, &mut JointTarget)> DrivenSystem<NX_MOTION> for MotionDriven<'_, J> {
+    fn check(&mut self, t: f64, x: &[f64; NX_MOTION]) -> Result<(), DynamicsError> {
         let (q, v) = self.full_state(t, x);
         self.plant.check(t, &q, &v)
     }
 
-    fn sample(&mut self, t: f64, x: &[f64; 6]) -> Result<Sample, DynamicsError> {
+    fn sample(&mut self, t: f64, x: &[f64; NX_MOTION]) -> Result<Sample, DynamicsError> {
         match self.evaluate(t, x, true) {
             (s, true) => Ok(s),
             (s, false) => Err(diverged(
@@ -177,13 +185,13 @@ impl<'a, C: Controller> TorqueDriven<'a, C> {
         TorqueDriven { plant, controller }
     }
 
-    fn evaluate(&mut self, t: f64, x: &[f64; 18]) -> Sample {
-        let (q, v) = split18(x);
-        let mut tau = [0.0; 6];
+    fn evaluate(&mut self, t: f64, x: &[f64; NX_TORQUE]) -> Sample {
+        let (q, v) = split_state(x);
+        let mut tau = [0.0; NJ];
         self.controller.torque(t, &q, &v, &mut tau);
         let mut s = self.plant.contact_sample(t, q, v);
         s.tau = tau;
-        let mut tau9 = [0.0; 9];
+        let mut tau9 = [0.0; NV];
         tau9[3..].copy_from_slice(&s.tau);
         let Plant { model, data, .. } = &mut self.plant;
         s.a = *aba_with_contacts(model, data, &q, &v, &tau9, &s.forces);
@@ -191,30 +199,30 @@ impl<'a, C: Controller> TorqueDriven<'a, C> {
     }
 }
 
-impl<C: Controller> OdeSystem<18> for TorqueDriven<'_, C> {
+impl<C: Controller> OdeSystem<NX_TORQUE> for TorqueDriven<'_, C> {
     #[inline]
-    fn rhs(&mut self, t: f64, x: &[f64; 18], dxdt: &mut [f64; 18]) {
+    fn rhs(&mut self, t: f64, x: &[f64; NX_TORQUE], dxdt: &mut [f64; NX_TORQUE]) {
         let s = self.evaluate(t, x);
         dxdt[..9].copy_from_slice(&x[9..]);
         dxdt[9..].copy_from_slice(&s.a);
     }
 }
 
-impl<C: Controller> DrivenSystem<18> for TorqueDriven<'_, C> {
-    fn check(&mut self, t: f64, x: &[f64; 18]) -> Result<(), DynamicsError> {
-        let (q, v) = split18(x);
+impl<C: Controller> DrivenSystem<NX_TORQUE> for TorqueDriven<'_, C> {
+    fn check(&mut self, t: f64, x: &[f64; NX_TORQUE]) -> Result<(), DynamicsError> {
+        let (q, v) = split_state(x);
         self.plant.check(t, &q, &v)
     }
 
-    fn sample(&mut self, t: f64, x: &[f64; 18]) -> Result<Sample, DynamicsError> {
+    fn sample(&mut self, t: f64, x: &[f64; NX_TORQUE]) -> Result<Sample, DynamicsError> {
         Ok(self.evaluate(t, x))
     }
 }
 
 #[inline]
-fn split18(x: &[f64; 18]) -> ([f64; 9], [f64; 9]) {
-    let mut q = [0.0; 9];
-    let mut v = [0.0; 9];
+fn split_state(x: &[f64; NX_TORQUE]) -> ([f64; NQ], [f64; NV]) {
+    let mut q = [0.0; NQ];
+    let mut v = [0.0; NV];
     q.copy_from_slice(&x[..9]);
     v.copy_from_slice(&x[9..]);
     (q, v)
