@@ -71,13 +71,21 @@ pub(crate) fn spline_with_ends(
     let base = clamped(&fill(0.0, 0.0, 1.0), start.slope, end.slope)?;
     let sa = clamped(&fill(1.0, 0.0, 0.0), 0.0, 0.0)?;
     let sb = clamped(&fill(0.0, 1.0, 0.0), 0.0, 0.0)?;
-    // Curvatures at both ends: base + ua sa + ub sb = targets (Cramer's rule; the matrix is
-    // well conditioned: each free knot dominates the curvature at its own end).
+    // Curvatures at both ends: base + ua sa + ub sb = targets (Cramer's rule, its
+    // determinant checked; the matrix is well conditioned: each free knot dominates the
+    // curvature at its own end).
     let r0 = start.curvature - base.second_derivative(t_first);
     let r1 = end.curvature - base.second_derivative(t_last);
     let (a00, a01) = (sa.second_derivative(t_first), sb.second_derivative(t_first));
     let (a10, a11) = (sa.second_derivative(t_last), sb.second_derivative(t_last));
     let det = a00 * a11 - a01 * a10;
+    let scale = (a00 * a11).abs() + (a01 * a10).abs();
+    if !(det.abs() > SINGULAR_PIVOT * 2.0 * scale && det.is_finite()) {
+        return Err(GaitError::SingularSystem {
+            size: 2,
+            reason: format!("end-curvature determinant {det:e} of terms {scale:e}"),
+        });
+    }
     let ua = (r0 * a11 - a01 * r1) / det;
     let ub = (a00 * r1 - a10 * r0) / det;
     Ok(clamped(&fill(ua, ub, 1.0), start.slope, end.slope)?)
