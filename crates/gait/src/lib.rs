@@ -18,6 +18,7 @@
 mod curve;
 mod error;
 mod evaluator;
+mod feasible;
 mod foot;
 mod highest;
 mod hip;

@@ -363,7 +363,7 @@ impl WalkParams {
     /// or the relation broken, or the time and the hip-ankle distance against the leg length.
     pub fn validate(&self, biped: &Biped) -> Result<(), GaitError> {
         self.validate_fields(biped)?;
-        crate::plan::check_reach(biped, self)
+        crate::feasible::check_reach(biped, self)
     }
 
     /// Field and relation checks only (no trajectories).

@@ -359,8 +359,8 @@ fn phases_and_contacts() {
 
 #[test]
 fn reach_check_distance_matches_a_dense_scan() {
+    use crate::feasible::min_max_distance;
     use crate::foot::still;
-    use crate::plan::min_max_distance;
     // Dense scan at 1e-5 m steps: the scan's minimum is within (1e-5)^2 / (2 h) of the true
     // one for a crossing, or exactly at an ankle x (which the scan hits).
     for (r, l, z) in [
