@@ -91,6 +91,18 @@ fn params() -> SimParams {
     }
 }
 
+/// Every joint torque equals the statics to [`TOL_TORQUE`].
+fn assert_static_torques(tau: &[f64; 6], statics: &[f64; 6]) {
+    for j in 0..6 {
+        assert!(
+            (tau[j] - statics[j]).abs() < TOL_TORQUE,
+            "joint {j}: tau {} vs statics {}",
+            tau[j],
+            statics[j]
+        );
+    }
+}
+
 fn check_settled(out: &SimOutput, what: &str) {
     let biped = Biped::huang1999();
     let model = Model::new(&biped);
@@ -155,14 +167,7 @@ fn motion_driven_standing_settles() {
     let k = out.len() - 1;
     let tau_ref = static_torques(&Biped::huang1999(), &out.q[k]);
     println!("motion-driven: tau {:?}, statics {tau_ref:?}", out.tau[k]);
-    for j in 0..6 {
-        assert!(
-            (out.tau[k][j] - tau_ref[j]).abs() < TOL_TORQUE,
-            "joint {j}: tau {} vs statics {}",
-            out.tau[k][j],
-            tau_ref[j]
-        );
-    }
+    assert_static_torques(&out.tau[k], &tau_ref);
     // The statics are not trivially zero: the tilt of the settled pose loads the hips.
     assert!(tau_ref[0].abs() > 1e-3, "{tau_ref:?}");
     // Both legs alike to rounding.
@@ -212,13 +217,8 @@ fn torque_driven_pd_standing_settles() {
         out.tau[k],
         &out.q[k][3..]
     );
+    assert_static_torques(&out.tau[k], &tau_ref);
     for j in 0..6 {
-        assert!(
-            (out.tau[k][j] - tau_ref[j]).abs() < TOL_TORQUE,
-            "joint {j}: tau {} vs statics {}",
-            out.tau[k][j],
-            tau_ref[j]
-        );
         // [rad] Deflections of 2.6e-5 to 1.1e-4 rad, pinned to 5e-9 rad.
         let deflection = -tau_ref[j] / KP;
         assert!(

@@ -183,8 +183,8 @@ impl Simulator {
         let n = self.checked_sample_count(t0, t_end)?;
         let interval = self.params.output_interval;
         let mut x = [0.0; NX_TORQUE];
-        x[..9].copy_from_slice(&q0);
-        x[9..].copy_from_slice(&v0);
+        x[..NQ].copy_from_slice(&q0);
+        x[NQ..].copy_from_slice(&v0);
         let (plant, _, torque) = self.parts();
         let mut sys = TorqueDriven::new(plant, &mut controller);
         run(torque, &mut sys, t0, x, n, interval, out)
