@@ -203,8 +203,8 @@ impl<C: Controller> OdeSystem<NX_TORQUE> for TorqueDriven<'_, C> {
     #[inline]
     fn rhs(&mut self, t: f64, x: &[f64; NX_TORQUE], dxdt: &mut [f64; NX_TORQUE]) {
         let s = self.evaluate(t, x);
-        dxdt[..9].copy_from_slice(&x[9..]);
-        dxdt[9..].copy_from_slice(&s.a);
+        dxdt[..NQ].copy_from_slice(&x[NQ..]);
+        dxdt[NQ..].copy_from_slice(&s.a);
     }
 }
 
@@ -223,8 +223,8 @@ impl<C: Controller> DrivenSystem<NX_TORQUE> for TorqueDriven<'_, C> {
 fn split_state(x: &[f64; NX_TORQUE]) -> ([f64; NQ], [f64; NV]) {
     let mut q = [0.0; NQ];
     let mut v = [0.0; NV];
-    q.copy_from_slice(&x[..9]);
-    v.copy_from_slice(&x[9..]);
+    q.copy_from_slice(&x[..NQ]);
+    v.copy_from_slice(&x[NQ..]);
     (q, v)
 }
 
