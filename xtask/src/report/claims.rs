@@ -1,109 +1,21 @@
-//! `report.md`: each of the paper's claims about Figs. 7-9 beside the measured numbers, with a
-//! stated rule for whether it holds, an explanation from the data where it does not, and the
-//! trend of every specification across every series.
-//!
-//! The report is a function of the rows alone (no times, no thread counts), so it is as
-//! deterministic as the data files.
+//! The paper's claims about Figs. 7-9, each judged by a stated rule on the rows, with an
+//! explanation from where the peaks sit when it does not hold.
 
 use std::fmt::Write as _;
 
+use super::trends::{CHANGE_PCT, SAME_PCT, Trend};
+use super::{FigureRows, sorted_by, swept_text};
 use crate::rows::{JOINTS, QUANTITIES, Row, UNITS, short};
 
-/// [%] A specification "increases" ("decreases") across a sweep when its last value exceeds
-/// (falls below) its first by more than this.
-pub(crate) const CHANGE_PCT: f64 = 5.0;
-/// [%] A specification "stays almost the same" when it changes by at most this.
-pub(crate) const SAME_PCT: f64 = 10.0;
 /// [m] The hip "cannot be held high" when the highest reachable H_hmax at the smallest slope is
 /// lower than at the largest slope by more than this.
 pub(crate) const HIP_DROP: f64 = 0.01;
 /// How many of the six torque and speed specifications must increase for "almost all".
 pub(crate) const ALMOST_ALL: usize = 5;
 
-/// How a specification moves across a sweep (rows in increasing parameter order).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Trend {
-    /// Value at the lowest parameter value.
-    pub(crate) first: f64,
-    /// Value at the highest parameter value.
-    pub(crate) last: f64,
-    /// [%] (last - first) / |first| * 100.
-    pub(crate) change_pct: f64,
-    /// +1 non-decreasing, -1 non-increasing, 0 neither (over the successful points).
-    pub(crate) monotone: i8,
-    /// Successful points the trend is taken over.
-    pub(crate) points: usize,
-}
-
-impl Trend {
-    /// The trend of `value` over `rows` (in order), skipping failed points; None if fewer
-    /// than two points succeeded.
-    pub(crate) fn of(rows: &[&Row], value: impl Fn(&Row) -> f64) -> Option<Trend> {
-        let v: Vec<f64> = rows
-            .iter()
-            .filter(|r| r.outcome.is_ok())
-            .map(|r| value(r))
-            .filter(|x| x.is_finite())
-            .collect();
-        if v.len() < 2 {
-            return None;
-        }
-        let (first, last) = (v[0], v[v.len() - 1]);
-        let up = v.windows(2).all(|w| w[1] >= w[0]);
-        let down = v.windows(2).all(|w| w[1] <= w[0]);
-        Some(Trend {
-            first,
-            last,
-            change_pct: if first != 0.0 {
-                100.0 * (last - first) / first.abs()
-            } else {
-                f64::NAN
-            },
-            monotone: if up && !down {
-                1
-            } else if down && !up {
-                -1
-            } else if up && down {
-                1
-            } else {
-                0
-            },
-            points: v.len(),
-        })
-    }
-
-    fn monotone_text(&self) -> &'static str {
-        match self.monotone {
-            1 => "rising",
-            -1 => "falling",
-            _ => "not monotone",
-        }
-    }
-
-    /// "a -> b (+x %, rising)".
-    pub(crate) fn text(&self) -> String {
-        format!(
-            "{} -> {} ({:+.1} %, {})",
-            short(self.first),
-            short(self.last),
-            self.change_pct,
-            self.monotone_text()
-        )
-    }
-}
-
 /// Where a peak sits, found by rerunning a point in full: supplied by the caller so the
 /// report stays a function of data.
 pub(crate) type Locate<'a> = dyn Fn(&Row, usize, usize) -> Option<String> + 'a;
-
-/// One figure's rows, as the report needs them.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct FigureRows<'a> {
-    /// `fig7`, `fig8` or `fig9`.
-    pub(crate) name: &'a str,
-    /// The sweep's rows (not the dense ones).
-    pub(crate) rows: &'a [Row],
-}
 
 /// A claim's verdict.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -144,12 +56,6 @@ pub(crate) struct Claim {
     pub(crate) why: String,
 }
 
-fn sorted_by<'a>(rows: impl Iterator<Item = &'a Row>, key: &str) -> Vec<&'a Row> {
-    let mut v: Vec<&Row> = rows.collect();
-    v.sort_by(|a, b| a.param(key).total_cmp(&b.param(key)));
-    v
-}
-
 /// The first group (series, hip) of a figure in order of appearance.
 fn first_group(rows: &[Row]) -> Vec<&Row> {
     let Some(first) = rows.first() else {
@@ -158,15 +64,6 @@ fn first_group(rows: &[Row]) -> Vec<&Row> {
     rows.iter()
         .filter(|r| r.series == first.series && r.hip == first.hip)
         .collect()
-}
-
-/// The swept parameters of a row, "name = value, ...".
-fn swept_text(row: &Row) -> String {
-    row.swept
-        .iter()
-        .map(|(n, v)| format!("{n} = {}", short(*v)))
-        .collect::<Vec<_>>()
-        .join(", ")
 }
 
 fn spec_name(quantity: usize, joint: usize) -> String {
@@ -492,334 +389,11 @@ pub(crate) fn claims(figures: &[FigureRows<'_>], locate: &Locate<'_>) -> Vec<Cla
     out
 }
 
-/// The parameter a group is ordered by: its first swept parameter that varies.
-fn order_key(group: &[&Row]) -> String {
-    crate::rows::varying_names(group)
-        .into_iter()
-        .next()
-        .or_else(|| {
-            group
-                .first()
-                .and_then(|r| r.swept.first())
-                .map(|(n, _)| n.clone())
-        })
-        .unwrap_or_else(|| "H_ao".into())
-}
-
-/// One gait set's part of the report: its rows per figure and its claims.
-#[derive(Debug, Clone)]
-pub(crate) struct SetReport<'a> {
-    /// Heading, e.g. "default gait (sequential heel-toe, pivot-aware margin)".
-    pub(crate) title: &'a str,
-    /// The suffix of its files (`""`, `"_paper"`).
-    pub(crate) suffix: &'a str,
-    /// Its figures' rows.
-    pub(crate) figures: Vec<FigureRows<'a>>,
-    /// Its claims.
-    pub(crate) claims: &'a [Claim],
-}
-
-/// The bounds the default walk meets (the acceptance figures of `docs/results.md`), for the
-/// "walked the plan" table: base x and z [m], pitch [rad], event time [s], CoP fraction [-],
-/// torque disagreement single-support peak, whole-walk peak, steady RMS [-].
-pub(crate) const WALKED_BOUNDS: [f64; 8] = [0.01, 0.01, 0.01, 0.01, 0.95, 0.10, 0.30, 0.05];
-
-/// The "did the simulated robot walk the plan" table of one set: per figure, the worst
-/// value over the successful points and where, and how many points are within the bound.
-fn walked_table(s: &mut String, set: &SetReport<'_>) {
-    type Get = fn(&crate::rows::Detail) -> f64;
-    // (name, unit, scale from SI to the unit, value, larger is better)
-    let figures: [(&str, &str, f64, Get, bool); 8] = [
-        ("base x deviation", "mm", 1e3, |d| d.base.x, false),
-        ("base z deviation", "mm", 1e3, |d| d.base.z, false),
-        (
-            "trunk pitch deviation",
-            "mrad",
-            1e3,
-            |d| d.base.pitch,
-            false,
-        ),
-        (
-            "contact event time, seen - planned",
-            "ms",
-            1e3,
-            |d| d.events,
-            false,
-        ),
-        (
-            "single-support CoP within 1 cm of the ZMP",
-            "%",
-            1e2,
-            |d| d.cop,
-            true,
-        ),
-        (
-            "single-support peak torque, sim / est - 1",
-            "%",
-            1e2,
-            |d| d.torque[0],
-            false,
-        ),
-        (
-            "whole-walk peak torque, sim / est - 1",
-            "%",
-            1e2,
-            |d| d.torque[1],
-            false,
-        ),
-        (
-            "steady RMS torque, sim / est - 1",
-            "%",
-            1e2,
-            |d| d.torque[2],
-            false,
-        ),
-    ];
-    let number = |x: f64, unit: &str, scale: f64| {
-        if x.is_infinite() {
-            "an event not seen".to_string()
-        } else {
-            format!("{:.1} {unit}", x * scale)
-        }
-    };
-    let points: Vec<(&str, &Row, &crate::rows::Detail)> = set
-        .figures
-        .iter()
-        .flat_map(|f| {
-            f.rows.iter().filter_map(move |r| {
-                let d = r.outcome.as_ref().ok()?.detail.as_ref()?;
-                Some((f.name, r, d))
-            })
-        })
-        .collect();
-    let total: usize = set.figures.iter().map(|f| f.rows.len()).sum();
-    let _ = writeln!(
-        s,
-        "{} of {total} points simulated (failed points are listed under the trends). Worst over \
-         them, and how many are within the default walk's bound:\n",
-        points.len()
-    );
-    let _ = writeln!(s, "| figure | worst | at | bound | within |");
-    let _ = writeln!(s, "|---|---|---|---|---|");
-    for (i, (name, unit, scale, get, larger_is_better)) in figures.iter().enumerate() {
-        let bound = WALKED_BOUNDS[i];
-        let worse = |a: f64, b: f64| if *larger_is_better { a < b } else { a > b };
-        let mut worst: Option<(f64, &str, &Row)> = None;
-        let mut within = 0;
-        for &(fig, r, d) in &points {
-            let v = get(d);
-            let ok = if *larger_is_better {
-                v >= bound
-            } else {
-                v <= bound
-            };
-            within += usize::from(ok);
-            if worst.is_none_or(|(w, _, _)| worse(v, w) || v.is_nan()) {
-                worst = Some((v, fig, r));
-            }
-        }
-        let (value, at) = worst.map_or(("-".to_string(), "-".to_string()), |(v, fig, r)| {
-            let at = swept_text(r);
-            (
-                number(v, unit, *scale),
-                format!("{fig} {} hip, {at}", r.hip),
-            )
-        });
-        let cmp = if *larger_is_better { ">=" } else { "<=" };
-        let _ = writeln!(
-            s,
-            "| {name} | {value} | {at} | {cmp} {} | {within}/{} |",
-            number(bound, unit, *scale),
-            points.len()
-        );
-    }
-    let _ = writeln!(s);
-}
-
-/// The claims table of one set, and why the failing ones fail.
-fn claims_table(s: &mut String, claims: &[Claim]) {
-    let _ = writeln!(s, "| figure | claim | rule | measured | verdict |");
-    let _ = writeln!(s, "|---|---|---|---|---|");
-    for c in claims {
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {} | **{}** |",
-            c.figure,
-            c.claim,
-            c.rule,
-            c.measured,
-            c.verdict.text()
-        );
-    }
-    let failing: Vec<&Claim> = claims
-        .iter()
-        .filter(|c| c.verdict != Verdict::Holds)
-        .collect();
-    if !failing.is_empty() {
-        let _ = writeln!(s, "\nWhere a claim does not hold:\n");
-        for c in failing {
-            let why = if c.why.is_empty() {
-                "no explanation could be derived from the data".to_string()
-            } else {
-                c.why.clone()
-            };
-            let _ = writeln!(
-                s,
-                "- {} ({}): {}: {}",
-                c.figure,
-                c.verdict.text(),
-                c.claim,
-                why
-            );
-        }
-    }
-    let _ = writeln!(s);
-}
-
-/// The trends of every specification of one set's figures.
-fn trends(s: &mut String, figures: &[FigureRows<'_>], suffix: &str) {
-    for f in figures {
-        for (label, group) in crate::plots::groups(f.rows) {
-            let key = order_key(&group);
-            let group = sorted_by(group.into_iter(), &key);
-            let failed = group.iter().filter(|r| r.outcome.is_err()).count();
-            let _ = writeln!(
-                s,
-                "#### {}{suffix} {label}, by {key} ({} points, {failed} failed)\n",
-                f.name,
-                group.len()
-            );
-            let _ = writeln!(s, "| spec | hip | knee | ankle |");
-            let _ = writeln!(s, "|---|---|---|---|");
-            for (q, unit) in UNITS.iter().enumerate() {
-                let cells: Vec<String> = (0..3)
-                    .map(|j| {
-                        Trend::of(&group, |r| r.peak(q, j))
-                            .map_or_else(|| "-".to_string(), |t| t.text())
-                    })
-                    .collect();
-                let _ = writeln!(
-                    s,
-                    "| peak {} [{unit}] | {} |",
-                    QUANTITIES[q],
-                    cells.join(" | ")
-                );
-            }
-            for r in group.iter().filter(|r| r.outcome.is_err()) {
-                let at = swept_text(r);
-                let _ = writeln!(
-                    s,
-                    "\n- failed at {at}: {}",
-                    r.outcome.as_ref().err().map_or("", |e| e.as_str())
-                );
-            }
-            let _ = writeln!(s);
-        }
-    }
-}
-
-/// The Markdown report: per gait set the claims, whether the simulation walked the plan
-/// and the trends of every specification.
-pub(crate) fn markdown(sets: &[SetReport<'_>], settings: &str) -> String {
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "# Reproduction of Huang, Kajita et al. 1999, Figs. 7-9\n"
-    );
-    let _ = writeln!(
-        s,
-        "Generated by `cargo xtask reproduce-figures`. Every number below is read from the CSV \
-         files next to this report (steady steps only, larger of the two legs, SI units).\n"
-    );
-    let _ = writeln!(s, "## Settings\n\n{settings}\n");
-    let _ = writeln!(
-        s,
-        "Rules: a specification rises (falls) when its value at the highest swept value exceeds \
-         (is below) its value at the lowest by more than {CHANGE_PCT} %; it stays almost the \
-         same when it changes by at most {SAME_PCT} %. Ranges are those of the sweep files, \
-         not tuned to the claims.\n"
-    );
-    for set in sets {
-        let files: Vec<String> = set
-            .figures
-            .iter()
-            .map(|f| format!("`{}{}.csv`", f.name, set.suffix))
-            .collect();
-        let _ = writeln!(s, "## {} ({})\n", set.title, files.join(", "));
-        let _ = writeln!(s, "### The paper's claims\n");
-        claims_table(&mut s, set.claims);
-        let _ = writeln!(s, "### Did the simulated robot walk the plan?\n");
-        walked_table(&mut s, set);
-        let _ = writeln!(s, "### Trends of every specification\n");
-        let _ = writeln!(
-            s,
-            "Per series and hip mode, from the lowest to the highest swept value: first -> last \
-             (change, monotone or not).\n"
-        );
-        trends(&mut s, &set.figures, set.suffix);
-    }
-    s
-}
-
 #[cfg(test)]
 mod tests {
+    use super::super::tests::row;
+    use super::super::{SetReport, markdown};
     use super::*;
-    use crate::rows::Measured;
-
-    fn row(series: &str, hip: &str, swept: &[(&str, f64)], params: [f64; 5], k: f64) -> Row {
-        Row {
-            series: series.into(),
-            hip: hip.into(),
-            point: 0,
-            swept: swept.iter().map(|(n, v)| (n.to_string(), *v)).collect(),
-            params,
-            outcome: Ok(Measured {
-                x_sd: 0.1,
-                x_ed: 0.05,
-                margin: 0.02,
-                peaks: [
-                    [10.0 * k, 20.0, 30.0 * k],
-                    [1.0 * k, 2.0 * k, 3.0 * k],
-                    [5.0, 6.0, 7.0],
-                ],
-                detail: None,
-            }),
-        }
-    }
-
-    #[test]
-    fn trend_reads_first_last_and_monotony() {
-        let rows = [
-            row(
-                "a",
-                "fixed",
-                &[("H_ao", 0.1)],
-                [0.1, 0.8, 0.78, 0.2, 0.2],
-                1.0,
-            ),
-            row(
-                "a",
-                "fixed",
-                &[("H_ao", 0.2)],
-                [0.2, 0.8, 0.78, 0.2, 0.2],
-                1.5,
-            ),
-            row(
-                "a",
-                "fixed",
-                &[("H_ao", 0.3)],
-                [0.3, 0.8, 0.78, 0.2, 0.2],
-                1.2,
-            ),
-        ];
-        let refs: Vec<&Row> = rows.iter().collect();
-        let t = Trend::of(&refs, |r| r.peak(0, 0)).unwrap();
-        assert_eq!((t.first, t.last, t.monotone, t.points), (10.0, 12.0, 0, 3));
-        assert!((t.change_pct - 20.0).abs() < 1e-9);
-        let t = Trend::of(&refs[..2], |r| r.peak(0, 0)).unwrap();
-        assert_eq!(t.monotone, 1);
-        assert!(Trend::of(&refs[..1], |r| r.peak(0, 0)).is_none());
-    }
 
     #[test]
     fn fig7_rule_counts_rising_specs() {
