@@ -1,0 +1,136 @@
+//! The figures' charts: the paper's 2x3 bar-chart layout, the dense sweeps as curves, joint
+//! torques over a cycle and the ZMP in its support interval, as PNG and SVG.
+//!
+//! Text uses the bundled DejaVu Sans (`assets/DejaVuSans.ttf`), registered once as plotters'
+//! `sans-serif` font, so no system font is needed.
+//!
+//! Here: the font, the palette and drawing one chart into PNG and SVG (`png_and_svg!`);
+//! the sweeps' 2x3 grids are `grids`, the default walk's cycle series are `cycle`.
+
+use std::sync::OnceLock;
+
+use anyhow::anyhow;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+
+/// The bundled font.
+static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+
+/// Registers the bundled font as `sans-serif` (once per process).
+pub(crate) fn register_font() -> anyhow::Result<()> {
+    static DONE: OnceLock<Result<(), String>> = OnceLock::new();
+    DONE.get_or_init(|| {
+        plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
+            .map_err(|_| "the bundled DejaVu Sans font is invalid".to_string())
+    })
+    .clone()
+    .map_err(|e| anyhow!(e))
+}
+
+/// Colours of the groups (series x hip mode), cycled.
+pub(crate) const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+];
+
+fn draw_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+    anyhow!("drawing failed: {e:?}")
+}
+
+/// Draws the closure `$draw` (taking `&DrawingArea<_, Shift>`) into `<stem>.png` and
+/// `<stem>.svg` (the closure is expanded once per backend).
+macro_rules! png_and_svg {
+    ($stem:expr, $size:expr, $draw:expr) => {{
+        register_font()?;
+        let png = $stem.with_extension("png");
+        {
+            let root = BitMapBackend::new(&png, $size).into_drawing_area();
+            ($draw)(&root).with_context(|| format!("drawing {}", png.display()))?;
+            root.present().map_err(draw_err)?;
+        }
+        let svg = $stem.with_extension("svg");
+        {
+            let root = SVGBackend::new(&svg, $size).into_drawing_area();
+            ($draw)(&root).with_context(|| format!("drawing {}", svg.display()))?;
+            root.present().map_err(draw_err)?;
+        }
+        Ok(())
+    }};
+}
+
+mod cycle;
+mod grids;
+
+pub(crate) use cycle::{Cycle, torque_series, zmp_series};
+pub(crate) use grids::{bar_grid, curve_grid, groups};
+
+#[cfg(test)]
+mod tests {
+    use super::grids::swept_axis;
+    use super::*;
+    use crate::rows::{Measured, Row};
+
+    fn row(series: &str, value: f64, ok: bool) -> Row {
+        Row {
+            series: series.into(),
+            hip: "fixed".into(),
+            point: 0,
+            swept: vec![("H_ao".into(), value)],
+            params: [value, 0.78, 0.74, 0.35, 0.35],
+            outcome: if ok {
+                Ok(Measured {
+                    x_sd: 0.1,
+                    x_ed: 0.1,
+                    margin: 0.02,
+                    peaks: [[100.0, 200.0, 50.0], [4.0, 5.0, 3.0], [300.0, 250.0, 100.0]],
+                    detail: None,
+                })
+            } else {
+                Err("unreachable".into())
+            },
+        }
+    }
+
+    /// Degenerate inputs (one point, every point failed, an empty cycle) still draw.
+    #[test]
+    fn degenerate_inputs_draw_without_panicking() {
+        let dir = std::env::temp_dir().join(format!("xtask-plots-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let one = [row("a", 0.15, true)];
+        bar_grid(&dir.join("one"), "one", &one).unwrap();
+        curve_grid(&dir.join("one_dense"), "one", &one).unwrap();
+        let failed = [row("a", 0.1, false), row("b", 0.2, false)];
+        bar_grid(&dir.join("failed"), "failed", &failed).unwrap();
+        curve_grid(&dir.join("failed_dense"), "failed", &failed).unwrap();
+        let empty = Cycle {
+            start: 0.0,
+            t: vec![],
+            tau: vec![],
+            cop: vec![],
+            t_plan: vec![],
+            zmp: vec![],
+            support: vec![],
+        };
+        torque_series(&dir.join("torques"), &empty).unwrap();
+        zmp_series(&dir.join("zmp"), &empty).unwrap();
+        for stem in [
+            "one",
+            "one_dense",
+            "failed",
+            "failed_dense",
+            "torques",
+            "zmp",
+        ] {
+            let png = std::fs::read(dir.join(format!("{stem}.png"))).unwrap();
+            assert!(png.starts_with(b"\x89PNG"), "{stem}");
+        }
+        assert_eq!(swept_axis(&one), "H_ao [m]");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
