@@ -36,16 +36,9 @@ pub(crate) struct Measured {
 pub(crate) struct Detail {
     /// `[quantity][joint]`, as [`Measured::peaks`].
     pub(crate) sites: [[walkspec_pipeline::PeakSite; 3]; 3],
-    /// How far the simulated base strayed from the plan.
-    pub(crate) base: walkspec_pipeline::BaseDeviation,
-    /// [s] The largest |seen - planned| contact event time (infinite: an event not seen).
-    pub(crate) events: f64,
-    /// [-] Fraction of the single-support samples (20 ms from a phase change) with the
-    /// centre of pressure within 1 cm of the planned ZMP.
-    pub(crate) cop: f64,
-    /// [-] Largest `|simulated / estimated - 1|` of the torques: single-support peak,
-    /// whole-walk peak, steady RMS.
-    pub(crate) torque: [f64; 3],
+    /// [SI] The "did the simulated robot walk the plan" figures, in
+    /// [`walkspec_pipeline::WALKED`] order ([`walkspec_pipeline::walked_values`]).
+    pub(crate) walked: [f64; 8],
 }
 
 /// One sweep point: where it comes from, the walk parameters it used and its outcome.

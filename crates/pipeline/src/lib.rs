@@ -40,12 +40,15 @@ mod workspace;
 pub use check::{ActuatorCheck, CheckParams, FeedForward, check_actuators, check_actuators_with};
 pub use error::{PipelineError, Stage};
 pub use estimate::{Estimate, StateEstimate, estimate, estimate_state};
-pub use run::{BaseDeviation, Results, run, run_pattern, run_with};
+pub use run::{Results, run, run_pattern, run_with};
 pub use specs::{KindPeaks, MaxOverLegs, SpecWindow, Specs, max_over_legs, specs_from_series};
 pub use summary::{KindSummary, PeakContext, PeakSite, PointSummary};
 pub use sweep::{
     FALL_PITCH, HipMode, PointOutcome, SweepPoint, SweepSeries, SweepSpec, expand, expand_for,
     run_point, run_sweep, sweep_parameters,
 };
-pub use tracking::{CONTACT_THRESHOLD, CopTracking, EventSeen, TorqueAgreement, Tracking};
+pub use tracking::{
+    BaseDeviation, CONTACT_THRESHOLD, CopTracking, EventSeen, TorqueAgreement, Tracking, WALKED,
+    WalkedFigure, walked_values,
+};
 pub use workspace::{Inputs, Workspace};

@@ -9,27 +9,8 @@ use walkspec_reaction::GroundReference;
 use crate::error::{PipelineError, Stage};
 use crate::estimate::{Estimate, estimate_into};
 use crate::specs::Specs;
-use crate::tracking::Tracking;
+use crate::tracking::{BaseDeviation, Tracking, base_deviation};
 use crate::workspace::{Inputs, Workspace, build_reference, simulate_reference, start_state};
-
-/// The largest deviation of the simulated (free) base from the planned hip, over the walk.
-///
-/// The base is not driven: only the six joints follow the pattern, so the hip goes where the
-/// contact forces push it. A small deviation means the pattern is dynamically consistent
-/// with the ground model.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BaseDeviation {
-    /// [m] max |x_b - x_h| (simulated base minus planned hip, along x).
-    pub x: f64,
-    /// [m] max |z_b - z_h|.
-    pub z: f64,
-    /// [rad] max |phi_b - phi_h| (planned trunk pitch: 0 on level ground).
-    pub pitch: f64,
-    /// [m] x_b - x_h at the end of the walk (the distance gained or lost).
-    pub final_x: f64,
-    /// [s] When the largest |phi_b - phi_h| occurred.
-    pub pitch_time: f64,
-}
 
 /// Every intermediate and result of one pipeline run.
 #[derive(Debug, Clone)]
@@ -122,28 +103,4 @@ pub fn run_pattern(
         estimate: Some(estimate),
         tracking,
     })
-}
-
-fn base_deviation(pattern: &Pattern, sim: &SimOutput) -> BaseDeviation {
-    let mut d = BaseDeviation {
-        x: 0.0,
-        z: 0.0,
-        pitch: 0.0,
-        final_x: 0.0,
-        pitch_time: 0.0,
-    };
-    for (k, &t) in sim.t.iter().enumerate() {
-        let plan = pattern.eval(t).q;
-        let q = &sim.q[k];
-        let dx = q[0] - plan[0];
-        d.x = d.x.max(dx.abs());
-        d.z = d.z.max((q[1] - plan[1]).abs());
-        let dp = (q[2] - plan[2]).abs();
-        if dp > d.pitch {
-            d.pitch = dp;
-            d.pitch_time = t;
-        }
-        d.final_x = dx;
-    }
-    d
 }

@@ -7,8 +7,8 @@ use walkspec_model::{JointKind, JointName};
 
 use crate::error::PipelineError;
 use crate::estimate::estimate_into;
-use crate::run::{BaseDeviation, Results};
-use crate::tracking::Tracking;
+use crate::run::Results;
+use crate::tracking::{BaseDeviation, Tracking};
 use crate::workspace::{Inputs, Workspace};
 
 /// Where in the walk a peak sits: the planned phase and the nearest planned contact event.

@@ -3,7 +3,7 @@
 //! dynamics of the plan.
 
 use walkspec_dynamics::{SimOutput, rnea_with_contacts};
-use walkspec_gait::{ContactEvent, Phase};
+use walkspec_gait::{ContactEvent, Pattern, Phase};
 use walkspec_model::Side;
 use walkspec_reaction::GroundReference;
 use walkspec_zmp::zmp_x;
@@ -103,6 +103,148 @@ impl TorqueAgreement {
     pub fn rms_ratio(&self) -> f64 {
         Self::ratio(self.steady_rms)
     }
+}
+
+/// The largest deviation of the simulated (free) base from the planned hip, over the walk.
+///
+/// The base is not driven: only the six joints follow the pattern, so the hip goes where the
+/// contact forces push it. A small deviation means the pattern is dynamically consistent
+/// with the ground model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BaseDeviation {
+    /// [m] max |x_b - x_h| (simulated base minus planned hip, along x).
+    pub x: f64,
+    /// [m] max |z_b - z_h|.
+    pub z: f64,
+    /// [rad] max |phi_b - phi_h| (planned trunk pitch: 0 on level ground).
+    pub pitch: f64,
+    /// [m] x_b - x_h at the end of the walk (the distance gained or lost).
+    pub final_x: f64,
+    /// [s] When the largest |phi_b - phi_h| occurred.
+    pub pitch_time: f64,
+}
+
+/// One figure of "did the simulated robot walk the plan?" with the bound the default walk meets
+/// (the consistent-walking acceptance figures; [`WALKED`] lists them, [`walked_values`]
+/// measures them).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WalkedFigure {
+    /// What it measures, in words.
+    pub name: &'static str,
+    /// The unit it is shown in, and `scale`, the factor from its SI value to that unit.
+    pub unit: &'static str,
+    /// [unit / SI unit] See `unit`.
+    pub scale: f64,
+    /// [SI] The bound.
+    pub bound: f64,
+    /// Whether the bound is a minimum (larger is better) rather than a maximum.
+    pub at_least: bool,
+}
+
+impl WalkedFigure {
+    /// Whether `value` [SI] meets the bound (NaN never does).
+    pub fn holds(&self, value: f64) -> bool {
+        if self.at_least {
+            value >= self.bound
+        } else {
+            value <= self.bound
+        }
+    }
+
+    /// `value` [SI] in the figure's unit with three significant digits (`0.0614 mm`,
+    /// `97.6 %`), or `an event not seen` for an infinite event offset.
+    pub fn show(&self, value: f64) -> String {
+        if value.is_infinite() {
+            return "an event not seen".to_string();
+        }
+        let x = value * self.scale;
+        let digits = if x == 0.0 || !x.is_finite() {
+            1
+        } else {
+            (2 - x.abs().log10().floor() as i32).clamp(0, 6) as usize
+        };
+        format!("{x:.digits$} {}", self.unit)
+    }
+}
+
+/// The figures of "did the simulated robot walk the plan?", in the order of
+/// [`walked_values`], with the bounds the default walk meets.
+pub const WALKED: [WalkedFigure; 8] = [
+    WalkedFigure {
+        name: "base x deviation",
+        unit: "mm",
+        scale: 1e3,
+        bound: 0.01,
+        at_least: false,
+    },
+    WalkedFigure {
+        name: "base z deviation",
+        unit: "mm",
+        scale: 1e3,
+        bound: 0.01,
+        at_least: false,
+    },
+    WalkedFigure {
+        name: "trunk pitch deviation",
+        unit: "mrad",
+        scale: 1e3,
+        bound: 0.01,
+        at_least: false,
+    },
+    WalkedFigure {
+        name: "contact event time, seen - planned",
+        unit: "ms",
+        scale: 1e3,
+        bound: 0.01,
+        at_least: false,
+    },
+    WalkedFigure {
+        name: "single-support CoP within 1 cm of the ZMP",
+        unit: "%",
+        scale: 1e2,
+        bound: 0.95,
+        at_least: true,
+    },
+    WalkedFigure {
+        name: "single-support peak torque, sim / est - 1",
+        unit: "%",
+        scale: 1e2,
+        bound: 0.10,
+        at_least: false,
+    },
+    WalkedFigure {
+        name: "whole-walk peak torque, sim / est - 1",
+        unit: "%",
+        scale: 1e2,
+        bound: 0.30,
+        at_least: false,
+    },
+    WalkedFigure {
+        name: "steady RMS torque, sim / est - 1",
+        unit: "%",
+        scale: 1e2,
+        bound: 0.05,
+        at_least: false,
+    },
+];
+
+/// [SI] The values of the [`WALKED`] figures for a run: the base's largest deviations x, z
+/// [m] and pitch [rad], the worst contact event offset [s], the fraction of single-support
+/// samples with the centre of pressure within 1 cm of the planned ZMP [-], the largest
+/// torque disagreements with the estimate (single-support peak, whole-walk peak, steady RMS)
+/// [-].
+pub fn walked_values(base: &BaseDeviation, tracking: &Tracking) -> [f64; 8] {
+    let [single, whole, rms] = tracking.worst_torque_disagreement();
+    [
+        base.x,
+        base.z,
+        base.pitch,
+        tracking.worst_event_offset(),
+        tracking.cop.fraction(),
+        single,
+        whole,
+        rms,
+    ]
 }
 
 /// Whether the simulated robot walked the plan (see the module docs).
@@ -254,5 +396,47 @@ impl Tracking {
             cop,
             torques,
         }
+    }
+}
+
+pub(crate) fn base_deviation(pattern: &Pattern, sim: &SimOutput) -> BaseDeviation {
+    let mut d = BaseDeviation {
+        x: 0.0,
+        z: 0.0,
+        pitch: 0.0,
+        final_x: 0.0,
+        pitch_time: 0.0,
+    };
+    for (k, &t) in sim.t.iter().enumerate() {
+        let plan = pattern.eval(t).q;
+        let q = &sim.q[k];
+        let dx = q[0] - plan[0];
+        d.x = d.x.max(dx.abs());
+        d.z = d.z.max((q[1] - plan[1]).abs());
+        let dp = (q[2] - plan[2]).abs();
+        if dp > d.pitch {
+            d.pitch = dp;
+            d.pitch_time = t;
+        }
+        d.final_x = dx;
+    }
+    d
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn walked_figures_show_three_digits_and_hold_by_their_direction() {
+        let [x, _, _, event, cop, ..] = WALKED;
+        assert_eq!(x.show(0.001534), "1.53 mm");
+        assert_eq!(x.show(6.3e-5), "0.0630 mm");
+        assert_eq!(x.show(0.01), "10.0 mm");
+        assert_eq!(cop.show(0.976), "97.6 %");
+        assert_eq!(event.show(f64::INFINITY), "an event not seen");
+        assert_eq!(x.show(0.0), "0.0 mm");
+        assert!(x.holds(0.01) && !x.holds(0.0101) && !x.holds(f64::NAN));
+        assert!(cop.holds(0.95) && !cop.holds(0.949) && !cop.holds(f64::NAN));
     }
 }

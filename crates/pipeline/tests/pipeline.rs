@@ -9,7 +9,8 @@ use walkspec_dynamics::{Data, Model, contact_points, kinetic_energy, potential_e
 use walkspec_gait::Phase;
 use walkspec_model::{JointKind, Side, ankle_motion, center_of_mass_state, link_states};
 use walkspec_pipeline::{
-    Inputs, PipelineError, Results, Stage, Workspace, estimate_state, run, run_with,
+    Inputs, PipelineError, Results, Stage, WALKED, Workspace, estimate_state, run, run_with,
+    walked_values,
 };
 use walkspec_zmp::zmp_x;
 
@@ -139,6 +140,16 @@ fn the_simulated_robot_walks_the_plan() {
         tr.cop.worst
     );
     assert!(d.x <= 0.01 && d.z <= 0.01 && d.pitch <= 0.01, "{d:?}");
+    // The same bounds as the published ones (`WALKED`, what `walkspec specs` prints).
+    for (f, v) in WALKED.iter().zip(walked_values(&d, tr)) {
+        assert!(
+            f.holds(v),
+            "{}: {} beyond {}",
+            f.name,
+            f.show(v),
+            f.show(f.bound)
+        );
+    }
     assert_eq!(tr.events.len(), 4 * r.pattern.params().steps);
     for e in &tr.events {
         assert!(

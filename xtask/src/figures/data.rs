@@ -71,6 +71,7 @@ pub(super) fn write_data(
     sweeps: &[Sweep],
     figs: &[Fig<'_>],
     set_claims: &[Vec<report::Claim>],
+    default_walked: &[f64; 8],
 ) -> anyhow::Result<Data> {
     let mut files = Vec::new();
     let mut figures = Vec::new();
@@ -111,9 +112,17 @@ pub(super) fn write_data(
             claims,
         })
         .collect();
-    let md = report::markdown(&set_reports, &settings_text(base, sweeps, true)?);
+    let md = report::markdown(
+        &set_reports,
+        &settings_text(base, sweeps, true)?,
+        default_walked,
+    );
     write(&out.join("report.md"), &md, &mut files)?;
-    let report_plain = report::markdown(&set_reports, &settings_text(base, sweeps, false)?);
+    let report_plain = report::markdown(
+        &set_reports,
+        &settings_text(base, sweeps, false)?,
+        default_walked,
+    );
     Ok(Data {
         files,
         figures,

@@ -119,7 +119,16 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
         .collect();
     lap("claims", &mut stages);
 
-    let data = write_data(&opts.out, &base, &sweeps, &figs, &set_claims)?;
+    let default_walked =
+        walkspec_pipeline::walked_values(&ran.default.base_deviation, &ran.default.tracking);
+    let data = write_data(
+        &opts.out,
+        &base,
+        &sweeps,
+        &figs,
+        &set_claims,
+        &default_walked,
+    )?;
     let mut files = data.files;
     let mut drawn = vec![("walk.gif".to_string(), ran.gif_seconds)];
     let (drawings, timings) = draw(&opts.out, &ran.default, &base, &figs, threads)?;

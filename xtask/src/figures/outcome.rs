@@ -57,10 +57,7 @@ pub(super) fn to_row(outcome: &PointOutcome) -> anyhow::Result<Row> {
                 peaks,
                 detail: Some(Detail {
                     sites: s.peak_sites,
-                    base: s.base_deviation,
-                    events: s.tracking.worst_event_offset(),
-                    cop: s.tracking.cop.fraction(),
-                    torque: s.tracking.worst_torque_disagreement(),
+                    walked: walkspec_pipeline::walked_values(&s.base_deviation, &s.tracking),
                 }),
             })
         }

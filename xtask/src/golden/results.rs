@@ -1,5 +1,5 @@
-//! The generated blocks of `docs/results.md`: rendered from the golden report.md's tracking
-//! and claims tables, filled in between their markers, and checked to be in sync.
+//! The generated blocks of `docs/results.md`: rendered from the golden report.md's tracking,
+//! claims and default-walk tables, filled in between their markers, and checked to be in sync.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -50,7 +50,8 @@ fn section<'a>(report: &'a str, title: &str) -> anyhow::Result<&'a str> {
 ///
 /// - `tracking`: the worst tracking figures of both gait sets side by side;
 /// - `claims`: each claim, the default gait's measurement and verdict, the paper timing's
-///   verdict.
+///   verdict;
+/// - `default`: the default walk's "did it walk the plan" figures against their bounds.
 pub(super) fn results_blocks(report: &str) -> anyhow::Result<Vec<(&'static str, String)>> {
     let [default, paper] = crate::figures::SETS.map(|s| section(report, s.title));
     let (default, paper) = (default?, paper?);
@@ -88,7 +89,22 @@ pub(super) fn results_blocks(report: &str) -> anyhow::Result<Vec<(&'static str, 
             d[0], d[1], d[3], d[4], p[4]
         );
     }
-    Ok(vec![("tracking", tracking), ("claims", claims)])
+    let own = table_after(
+        report,
+        "## The default walk: did the simulated robot walk the plan?",
+    )?;
+    let mut default_walk = String::new();
+    for (i, row) in own.iter().enumerate() {
+        let _ = writeln!(default_walk, "| {} |", row.join(" | "));
+        if i == 0 {
+            let _ = writeln!(default_walk, "|{}", "---|".repeat(row.len()));
+        }
+    }
+    Ok(vec![
+        ("tracking", tracking),
+        ("claims", claims),
+        ("default", default_walk),
+    ])
 }
 
 /// `doc` with each block `<!-- golden:NAME -->` ... `<!-- /golden -->` replaced by the

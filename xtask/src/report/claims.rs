@@ -449,6 +449,7 @@ mod tests {
                 claims: &c,
             }],
             "x",
+            &[0.0; 8],
         );
         assert!(md.contains("does not hold") && md.contains("#### fig7 a (fixed hip)"));
         assert!(md.contains("## default gait (`fig7.csv`)"), "{md}");

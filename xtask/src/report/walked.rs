@@ -6,63 +6,11 @@ use std::fmt::Write as _;
 
 use super::{SetReport, swept_text};
 use crate::rows::Row;
-
-/// The bounds the default walk meets (the acceptance figures of `docs/results.md`), for the
-/// "walked the plan" table: base x and z [m], pitch [rad], event time [s], CoP fraction [-],
-/// torque disagreement single-support peak, whole-walk peak, steady RMS [-].
-pub(crate) const WALKED_BOUNDS: [f64; 8] = [0.01, 0.01, 0.01, 0.01, 0.95, 0.10, 0.30, 0.05];
+use walkspec_pipeline::WALKED;
 
 /// The "did the simulated robot walk the plan" table of one set: per figure, the worst
 /// value over the successful points and where, and how many points are within the bound.
 pub(super) fn walked_table(s: &mut String, set: &SetReport<'_>) {
-    type Get = fn(&crate::rows::Detail) -> f64;
-    // (name, unit, scale from SI to the unit, value, larger is better)
-    let figures: [(&str, &str, f64, Get, bool); 8] = [
-        ("base x deviation", "mm", 1e3, |d| d.base.x, false),
-        ("base z deviation", "mm", 1e3, |d| d.base.z, false),
-        (
-            "trunk pitch deviation",
-            "mrad",
-            1e3,
-            |d| d.base.pitch,
-            false,
-        ),
-        (
-            "contact event time, seen - planned",
-            "ms",
-            1e3,
-            |d| d.events,
-            false,
-        ),
-        (
-            "single-support CoP within 1 cm of the ZMP",
-            "%",
-            1e2,
-            |d| d.cop,
-            true,
-        ),
-        (
-            "single-support peak torque, sim / est - 1",
-            "%",
-            1e2,
-            |d| d.torque[0],
-            false,
-        ),
-        (
-            "whole-walk peak torque, sim / est - 1",
-            "%",
-            1e2,
-            |d| d.torque[1],
-            false,
-        ),
-        (
-            "steady RMS torque, sim / est - 1",
-            "%",
-            1e2,
-            |d| d.torque[2],
-            false,
-        ),
-    ];
     let number = |x: f64, unit: &str, scale: f64| {
         if x.is_infinite() {
             "an event not seen".to_string()
@@ -89,19 +37,14 @@ pub(super) fn walked_table(s: &mut String, set: &SetReport<'_>) {
     );
     let _ = writeln!(s, "| figure | worst | at | bound | within |");
     let _ = writeln!(s, "|---|---|---|---|---|");
-    for (i, (name, unit, scale, get, larger_is_better)) in figures.iter().enumerate() {
-        let bound = WALKED_BOUNDS[i];
-        let worse = |a: f64, b: f64| if *larger_is_better { a < b } else { a > b };
+    for (i, f) in WALKED.iter().enumerate() {
+        let (name, unit, scale) = (f.name, f.unit, &f.scale);
+        let worse = |a: f64, b: f64| if f.at_least { a < b } else { a > b };
         let mut worst: Option<(f64, &str, &Row)> = None;
         let mut within = 0;
         for &(fig, r, d) in &points {
-            let v = get(d);
-            let ok = if *larger_is_better {
-                v >= bound
-            } else {
-                v <= bound
-            };
-            within += usize::from(ok);
+            let v = d.walked[i];
+            within += usize::from(f.holds(v));
             if worst.is_none_or(|(w, _, _)| worse(v, w) || v.is_nan()) {
                 worst = Some((v, fig, r));
             }
@@ -113,12 +56,30 @@ pub(super) fn walked_table(s: &mut String, set: &SetReport<'_>) {
                 format!("{fig} {} hip, {at}", r.hip),
             )
         });
-        let cmp = if *larger_is_better { ">=" } else { "<=" };
+        let cmp = if f.at_least { ">=" } else { "<=" };
         let _ = writeln!(
             s,
             "| {name} | {value} | {at} | {cmp} {} | {within}/{} |",
-            number(bound, unit, *scale),
+            number(f.bound, unit, *scale),
             points.len()
+        );
+    }
+    let _ = writeln!(s);
+}
+
+/// The default walk's "did it walk the plan" table: each figure measured against its bound.
+pub(super) fn default_walk_table(s: &mut String, walked: &[f64; 8]) {
+    let _ = writeln!(s, "| figure | measured | bound | holds |");
+    let _ = writeln!(s, "|---|---|---|---|");
+    for (f, &v) in WALKED.iter().zip(walked) {
+        let cmp = if f.at_least { ">=" } else { "<=" };
+        let holds = if f.holds(v) { "yes" } else { "**no**" };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {cmp} {} | {holds} |",
+            f.name,
+            f.show(v),
+            f.show(f.bound)
         );
     }
     let _ = writeln!(s);

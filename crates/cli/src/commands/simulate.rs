@@ -7,14 +7,14 @@ use walkspec_model::{NJ, NV};
 use walkspec_actuator::{JointColumns, gear_range};
 use walkspec_model::JointName;
 use walkspec_pipeline::SpecWindow;
-use walkspec_pipeline::{Inputs, Results, run as run_pipeline};
+use walkspec_pipeline::{Inputs, Results, WALKED, run as run_pipeline, walked_values};
 
 use crate::args::{GearsArgs, SimulateArgs};
 use crate::error::{CliError, CliResult};
 use crate::output::{OutFile, write_all};
 use crate::tables::{
-    GearRow, gears_csv, gears_table, peaks_table, sig, simulation_csv, specs_against_estimate,
-    specs_csv, specs_ron, specs_table,
+    GearRow, aligned_table, gears_csv, gears_table, peaks_table, sig, simulation_csv,
+    specs_against_estimate, specs_csv, specs_ron, specs_table,
 };
 
 /// What the command writes besides the simulation.
@@ -70,6 +70,26 @@ fn print_simulation(out: &mut dyn Write, r: &Results) {
         sig(d.z),
         sig(d.pitch),
         sig(d.final_x)
+    );
+    // Whether the walk behind the specs is the planned one: the consistent-walking figures.
+    let values = walked_values(&d, &r.tracking);
+    let rows: Vec<Vec<String>> = WALKED
+        .iter()
+        .zip(values)
+        .map(|(f, v)| {
+            let cmp = if f.at_least { ">=" } else { "<=" };
+            vec![
+                f.name.to_string(),
+                f.show(v),
+                format!("{cmp} {}", f.show(f.bound)),
+                if f.holds(v) { "yes" } else { "NO" }.to_string(),
+            ]
+        })
+        .collect();
+    let _ = write!(
+        out,
+        "\ndid the simulated robot walk the plan? (the bounds a consistent walk meets)\n{}",
+        aligned_table(&["figure", "measured", "bound", "holds"], &rows, &[0])
     );
 }
 
