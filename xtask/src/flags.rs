@@ -26,6 +26,20 @@ pub(crate) enum Command {
     /// Time walkspec side by side with Pinocchio and MuJoCo on the same robot (interleaved
     /// rounds, medians) and print one table; not part of CI.
     BenchPeers(BenchPeers),
+    /// The explorer of `walkspec serve` in a real browser: installs Debian's chromium and
+    /// playwright-core if absent, starts the server on a free port, moves the H_ao slider and
+    /// compares the displayed knee peak torque with `/api/specs`; no console errors; saves a
+    /// screenshot.
+    BrowserTest(BrowserTest),
+}
+
+/// Options of `browser-test`.
+#[derive(Debug, Args)]
+pub(crate) struct BrowserTest {
+    /// Where to save the screenshot (default target/browser-test/explorer.png); a relative
+    /// path is taken from the workspace root.
+    #[arg(long)]
+    pub(crate) screenshot: Option<PathBuf>,
 }
 
 /// Options of `bench-peers`.

@@ -6,6 +6,7 @@
 
 mod anim;
 mod bench_peers;
+mod browser_test;
 mod figures;
 mod flags;
 mod golden;
@@ -26,6 +27,7 @@ fn main() -> ExitCode {
         flags::Command::ReproduceFigures(cmd) => figures::command(&root, &cmd),
         flags::Command::Tidy => tidy::run(&root),
         flags::Command::BenchPeers(cmd) => bench_peers::run(&root, &cmd),
+        flags::Command::BrowserTest(cmd) => browser_test::run(&root, &cmd),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
