@@ -1,0 +1,1 @@
+// The explorer page's script (placeholder: the page author fills it).
