@@ -55,6 +55,15 @@ pub(crate) enum Command {
     Sweep(SweepArgs),
     /// Write editable copies of the default robot, ground, walk, motors and sweep files.
     Init(InitArgs),
+    /// Serve the interactive explorer: a page in the browser that plans walks and shows
+    /// their specifications as you move the sliders.
+    ///
+    /// Prints `walkspec serve: listening on http://HOST:PORT/` first (the real port when
+    /// --port 0 picks a free one), then serves until Ctrl-C. The page calls a JSON API
+    /// (GET /api/defaults, POST /api/plan, POST /api/specs; docs/cli.md describes it) on the
+    /// bundled ground with the default simulation settings, as `walkspec specs` runs.
+    #[cfg(feature = "serve")]
+    Serve(ServeArgs),
 }
 
 /// The robot and walk files.
@@ -144,6 +153,26 @@ pub(crate) struct SweepArgs {
     /// Worker threads [count, >= 1]. Default: one per CPU core. Results do not depend on it.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     pub(crate) jobs: Option<u16>,
+}
+
+/// Options of `serve`.
+#[cfg(feature = "serve")]
+#[derive(Debug, Args)]
+pub(crate) struct ServeArgs {
+    /// TCP port to listen on; 0 picks a free one (the printed URL shows it).
+    #[arg(long, value_name = "P", default_value_t = 8080)]
+    pub(crate) port: u16,
+    /// Address or host name to listen on. The default serves this machine only; 0.0.0.0
+    /// would open the explorer to the network (it has no authentication).
+    #[arg(long, value_name = "H", default_value = "127.0.0.1")]
+    pub(crate) host: String,
+    /// Robot description (RON), as for `plan`. Default: the bundled Huang 1999 robot.
+    #[arg(long, value_name = "ROBOT.ron")]
+    pub(crate) robot: Option<PathBuf>,
+    /// Motor catalogue (RON), as for `gears`: the page's gear ranges. Default: the bundled
+    /// catalogue.
+    #[arg(long, value_name = "MOTORS.ron")]
+    pub(crate) motors: Option<PathBuf>,
 }
 
 /// Options of `init`.

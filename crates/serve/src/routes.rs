@@ -112,8 +112,9 @@ where
         Err(_) => {
             return ApiError::bad(
                 format!(
-                    "the request body is larger than the limit of {} bytes",
-                    limits.body_bytes
+                    "the request body is larger than the limit of {} bytes ({} KiB)",
+                    limits.body_bytes,
+                    limits.body_bytes as f64 / 1024.0
                 ),
                 None,
             )

@@ -3,6 +3,8 @@
 
 mod init;
 mod plan;
+#[cfg(feature = "serve")]
+mod serve;
 mod simulate;
 mod sweep;
 
@@ -29,6 +31,8 @@ pub(crate) fn dispatch(command: Command, stdout: &mut dyn Write) -> CliResult<()
         Command::Specs(a) => simulate::run(&a, simulate::Stage::Specs, stdout),
         Command::Gears(a) => simulate::gears(&a, stdout),
         Command::Sweep(a) => sweep::run(&a, stdout),
+        #[cfg(feature = "serve")]
+        Command::Serve(a) => serve::run(&a, stdout),
     }
 }
 
