@@ -37,7 +37,9 @@ pub(crate) struct Walked {
     pub(crate) bound: f64,
     pub(crate) at_least: bool,
     pub(crate) holds: bool,
+    /// The value and the bound in the figure's unit, three significant digits.
     pub(crate) shown: String,
+    pub(crate) bound_shown: String,
 }
 
 /// Torque [N m], prescribed speed [rad/s] and power [W] of the six joints per sample.
@@ -391,6 +393,7 @@ fn simulated(shared: &Shared, inputs: &Inputs) -> Result<SpecsAnswer, ApiError> 
             at_least: f.at_least,
             holds: f.holds(v),
             shown: f.show(v),
+            bound_shown: f.show(f.bound),
         })
         .collect();
     Ok(SpecsAnswer {
