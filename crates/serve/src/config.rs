@@ -10,20 +10,34 @@ use walkspec_dynamics::Ground;
 use walkspec_model::Biped;
 
 /// The limits every request is held to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
     /// [bytes] Largest request body accepted; a larger one is answered 400. Default 64 KiB.
     pub body_bytes: usize,
-    /// [s] Longest a computation may take before the request is answered 503 (the
-    /// computation itself runs on to its end on its blocking thread). Default 60 s.
+    /// [s] Longest a request may wait for and run its computation before it is answered 503
+    /// (a computation already started runs on to its end on its blocking thread, holding its
+    /// slot). Default 60 s.
     pub request_time: Duration,
+    /// Computations run at once; further requests wait for a slot (within `request_time`), so
+    /// many large requests cannot take the machine. Default twice the available cores.
+    pub computations: usize,
+    /// [-] Most steps a walk may have here (a longer one is a 400 naming `steps`: the answer
+    /// would be megabytes; `walkspec specs` takes up to 1000). Default 40.
+    pub max_steps: usize,
+    /// [Hz] Highest `sample_rate` a walk may have here (400 naming `sample_rate`). Default
+    /// 1000 Hz.
+    pub max_sample_rate: f64,
 }
 
 impl Default for Limits {
     fn default() -> Self {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
         Limits {
             body_bytes: 64 * 1024,
             request_time: Duration::from_secs(60),
+            computations: 2 * cores,
+            max_steps: 40,
+            max_sample_rate: 1000.0,
         }
     }
 }
@@ -55,6 +69,8 @@ pub(crate) struct Shared {
     pub(crate) ground: Ground,
     pub(crate) motors: Vec<Motor>,
     pub(crate) limits: Limits,
+    /// One permit per computation that may run at once ([`Limits::computations`]).
+    pub(crate) slots: Arc<tokio::sync::Semaphore>,
 }
 
 impl ServeState {
@@ -66,6 +82,7 @@ impl ServeState {
                 ground,
                 motors,
                 limits,
+                slots: Arc::new(tokio::sync::Semaphore::new(limits.computations.max(1))),
             }),
         }
     }

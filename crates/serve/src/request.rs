@@ -11,6 +11,7 @@ use serde_json::{Map, Value};
 use walkspec_gait::{HeelToe, WalkParams};
 use walkspec_model::Biped;
 
+use crate::config::Limits;
 use crate::error::ApiError;
 
 /// A parsed request: the walk and, for `/api/specs`, whether to simulate.
@@ -49,7 +50,12 @@ pub(crate) fn default_walk_json() -> Map<String, Value> {
 }
 
 /// Parses and validates a body of `route` for `robot`.
-pub(crate) fn parse(bytes: &[u8], route: Route, robot: &Biped) -> Result<WalkRequest, ApiError> {
+pub(crate) fn parse(
+    bytes: &[u8],
+    route: Route,
+    robot: &Biped,
+    limits: &Limits,
+) -> Result<WalkRequest, ApiError> {
     let value: Value = serde_json::from_slice(bytes)
         .map_err(|e| ApiError::bad(format!("the request body is not JSON: {e}"), None))?;
     let Value::Object(mut body) = value else {
@@ -100,6 +106,25 @@ pub(crate) fn parse(bytes: &[u8], route: Route, robot: &Biped) -> Result<WalkReq
     let walk = merge(given)?;
     walk.validate(robot)
         .map_err(|e| ApiError::gait("invalid walk: ", &e))?;
+    if walk.steps > limits.max_steps {
+        return Err(ApiError::bad(
+            format!(
+                "field `steps` = {} is more than this server takes: at most {} (`walkspec specs` \
+                 plans longer walks)",
+                walk.steps, limits.max_steps
+            ),
+            Some("steps".into()),
+        ));
+    }
+    if walk.sample_rate > limits.max_sample_rate {
+        return Err(ApiError::bad(
+            format!(
+                "field `sample_rate` = {} Hz is more than this server takes: at most {} Hz",
+                walk.sample_rate, limits.max_sample_rate
+            ),
+            Some("sample_rate".into()),
+        ));
+    }
     Ok(WalkRequest { walk, simulate })
 }
 
@@ -153,12 +178,18 @@ mod tests {
 
     #[test]
     fn missing_fields_take_the_bundled_walk() {
-        let r = parse(br#"{"walk": {"H_ao": 0.2}}"#, Route::Plan, &robot()).unwrap();
+        let r = parse(
+            br#"{"walk": {"H_ao": 0.2}}"#,
+            Route::Plan,
+            &robot(),
+            &Limits::default(),
+        )
+        .unwrap();
         let mut want = WalkParams::huang1999();
         want.apex_height = 0.2;
         assert_eq!(r.walk, want);
         assert!(!r.simulate);
-        let r = parse(b"{}", Route::Specs, &robot()).unwrap();
+        let r = parse(b"{}", Route::Specs, &robot(), &Limits::default()).unwrap();
         assert_eq!(r.walk, WalkParams::huang1999());
     }
 
@@ -166,7 +197,7 @@ mod tests {
     fn nested_fields_and_heel_toe_are_walk_fields() {
         let body =
             br#"{"walk": {"search": {"grid": 9}, "heel_toe": "Simultaneous"}, "simulate": true}"#;
-        let r = parse(body, Route::Specs, &robot()).unwrap();
+        let r = parse(body, Route::Specs, &robot(), &Limits::default()).unwrap();
         assert_eq!(r.walk.search.grid, 9);
         assert_eq!(r.walk.heel_toe, Some(HeelToe::Simultaneous));
         assert!(r.simulate);
@@ -174,7 +205,11 @@ mod tests {
 
     #[test]
     fn rejections_name_their_field() {
-        let field = |body: &str, route| parse(body.as_bytes(), route, &robot()).unwrap_err().field;
+        let field = |body: &str, route| {
+            parse(body.as_bytes(), route, &robot(), &Limits::default())
+                .unwrap_err()
+                .field
+        };
         assert_eq!(field("[1]", Route::Plan), None);
         assert_eq!(
             field(r#"{"walk": {"X": 1}}"#, Route::Plan),

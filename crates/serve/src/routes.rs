@@ -122,13 +122,20 @@ where
         }
     };
     let shared = state.inner.clone();
-    let job = tokio::task::spawn_blocking(move || {
-        let req = parse(&bytes, route, &shared.robot)?;
-        let answer = work(&shared, req)?;
-        // Serialized here too: a long answer's JSON is work the event loop should not do.
-        serde_json::to_vec(&answer)
-            .map_err(|e| ApiError::internal(format!("cannot write the answer: {e}")))
-    });
+    // Wait for a computation slot, then compute on a blocking thread that holds the slot to
+    // its end (even past the time limit): at most `limits.computations` run at once.
+    let job = async move {
+        let slot = shared.slots.clone().acquire_owned().await;
+        tokio::task::spawn_blocking(move || {
+            let _slot = slot;
+            let req = parse(&bytes, route, &shared.robot, &shared.limits)?;
+            let answer = work(&shared, req)?;
+            // Serialized here too: a long answer's JSON is work the event loop should not do.
+            serde_json::to_vec(&answer)
+                .map_err(|e| ApiError::internal(format!("cannot write the answer: {e}")))
+        })
+        .await
+    };
     match tokio::time::timeout(limits.request_time, job).await {
         Ok(Ok(Ok(json))) => ([(header::CONTENT_TYPE, "application/json")], json).into_response(),
         Ok(Ok(Err(e))) => e.into_response(),

@@ -484,3 +484,48 @@ async fn fifty_concurrent_estimates_agree_and_the_server_goes_on() {
     assert_eq!(a.status, 200);
     assert_eq!(a.body, bodies[0]);
 }
+
+#[tokio::test]
+async fn walks_beyond_the_servers_size_limits_are_400_naming_the_field() {
+    let addr = start(Limits::default()).await;
+    for (walk, field) in [
+        (json!({"steps": 41}), "steps"),
+        (json!({"sample_rate": 2000.0}), "sample_rate"),
+    ] {
+        let a = post(&addr, "/api/specs", &json!({ "walk": walk })).await;
+        assert_eq!(a.status, 400, "{walk}");
+        let body = a.json();
+        assert_eq!(body["field"], field, "{body}");
+        assert!(
+            body["error"].as_str().unwrap().contains("at most"),
+            "{body}"
+        );
+    }
+    // At the limits the walk is served.
+    let a = post(&addr, "/api/plan", &json!({"walk": {"steps": 40}})).await;
+    assert_eq!(a.status, 200);
+}
+
+#[tokio::test]
+async fn requests_beyond_the_computation_slots_wait_and_are_served() {
+    // One slot: eight concurrent estimates run one after the other, all answered.
+    let limits = Limits {
+        computations: 1,
+        ..Limits::default()
+    };
+    let addr = start(limits).await;
+    let body = json!({"walk": {"H_ao": 0.17}});
+    let tasks: Vec<_> = (0..8)
+        .map(|_| {
+            let (addr, body) = (addr.clone(), body.clone());
+            tokio::spawn(async move { post(&addr, "/api/specs", &body).await })
+        })
+        .collect();
+    let mut answers = Vec::new();
+    for t in tasks {
+        let a = t.await.unwrap();
+        assert_eq!(a.status, 200);
+        answers.push(a.body);
+    }
+    assert!(answers.windows(2).all(|w| w[0] == w[1]));
+}
