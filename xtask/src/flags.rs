@@ -31,6 +31,27 @@ pub(crate) enum Command {
     /// compares the displayed knee peak torque with `/api/specs`; no console errors; saves a
     /// screenshot.
     BrowserTest(BrowserTest),
+    /// The Slurm sweep on a real one-node Slurm cluster on localhost: installs Debian's
+    /// slurm-wlm and munge if absent (as root), starts munged, slurmctld and slurmd under
+    /// target/cluster-test/, runs fig7's sweep as an array plus a merge job and compares the
+    /// merged sweep.csv with a local run byte for byte, then again with task 2 cancelled and
+    /// resubmitted by `submit.sh --missing`; stops the daemons it started.
+    ClusterTest(ClusterTest),
+}
+
+/// Options of `cluster-test`.
+#[derive(Debug, Args)]
+pub(crate) struct ClusterTest {
+    /// Array tasks of each Slurm run (>= 2; task 2 is the one cancelled in the second run).
+    #[arg(long, default_value_t = 4)]
+    pub(crate) tasks: usize,
+    /// Only start the cluster and run a plain `sbatch --wrap` array with an afterok job (no
+    /// walkspec).
+    #[arg(long)]
+    pub(crate) smoke: bool,
+    /// Seconds to wait for each batch of jobs before failing.
+    #[arg(long, default_value_t = 300)]
+    pub(crate) timeout: u64,
 }
 
 /// Options of `browser-test`.

@@ -3,10 +3,13 @@
 //! Commands:
 //! - `reproduce-figures`: rerun the paper's sweeps (Figs. 7-9) and write data, plots and a report.
 //! - `tidy`: house-rule checks over the source tree (also run as a test by `cargo test`).
+//! - `browser-test`: the explorer of `walkspec serve` in a real browser.
+//! - `cluster-test`: the Slurm sweep on a real one-node Slurm cluster on localhost.
 
 mod anim;
 mod bench_peers;
 mod browser_test;
+mod cluster_test;
 mod figures;
 mod flags;
 mod golden;
@@ -28,6 +31,7 @@ fn main() -> ExitCode {
         flags::Command::Tidy => tidy::run(&root),
         flags::Command::BenchPeers(cmd) => bench_peers::run(&root, &cmd),
         flags::Command::BrowserTest(cmd) => browser_test::run(&root, &cmd),
+        flags::Command::ClusterTest(cmd) => cluster_test::run(&root, &cmd),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
