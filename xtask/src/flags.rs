@@ -35,7 +35,8 @@ pub(crate) enum Command {
     /// slurm-wlm and munge if absent (as root), starts munged, slurmctld and slurmd under
     /// target/cluster-test/, runs fig7's sweep as an array plus a merge job and compares the
     /// merged sweep.csv with a local run byte for byte, then again with task 2 cancelled and
-    /// resubmitted by `submit.sh --missing`; stops the daemons it started.
+    /// resubmitted by `submit.sh --missing`; stops the daemons it started. `WALKSPEC=path`
+    /// tests that binary instead of building target/debug/walkspec.
     ClusterTest(ClusterTest),
 }
 

@@ -71,7 +71,17 @@ pub(crate) fn run(root: &Path, opts: &ClusterTest) -> anyhow::Result<()> {
         return Ok(());
     }
 
-    let bin = t.step("cargo build -p walkspec", || build(root))?;
+    let bin = match std::env::var_os("WALKSPEC") {
+        // A walkspec built elsewhere (an installed or release binary).
+        Some(bin) => {
+            eprintln!(
+                "cluster-test: walkspec from $WALKSPEC: {}",
+                bin.to_string_lossy()
+            );
+            PathBuf::from(bin)
+        }
+        None => t.step("cargo build -p walkspec", || build(root))?,
+    };
     let local = base.join("local");
     let out1 = base.join("slurm");
     let out2 = base.join("slurm-missing");
@@ -100,7 +110,7 @@ pub(crate) fn run(root: &Path, opts: &ClusterTest) -> anyhow::Result<()> {
     );
 
     // Run 1: the whole array, then the merge job.
-    t.step("run 1: walkspec slurm sweep + submit.sh", || {
+    t.step("run 1: walkspec slurm sweep", || {
         write_scripts(&bin, root, &out1, opts.tasks)
     })?;
     let jobs = t.step("run 1: submit.sh", || submit(&cluster, &out1, &[]))?;
@@ -155,19 +165,29 @@ pub(crate) fn run(root: &Path, opts: &ClusterTest) -> anyhow::Result<()> {
         }
         cluster.run("scancel", &[&jobs2.merge])?;
         cluster.wait_jobs(&jobs2.ids(), timeout)?;
+        // A task cancelled while pending leaves no record (the array's record just drops it);
+        // every other task must have completed.
+        let cancelled = format!("{}_2", jobs2.array);
         let states = cluster.job_states(&jobs2.array)?;
-        for (id, state, _) in &states {
-            let want = if id == &format!("{}_2", jobs2.array) {
-                "CANCELLED"
-            } else {
-                "COMPLETED"
-            };
-            if state != want {
-                bail!(
-                    "{id} ended {state}, expected {want}\n{}",
-                    job_report(&cluster, &jobs2, &out2)
-                );
-            }
+        let others = states.iter().filter(|(id, _, _)| id != &cancelled);
+        let bad: Vec<String> = states
+            .iter()
+            .filter(|(id, state, _)| {
+                if id == &cancelled {
+                    state != "CANCELLED"
+                } else {
+                    state != "COMPLETED"
+                }
+            })
+            .map(|(id, state, code)| format!("{id} {state} (exit {code})"))
+            .collect();
+        if !bad.is_empty() || others.count() != opts.tasks - 1 {
+            bail!(
+                "expected task 2 cancelled and the other {} tasks COMPLETED, found {}\n{}",
+                opts.tasks - 1,
+                bad.join(", "),
+                job_report(&cluster, &jobs2, &out2)
+            );
         }
         if out2.join("sweep.csv").exists() {
             bail!(
