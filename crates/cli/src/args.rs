@@ -64,6 +64,111 @@ pub(crate) enum Command {
     /// bundled ground with the default simulation settings, as `walkspec specs` runs.
     #[cfg(feature = "serve")]
     Serve(ServeArgs),
+    /// Combine the shard files of a sharded sweep (`sweep --shard K/N`) in DIR/shards into
+    /// DIR/sweep.csv, byte for byte the file the one-machine run writes.
+    ///
+    /// A missing shard is exit 1 naming the missing shard numbers; points that failed are exit
+    /// 1 after writing, as for `sweep`.
+    Merge(MergeArgs),
+    /// Write the Slurm job scripts of a sharded run: DIR/submit.sh submits a job array (one
+    /// shard per task) and a merge job that depends on it.
+    #[command(subcommand)]
+    Slurm(SlurmCommand),
+}
+
+/// A subset of a sweep's points: shard `K` of `N` (1-based) holds the points whose index `i`
+/// has `i mod N = K - 1`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Shard {
+    /// [-] This shard, in `1..=count`.
+    pub(crate) index: usize,
+    /// [-] Number of shards, >= 1.
+    pub(crate) count: usize,
+}
+
+impl Shard {
+    /// Whether point `i` (0-based) belongs to this shard.
+    pub(crate) fn holds(&self, i: usize) -> bool {
+        i % self.count == self.index - 1
+    }
+
+    /// The shard's file name: `sweep.K-of-N.csv`.
+    pub(crate) fn file_name(&self) -> String {
+        format!("sweep.{}-of-{}.csv", self.index, self.count)
+    }
+}
+
+/// Parses `K/N` with `1 <= K <= N`.
+pub(crate) fn parse_shard(text: &str) -> Result<Shard, String> {
+    let bad = || format!("`{text}` is not a shard: write K/N with 1 <= K <= N, e.g. 2/8");
+    let (k, n) = text.split_once('/').ok_or_else(bad)?;
+    let (index, count): (usize, usize) = (
+        k.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if count == 0 || index == 0 || index > count {
+        return Err(bad());
+    }
+    Ok(Shard { index, count })
+}
+
+/// Options of `merge`.
+#[derive(Debug, Args)]
+pub(crate) struct MergeArgs {
+    /// The output directory of the sharded run (holding `shards/`); DIR/sweep.csv is written
+    /// there.
+    #[arg(value_name = "DIR")]
+    pub(crate) dir: PathBuf,
+}
+
+/// The runs `slurm` writes job scripts for.
+#[derive(Debug, Subcommand)]
+pub(crate) enum SlurmCommand {
+    /// A sweep as a job array of `--tasks` shards plus a merge job (`afterok`).
+    ///
+    /// Writes DIR/submit.sh, DIR/task.sh, DIR/merge.sh and DIR/logs/. `bash DIR/submit.sh`
+    /// submits both jobs and prints their ids; `bash DIR/submit.sh --missing` submits only the
+    /// tasks whose shard file is absent, and a new merge job.
+    Sweep(SlurmSweepArgs),
+}
+
+/// Options of `slurm sweep`.
+#[derive(Debug, Args)]
+pub(crate) struct SlurmSweepArgs {
+    /// Sweep description (RON), as for `sweep`.
+    #[arg(long, value_name = "SWEEP.ron")]
+    pub(crate) sweep: PathBuf,
+    /// Number of array tasks (shards) [count, >= 1].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub(crate) tasks: u32,
+    /// Robot of every point (RON). Default: the bundled Huang 1999 robot.
+    #[arg(long, value_name = "ROBOT.ron")]
+    pub(crate) robot: Option<PathBuf>,
+    /// Ground of every point (RON). Default: the bundled Huang 1999 ground.
+    #[arg(long, value_name = "GROUND.ron")]
+    pub(crate) ground: Option<PathBuf>,
+    /// Simulation settings of every point (RON). Default: all defaults.
+    #[arg(long, value_name = "SIM.ron")]
+    pub(crate) sim: Option<PathBuf>,
+    /// Run the sweep's dense variant, as for `sweep --dense`.
+    #[arg(long)]
+    pub(crate) dense: bool,
+    /// Output directory of the run (scripts, logs, shards and the merged sweep.csv); on a
+    /// cluster, a shared file system every node sees.
+    #[arg(long, value_name = "DIR")]
+    pub(crate) out: PathBuf,
+    /// Slurm partition (`sbatch --partition`). Default: the cluster's default partition.
+    #[arg(long, value_name = "NAME")]
+    pub(crate) partition: Option<String>,
+    /// Time limit of each task (`sbatch --time`, e.g. 00:30:00). Default: the partition's.
+    #[arg(long, value_name = "TIME")]
+    pub(crate) time: Option<String>,
+    /// CPUs of each task [count, >= 1]: the sweep's worker threads in that task.
+    #[arg(long, value_name = "C", default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..))]
+    pub(crate) cpus_per_task: u16,
+    /// Extra `#SBATCH` lines for both jobs, e.g. `--sbatch "--account=lab"` (repeatable).
+    #[arg(long = "sbatch", value_name = "OPTION", allow_hyphen_values = true)]
+    pub(crate) sbatch: Vec<String>,
 }
 
 /// The robot and walk files.
@@ -153,6 +258,11 @@ pub(crate) struct SweepArgs {
     /// Worker threads [count, >= 1]. Default: one per CPU core. Results do not depend on it.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     pub(crate) jobs: Option<u16>,
+    /// Run only shard K of N (`K/N`, 1 <= K <= N: the points whose row index i has
+    /// i mod N = K - 1) and write DIR/shards/sweep.K-of-N.csv; `walkspec merge DIR` then
+    /// writes DIR/sweep.csv. A shard whose points failed still exits 0 (the rows say why).
+    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+    pub(crate) shard: Option<Shard>,
 }
 
 /// Options of `serve`.

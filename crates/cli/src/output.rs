@@ -14,7 +14,7 @@ pub(crate) const DEFAULT_OUT: &str = "walkspec-out";
 /// One output file, fully formed in memory.
 pub(crate) struct OutFile {
     /// File name inside the output directory, e.g. `trajectory.csv`.
-    pub(crate) name: &'static str,
+    pub(crate) name: String,
     /// The complete contents.
     pub(crate) bytes: Vec<u8>,
 }
@@ -29,7 +29,7 @@ pub(crate) fn write_all(dir: &Path, files: Vec<OutFile>) -> CliResult<Vec<PathBu
     let mut staged: Vec<(PathBuf, PathBuf)> = Vec::with_capacity(files.len());
     for file in &files {
         let tmp = dir.join(format!(".{}.tmp-{pid}", file.name));
-        let dest = dir.join(file.name);
+        let dest = dir.join(&file.name);
         if let Err(e) = write_synced(&tmp, &file.bytes) {
             let _ = std::fs::remove_file(&tmp);
             for (t, _) in &staged {
@@ -214,7 +214,7 @@ mod tests {
         write_all(
             &out,
             vec![OutFile {
-                name: "a.csv",
+                name: "a.csv".into(),
                 bytes: b"old".to_vec(),
             }],
         )
@@ -226,11 +226,11 @@ mod tests {
             &out,
             vec![
                 OutFile {
-                    name: "a.csv",
+                    name: "a.csv".into(),
                     bytes: b"new".to_vec(),
                 },
                 OutFile {
-                    name: "b.csv",
+                    name: "b.csv".into(),
                     bytes: b"new".to_vec(),
                 },
             ],

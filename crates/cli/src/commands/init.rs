@@ -78,7 +78,7 @@ pub(crate) fn run(args: &InitArgs, stdout: &mut dyn Write) -> CliResult<()> {
     let files = files
         .into_iter()
         .map(|(name, text)| crate::output::OutFile {
-            name,
+            name: name.to_string(),
             bytes: text.into_bytes(),
         })
         .collect();

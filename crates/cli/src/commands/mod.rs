@@ -2,10 +2,12 @@
 //! print a summary, write the result files.
 
 mod init;
+mod merge;
 mod plan;
 #[cfg(feature = "serve")]
 mod serve;
 mod simulate;
+mod slurm;
 mod sweep;
 
 use std::io::Write;
@@ -31,6 +33,8 @@ pub(crate) fn dispatch(command: Command, stdout: &mut dyn Write) -> CliResult<()
         Command::Specs(a) => simulate::run(&a, simulate::Stage::Specs, stdout),
         Command::Gears(a) => simulate::gears(&a, stdout),
         Command::Sweep(a) => sweep::run(&a, stdout),
+        Command::Merge(a) => merge::run(&a, stdout),
+        Command::Slurm(c) => slurm::run(&c, stdout),
         #[cfg(feature = "serve")]
         Command::Serve(a) => serve::run(&a, stdout),
     }

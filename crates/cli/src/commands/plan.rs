@@ -173,7 +173,7 @@ pub(crate) fn run(args: &PlanArgs, out: &mut dyn Write) -> CliResult<()> {
     let written = write_all(
         &args.out.out,
         vec![OutFile {
-            name: "trajectory.csv",
+            name: "trajectory.csv".into(),
             bytes: trajectory_csv(&traj),
         }],
     )?;

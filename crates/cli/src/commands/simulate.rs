@@ -99,11 +99,11 @@ pub(crate) fn run(args: &SimulateArgs, stage: Stage, out: &mut dyn Write) -> Cli
     let r = pipeline(&inputs)?;
     let mut files = vec![
         OutFile {
-            name: "trajectory.csv",
+            name: "trajectory.csv".into(),
             bytes: super::plan::trajectory_csv(&r.trajectory),
         },
         OutFile {
-            name: "simulation.csv",
+            name: "simulation.csv".into(),
             bytes: simulation_csv(&r.simulation),
         },
     ];
@@ -112,11 +112,11 @@ pub(crate) fn run(args: &SimulateArgs, stage: Stage, out: &mut dyn Write) -> Cli
         let ron = specs_ron(&r.specs)
             .map_err(|e| CliError::failed(format!("cannot serialize the specifications: {e}")))?;
         files.push(OutFile {
-            name: "specs.csv",
+            name: "specs.csv".into(),
             bytes: specs_csv(&r.specs),
         });
         files.push(OutFile {
-            name: "specs.ron",
+            name: "specs.ron".into(),
             bytes: ron,
         });
         let _ = writeln!(
@@ -211,7 +211,7 @@ pub(crate) fn gears(args: &GearsArgs, out: &mut dyn Write) -> CliResult<()> {
     let written = write_all(
         &args.sim.out.out,
         vec![OutFile {
-            name: "gears.csv",
+            name: "gears.csv".into(),
             bytes: gears_csv(&rows),
         }],
     )?;

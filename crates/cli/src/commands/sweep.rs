@@ -4,13 +4,16 @@ use std::io::Write;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use walkspec_gait::GaitError;
-use walkspec_pipeline::{Inputs, PointOutcome, SweepSpec, expand, run_sweep};
+use walkspec_pipeline::{Inputs, PointOutcome, SweepPoint, SweepSpec, expand, run_sweep};
 
 use crate::args::SweepArgs;
 use crate::error::{CliError, CliResult};
 use crate::input::load;
 use crate::output::{Csv, OutFile, num, write_all};
 use crate::tables::{aligned_table, sig};
+
+/// The folder of a sharded run's shard files, inside its output directory.
+pub(crate) const SHARDS: &str = "shards";
 
 /// The result columns of `sweep.csv` after the parameters, `status` and `error`.
 fn result_columns() -> Vec<String> {
@@ -39,17 +42,31 @@ fn result_columns() -> Vec<String> {
     h
 }
 
-/// `sweep.csv`: one row per point, in input order.
-pub(crate) fn sweep_csv(outcomes: &[PointOutcome]) -> Vec<u8> {
+/// The parameter columns of `sweep.csv`: every name any point sets, sorted.
+fn parameter_columns(points: &[SweepPoint]) -> Vec<String> {
     let mut params: Vec<String> = Vec::new();
-    for o in outcomes {
-        for (name, _) in &o.point.overrides {
+    for p in points {
+        for (name, _) in &p.overrides {
             if !params.contains(name) {
                 params.push(name.clone());
             }
         }
     }
     params.sort();
+    params
+}
+
+/// `sweep.csv`: one row per point, in input order.
+pub(crate) fn sweep_csv(outcomes: &[PointOutcome]) -> Vec<u8> {
+    let points: Vec<SweepPoint> = outcomes.iter().map(|o| o.point.clone()).collect();
+    sweep_csv_of(&points, outcomes)
+}
+
+/// The `sweep.csv` of `outcomes` with the columns of all `points` of the sweep (a shard's
+/// file has the header of the whole sweep, so that merging its rows gives the one-machine
+/// file).
+fn sweep_csv_of(points: &[SweepPoint], outcomes: &[PointOutcome]) -> Vec<u8> {
+    let params = parameter_columns(points);
     let results = result_columns();
     let mut header: Vec<String> = ["index", "series", "point", "hip"]
         .map(String::from)
@@ -203,24 +220,62 @@ pub(crate) fn run(args: &SweepArgs, stdout: &mut dyn Write) -> CliResult<()> {
         sim,
         reference: Default::default(),
     };
+    // A shard runs its own points only; its file carries the whole sweep's columns.
+    let selected: Vec<SweepPoint> = match args.shard {
+        Some(shard) => points
+            .iter()
+            .filter(|p| shard.holds(p.index))
+            .cloned()
+            .collect(),
+        None => points.clone(),
+    };
     let bar =
-        ProgressBar::with_draw_target(Some(points.len() as u64), ProgressDrawTarget::stderr());
+        ProgressBar::with_draw_target(Some(selected.len() as u64), ProgressDrawTarget::stderr());
     if let Ok(style) = ProgressStyle::with_template(
         "{spinner} sweep {msg} [{bar:30}] {pos}/{len} points, {elapsed} (eta {eta})",
     ) {
         bar.set_style(style.progress_chars("=> "));
     }
     bar.set_message(spec.name.clone());
-    let outcomes = run_sweep(&points, &base, args.jobs.map(usize::from), &|done| {
+    let outcomes = run_sweep(&selected, &base, args.jobs.map(usize::from), &|done| {
         bar.set_position(done as u64)
     });
     bar.finish_and_clear();
 
     let failed: Vec<&PointOutcome> = outcomes.iter().filter(|o| o.result.is_err()).collect();
+    if let Some(shard) = args.shard {
+        // Atomic: a task killed before the rename leaves no shard file, only its temporary.
+        let written = write_all(
+            &args.out.out.join(SHARDS),
+            vec![OutFile {
+                name: shard.file_name(),
+                bytes: sweep_csv_of(&points, &outcomes),
+            }],
+        )?;
+        let _ = writeln!(
+            stdout,
+            "sweep `{}`, shard {}/{}: {} of {} points, {} ok, {} failed",
+            spec.name,
+            shard.index,
+            shard.count,
+            outcomes.len(),
+            points.len(),
+            outcomes.len() - failed.len(),
+            failed.len()
+        );
+        for path in &written {
+            let _ = writeln!(stdout, "wrote {}", path.display());
+        }
+        for o in &failed {
+            let reason = o.result.as_ref().err().map_or("", String::as_str);
+            eprintln!("walkspec: row {} failed: {reason}", o.point.index);
+        }
+        return Ok(());
+    }
     let written = write_all(
         &args.out.out,
         vec![OutFile {
-            name: "sweep.csv",
+            name: "sweep.csv".into(),
             bytes: sweep_csv(&outcomes),
         }],
     )?;
