@@ -9,7 +9,8 @@
 //!    with the local one byte for byte,
 //! 3. submits again and cancels array task 2 before it runs: the merge job never runs,
 //!    `walkspec merge` fails naming shard 2, no shard 2 file exists; `submit.sh --missing`
-//!    reruns task 2 and merges, and that `sweep.csv` must again be the local one byte for byte,
+//!    cancels the stale merge job, reruns task 2 alone and merges, and that `sweep.csv` must
+//!    again be the local one byte for byte,
 //!
 //! and stops the daemons it started, by their pids, also on failure.
 
@@ -163,8 +164,7 @@ pub(crate) fn run(root: &Path, opts: &ClusterTest) -> anyhow::Result<()> {
                 job_report(&cluster, &jobs2, &out2)
             );
         }
-        cluster.run("scancel", &[&jobs2.merge])?;
-        cluster.wait_jobs(&jobs2.ids(), timeout)?;
+        // The stale merge job stays pending: `submit.sh --missing` cancels it.
         // A task cancelled while pending leaves no record (the array's record just drops it);
         // every other task must have completed.
         let cancelled = format!("{}_2", jobs2.array);
@@ -231,14 +231,41 @@ pub(crate) fn run(root: &Path, opts: &ClusterTest) -> anyhow::Result<()> {
             Ok(())
         },
     )?;
-    let jobs3 = t.step("run 2: submit.sh --missing", || {
-        let jobs = submit(&cluster, &out2, &["--missing"])?;
-        eprintln!(
-            "cluster-test: array job {}, merge job {}",
-            jobs.array, jobs.merge
-        );
-        Ok(jobs)
-    })?;
+    let jobs3 = t.step(
+        "run 2: submit.sh --missing (cancels the stale merge job)",
+        || {
+            let jobs = submit(&cluster, &out2, &["--missing"])?;
+            eprintln!(
+                "cluster-test: array job {}, merge job {}",
+                jobs.array, jobs.merge
+            );
+            // If submit.sh did not cancel the merge job that can never run, the test does, so
+            // that the cluster ends empty; but that is a failure of submit.sh --missing.
+            let start = Instant::now();
+            while !cluster
+                .queue(std::slice::from_ref(&jobs2.merge))?
+                .is_empty()
+            {
+                if start.elapsed() > Duration::from_secs(10) {
+                    cluster.run("scancel", &[&jobs2.merge])?;
+                    bail!(
+                        "submit.sh --missing left the stale merge job {} pending",
+                        jobs2.merge
+                    );
+                }
+                std::thread::sleep(Duration::from_millis(200));
+            }
+            let states = cluster.job_states(&jobs2.merge)?;
+            if states.iter().any(|(_, state, _)| state != "CANCELLED") {
+                bail!(
+                    "the stale merge job {} ended {states:?}, expected CANCELLED",
+                    jobs2.merge
+                );
+            }
+            eprintln!("cluster-test: stale merge job {} cancelled", jobs2.merge);
+            Ok(jobs)
+        },
+    )?;
     t.step("run 2: missing task and merge job ran", || {
         let stuck = cluster.wait_jobs(&jobs3.ids(), timeout)?;
         if !stuck.is_empty() {
