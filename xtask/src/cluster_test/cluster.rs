@@ -46,6 +46,11 @@ fn which(program: &str) -> Option<PathBuf> {
 
 /// Installs `slurm-wlm` and `munge` with apt-get if any of their programs is missing (as root).
 pub(crate) fn ensure_installed() -> anyhow::Result<()> {
+    // The daemons run as root here (SlurmUser=root), and apt-get needs root.
+    let uid = output(Command::new("id").arg("-u"), "id -u")?;
+    if uid.trim() != "0" {
+        bail!("cluster-test runs the Slurm daemons as root and installs packages: run it as root");
+    }
     let mut missing: Vec<&str> = PROGRAMS
         .iter()
         .filter(|(program, _)| which(program).is_none())
@@ -121,11 +126,15 @@ fn free_ports() -> anyhow::Result<(u16, u16)> {
     Ok((a.local_addr()?.port(), b.local_addr()?.port()))
 }
 
-/// The last `n` lines of a text file, or a note why there are none.
+/// The last `n` lines of a text file, or a note why there are none. Lines about the PMIx MPI
+/// plugin (absent on this node, harmless: `MpiDefault=none`) are left out.
 fn tail(path: &Path, n: usize) -> String {
     match fs::read_to_string(path) {
         Ok(text) => {
-            let lines: Vec<&str> = text.lines().collect();
+            let lines: Vec<&str> = text
+                .lines()
+                .filter(|l| !l.contains("pmix") && !l.contains("PMIx"))
+                .collect();
             lines[lines.len().saturating_sub(n)..].join("\n")
         }
         Err(e) => format!("({e})"),
@@ -320,12 +329,17 @@ impl Cluster {
         Ok(())
     }
 
-    /// The tail of every daemon's logs, for an error message.
+    /// The tail of every daemon's log, for an error message: its own log file (slurmctld and
+    /// slurmd write the same lines there as on stderr, with timestamps), else its stderr
+    /// (munged in the foreground logs to stderr only; errors before a log file is opened).
     pub(crate) fn logs(&self) -> String {
         let mut text = String::new();
         for d in &self.daemons {
-            for p in &d.logs {
+            let nonempty = |p: &&PathBuf| fs::metadata(p).is_ok_and(|m| m.len() > 0);
+            if let Some(p) = d.logs.iter().find(nonempty) {
                 let _ = writeln!(text, "--- {}:\n{}", p.display(), tail(p, LOG_TAIL));
+            } else {
+                let _ = writeln!(text, "--- {}: (no output yet)", d.name);
             }
         }
         text
