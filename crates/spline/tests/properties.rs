@@ -18,8 +18,10 @@ const SOLVE_REL: f64 = 1e-12;
 /// f64 unit roundoff.
 const EPS: f64 = f64::EPSILON;
 /// Rounding of one evaluation of S or S', in ulps of the size of its terms: eq. 10 and the
-/// Taylor form take ~10 roundings each; a 20,000-case run needed 11, 32 leaves margin.
-const FD_ULPS: f64 = 32.0;
+/// Taylor form take ~10 roundings each; a 20,000-case run needed 11, but a CI run met a case
+/// needing ~36 (a difference quotient of two evaluations each rounded to the larger of their
+/// terms' sizes); 64 leaves margin, still ~1e-14 relative against the ~1e-2 of a wrong slope.
+const FD_ULPS: f64 = 64.0;
 
 /// Scales of S' and S'' over the spline: max |c_j| + max h_j * max |M_j| and max |M_j|.
 fn scales(s: &CubicSpline) -> (f64, f64, f64) {
