@@ -41,7 +41,10 @@ pub use check::{ActuatorCheck, CheckParams, FeedForward, check_actuators, check_
 pub use error::{PipelineError, Stage};
 pub use estimate::{Estimate, StateEstimate, estimate, estimate_state};
 pub use run::{Results, run, run_pattern, run_with};
-pub use specs::{KindPeaks, MaxOverLegs, SpecWindow, Specs, max_over_legs, specs_from_series};
+pub use specs::{
+    KindPeaks, MaxOverLegs, SpecWindow, Specs, max_over_legs, simulated_joint_columns,
+    specs_from_series,
+};
 pub use summary::{KindSummary, PeakContext, PeakSite, PointSummary};
 pub use sweep::{
     FALL_PITCH, HipMode, PointOutcome, SweepPoint, SweepSeries, SweepSpec, expand, expand_for,

@@ -132,3 +132,22 @@ pub fn specs_from_series(
         whole: specs(whole_window)?,
     })
 }
+
+/// The simulation's six joints as columns (`walkspec_actuator::JointColumns`, labelled by
+/// joint name): angle [rad], speed [rad/s], acceleration [rad/s^2] and drive torque [N m] per
+/// sample, for per-joint analyses such as `walkspec_actuator::gear_range`.
+pub fn simulated_joint_columns(
+    sim: &walkspec_dynamics::SimOutput,
+) -> Result<JointColumns<NJ>, ActuatorError> {
+    let six = |rows: &[[f64; walkspec_model::NQ]]| -> Vec<[f64; NJ]> {
+        rows.iter().map(walkspec_model::joint_part).collect()
+    };
+    JointColumns::from_rows(
+        JointName::ALL.map(JointName::name),
+        &sim.t,
+        &six(&sim.q),
+        &six(&sim.v),
+        &six(&sim.a),
+        &sim.tau,
+    )
+}

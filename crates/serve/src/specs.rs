@@ -364,16 +364,7 @@ fn simulated(shared: &Shared, inputs: &Inputs) -> Result<SpecsAnswer, ApiError> 
         .estimate
         .as_ref()
         .ok_or_else(|| ApiError::internal("the run kept no estimate"))?;
-    let six = |rows: &[[f64; 9]]| -> Vec<[f64; NJ]> { rows.iter().map(joint_part).collect() };
-    let columns = JointColumns::from_rows(
-        JointName::ALL.map(JointName::name),
-        &sim.t,
-        &six(&sim.q),
-        &six(&sim.v),
-        &six(&sim.a),
-        &sim.tau,
-    )
-    .map_err(unusable)?;
+    let columns = walkspec_pipeline::simulated_joint_columns(sim).map_err(unusable)?;
     let window = r.steady_window;
     let duration = r.whole_window.1;
     let idx: Vec<usize> = subsample(&sim.t, duration, inputs.walk.sample_rate)

@@ -2,12 +2,13 @@
 //! motion-driven simulation, specifications), then the outputs of each command.
 
 use std::io::Write;
-use walkspec_model::{NJ, NV};
 
-use walkspec_actuator::{JointColumns, gear_range};
+use walkspec_actuator::gear_range;
 use walkspec_model::JointName;
 use walkspec_pipeline::SpecWindow;
-use walkspec_pipeline::{Inputs, Results, WALKED, run as run_pipeline, walked_values};
+use walkspec_pipeline::{
+    Inputs, Results, WALKED, run as run_pipeline, simulated_joint_columns, walked_values,
+};
 
 use crate::args::{GearsArgs, SimulateArgs};
 use crate::error::{CliError, CliResult};
@@ -171,18 +172,8 @@ pub(crate) fn gears(args: &GearsArgs, out: &mut dyn Write) -> CliResult<()> {
     let motors = super::motors(args.motors.as_deref())?;
     let r = pipeline(&inputs)?;
     let sim = &r.simulation;
-    let six = |rows: &[[f64; NV]]| -> Vec<[f64; NJ]> {
-        rows.iter().map(walkspec_model::joint_part).collect()
-    };
-    let columns = JointColumns::from_rows(
-        JointName::ALL.map(JointName::name),
-        &sim.t,
-        &six(&sim.q),
-        &six(&sim.v),
-        &six(&sim.a),
-        &sim.tau,
-    )
-    .map_err(|e| CliError::failed(format!("the simulated joint series are unusable: {e}")))?;
+    let columns = simulated_joint_columns(sim)
+        .map_err(|e| CliError::failed(format!("the simulated joint series are unusable: {e}")))?;
     let mut rows = Vec::with_capacity(motors.len() * 6);
     for motor in &motors {
         for joint in JointName::ALL {
