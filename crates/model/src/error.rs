@@ -51,6 +51,13 @@ pub enum ModelError {
         /// [m] distance from the hip point to the ankle joint that was asked for.
         distance: f64,
     },
+    /// A URDF document does not describe a planar seven-link biped (or is not URDF); the
+    /// message names the link or joint.
+    #[error("URDF: {message}")]
+    Urdf {
+        /// What is wrong, and where.
+        message: String,
+    },
     /// An input to a kinematics function was not finite.
     #[error("non-finite input: {what}")]
     NonFinite {

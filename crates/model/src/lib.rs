@@ -3,7 +3,8 @@
 //! Owns the robot description ([`Biped`], SI units, RON via serde), the generalized
 //! coordinates' order and signs, planar forward kinematics (link poses, centres of mass,
 //! heel and toe points, with velocities and accelerations) and leg inverse kinematics.
-//! It knows nothing about dynamics, contact, gaits or files beyond parsing a RON string.
+//! It knows nothing about dynamics, contact, gaits or files beyond parsing a RON or URDF
+//! string (`biped_from_urdf_str`: the planar biped in a URDF tree, its joint limits beside it).
 //!
 //! Conventions (the project's contract, `docs/method.md`): world x forward, z up; angles
 //! are rotations about +y, positive turning +z toward +x (trunk pitched forward, foot
@@ -37,6 +38,8 @@ mod error;
 mod ik;
 mod joints;
 mod kinematics;
+mod urdf;
+mod urdf_xml;
 
 pub use biped::{Biped, Foot, Link};
 pub use error::ModelError;
@@ -46,6 +49,7 @@ pub use kinematics::{
     FootPoint, LinkState, NLINKS, PointState, Side, ankle_motion, center_of_mass,
     center_of_mass_state, foot_point, hip_motion, link_poses, link_states,
 };
+pub use urdf::{JointLimit, PLANAR_TOLERANCE, URDF_GRAVITY, UrdfRobot, biped_from_urdf_str};
 
 /// Number of generalized coordinates (and velocities):
 /// `[x_b, z_b, phi_b, hip_R, knee_R, ankle_R, hip_L, knee_L, ankle_L]`.
