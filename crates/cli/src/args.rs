@@ -54,6 +54,9 @@ pub(crate) enum Command {
     /// then 1 with a summary.
     Sweep(SweepArgs),
     /// Write editable copies of the default robot, ground, walk, motors and sweep files.
+    ///
+    /// With --from-urdf FILE, robot.ron is the planar biped read from that URDF file, a
+    /// comment on each value saying where in the file it came from.
     Init(InitArgs),
     /// Serve the interactive explorer: a page in the browser that plans walks and shows
     /// their specifications as you move the sliders.
@@ -141,8 +144,9 @@ pub(crate) struct SlurmSweepArgs {
     /// Number of array tasks (shards) [count, >= 1].
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub(crate) tasks: u32,
-    /// Robot of every point (RON). Default: the bundled Huang 1999 robot.
-    #[arg(long, value_name = "ROBOT.ron")]
+    /// Robot of every point (RON, or URDF if the name ends in .urdf). Default: the bundled
+    /// Huang 1999 robot.
+    #[arg(long, value_name = "ROBOT.ron|.urdf")]
     pub(crate) robot: Option<PathBuf>,
     /// Ground of every point (RON). Default: the bundled Huang 1999 ground.
     #[arg(long, value_name = "GROUND.ron")]
@@ -175,8 +179,9 @@ pub(crate) struct SlurmSweepArgs {
 #[derive(Debug, Args)]
 pub(crate) struct RobotWalk {
     /// Robot description (RON): link lengths [m], masses [kg], inertias [kg m^2], centres of
-    /// mass [m], gravity [m/s^2]. Default: the bundled Huang 1999 robot (Table 1).
-    #[arg(long, value_name = "ROBOT.ron")]
+    /// mass [m], gravity [m/s^2]; or a URDF file (name ending in .urdf) holding a planar
+    /// seven-link biped (docs/method/model.md). Default: the bundled Huang 1999 robot (Table 1).
+    #[arg(long, value_name = "ROBOT.ron|.urdf")]
     pub(crate) robot: Option<PathBuf>,
     /// Walking parameters (RON): step length [m], times [s], heights [m], foot slopes [rad],
     /// number of steps. Default: the bundled Huang 1999 walk.
@@ -240,8 +245,9 @@ pub(crate) struct SweepArgs {
     /// values (same format as fixtures/sweeps/).
     #[arg(long, value_name = "SWEEP.ron")]
     pub(crate) sweep: PathBuf,
-    /// Robot of every point (RON, as for `plan`). Default: the bundled Huang 1999 robot.
-    #[arg(long, value_name = "ROBOT.ron")]
+    /// Robot of every point (RON or URDF, as for `plan`). Default: the bundled Huang 1999
+    /// robot.
+    #[arg(long, value_name = "ROBOT.ron|.urdf")]
     pub(crate) robot: Option<PathBuf>,
     /// Ground of every point (RON, as for `simulate`). Default: the bundled Huang 1999 ground.
     #[arg(long, value_name = "GROUND.ron")]
@@ -276,8 +282,8 @@ pub(crate) struct ServeArgs {
     /// would open the explorer to the network (it has no authentication).
     #[arg(long, value_name = "H", default_value = "127.0.0.1")]
     pub(crate) host: String,
-    /// Robot description (RON), as for `plan`. Default: the bundled Huang 1999 robot.
-    #[arg(long, value_name = "ROBOT.ron")]
+    /// Robot description (RON or URDF), as for `plan`. Default: the bundled Huang 1999 robot.
+    #[arg(long, value_name = "ROBOT.ron|.urdf")]
     pub(crate) robot: Option<PathBuf>,
     /// Motor catalogue (RON), as for `gears`: the page's gear ranges. Default: the bundled
     /// catalogue.
@@ -294,4 +300,8 @@ pub(crate) struct InitArgs {
     /// Overwrite files that already exist.
     #[arg(long)]
     pub(crate) force: bool,
+    /// Write `robot.ron` from this URDF file (the planar biped in it; a comment on each value
+    /// says where it came from) instead of the bundled robot.
+    #[arg(long, value_name = "FILE.urdf")]
+    pub(crate) from_urdf: Option<PathBuf>,
 }

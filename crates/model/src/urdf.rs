@@ -102,8 +102,19 @@ struct Frame {
 impl Frame {
     /// A point `(px, pz)` of this frame in world coordinates.
     fn point(&self, px: f64, pz: f64) -> [f64; 2] {
+        let [dx, dz] = self.offset(px, pz);
+        [self.x + dx, self.z + dz]
+    }
+
+    /// The world-aligned offset of the point `(px, pz)` of this frame from its origin
+    /// (relative quantities are taken this way, never as differences of world positions,
+    /// so that a frame without pitch reads the file's numbers bit for bit).
+    fn offset(&self, px: f64, pz: f64) -> [f64; 2] {
+        if self.pitch == 0.0 {
+            return [px, pz];
+        }
         let (s, c) = self.pitch.sin_cos();
-        [self.x + px * c + pz * s, self.z - px * s + pz * c]
+        [px * c + pz * s, -px * s + pz * c]
     }
 
     /// The child frame at `origin` (its roll and yaw already checked to be zero).
@@ -320,6 +331,8 @@ fn no_fixed_mass(tree: &Tree<'_>, link: &XLink) -> Result<(), ModelError> {
 struct Leg {
     side: JointSide,
     hip_point: [f64; 2],
+    /// [m] The hip joint's origin in the trunk frame.
+    hip_local: [f64; 2],
     joints: [String; 3],
     limits: [JointLimit; 3],
     links: [String; 3],
@@ -350,20 +363,13 @@ fn limit_of(joint: &XJoint, sign: f64) -> JointLimit {
     }
 }
 
-fn link_numbers(
-    link: &XLink,
-    frame: Frame,
-    origin: [f64; 2],
-    role: &str,
-    length: f64,
-) -> Result<Link, ModelError> {
+fn link_numbers(link: &XLink, frame: Frame, role: &str, length: f64) -> Result<Link, ModelError> {
     let i = inertial_of(link, role)?;
-    let com = frame.point(i.origin.xyz[0], i.origin.xyz[2]);
     Ok(Link {
         length,
         mass: i.mass,
         inertia: pitch_inertia(i),
-        com: [com[0] - origin[0], com[1] - origin[1]],
+        com: frame.offset(i.origin.xyz[0], i.origin.xyz[2]),
     })
 }
 
@@ -423,12 +429,9 @@ fn read_leg(tree: &Tree<'_>, hip: &XJoint, trunk: Frame) -> Result<Leg, ModelErr
     let f_shin = f_thigh.then(&joints[1].origin);
     let f_foot = f_shin.then(&joints[2].origin);
     let hip_point = [f_thigh.x, f_thigh.z];
-    let straight = |upper: &XJoint,
-                    lower: &XJoint,
-                    a: Frame,
-                    b: Frame|
-     -> Result<f64, ModelError> {
-        let (dx, dz) = (b.x - a.x, b.z - a.z);
+    // The distal joint's offset from the proximal one, in the proximal link's frame.
+    let straight = |upper: &XJoint, lower: &XJoint, a: Frame| -> Result<f64, ModelError> {
+        let [dx, dz] = a.offset(lower.origin.xyz[0], lower.origin.xyz[2]);
         if dx.abs() > PLANAR_TOLERANCE || dz >= 0.0 {
             return Err(err(format!(
                 "joint `{}` is at ({dx}, {dz}) m from joint `{}` in the zero pose: the model needs it straight below (the legs straight when every joint is at 0)",
@@ -437,16 +440,13 @@ fn read_leg(tree: &Tree<'_>, hip: &XJoint, trunk: Frame) -> Result<Leg, ModelErr
         }
         Ok(-dz)
     };
-    let l_th = straight(joints[0], joints[1], f_thigh, f_shin)?;
-    let l_sh = straight(joints[1], joints[2], f_shin, f_foot)?;
-    let thigh = link_numbers(links[0], f_thigh, hip_point, "thigh", l_th)?;
-    let shin = link_numbers(links[1], f_shin, [f_shin.x, f_shin.z], "shin", l_sh)?;
-    let ankle = [f_foot.x, f_foot.z];
+    let l_th = straight(joints[0], joints[1], f_thigh)?;
+    let l_sh = straight(joints[1], joints[2], f_shin)?;
+    let thigh = link_numbers(links[0], f_thigh, "thigh", l_th)?;
+    let shin = link_numbers(links[1], f_shin, "shin", l_sh)?;
     let fi = inertial_of(foot_link, "foot")?;
-    let fc = f_foot.point(fi.origin.xyz[0], fi.origin.xyz[2]);
-    let (heel, toe, sole_source) = sole(tree, foot_link, f_foot)?;
-    let (hx, hz) = (heel[0] - ankle[0], heel[1] - ankle[1]);
-    let (tx, tz) = (toe[0] - ankle[0], toe[1] - ankle[1]);
+    let fc = f_foot.offset(fi.origin.xyz[0], fi.origin.xyz[2]);
+    let ([hx, hz], [tx, tz], sole_source) = sole(tree, foot_link, f_foot)?;
     if (hz - tz).abs() > PLANAR_TOLERANCE {
         return Err(err(format!(
             "foot `{}`: heel {hz} m and toe {tz} m below the ankle differ: the sole must be flat in the zero pose",
@@ -462,7 +462,7 @@ fn read_leg(tree: &Tree<'_>, hip: &XJoint, trunk: Frame) -> Result<Leg, ModelErr
     let foot = Foot {
         mass: fi.mass,
         inertia: pitch_inertia(fi),
-        com: [fc[0] - ankle[0], fc[1] - ankle[1]],
+        com: fc,
         ankle_height: -hz,
         heel_length: -hx,
         toe_length: tx,
@@ -470,6 +470,7 @@ fn read_leg(tree: &Tree<'_>, hip: &XJoint, trunk: Frame) -> Result<Leg, ModelErr
     Ok(Leg {
         side,
         hip_point,
+        hip_local: [joints[0].origin.xyz[0], joints[0].origin.xyz[2]],
         joints: joints.map(|j| j.name.clone()),
         limits: [0, 1, 2].map(|k| limit_of(joints[k], signs[k])),
         links: links.map(|l| l.name.clone()),
@@ -501,7 +502,8 @@ fn named_frames<'a>(tree: &Tree<'a>, link: &XLink, words: &[&str]) -> Vec<&'a XJ
 
 /// The bounding box `[x_min, x_max, z_min, z_max]` of a link's collision boxes in the world,
 /// `None` when it has none; an error if one is tilted.
-fn box_bounds(link: &XLink, frame: Frame) -> Result<Option<[f64; 4]>, ModelError> {
+/// The bounds are offsets from the link frame's point `about`.
+fn box_bounds(link: &XLink, frame: Frame, about: [f64; 2]) -> Result<Option<[f64; 4]>, ModelError> {
     let mut out: Option<[f64; 4]> = None;
     for g in &link.collisions {
         let XGeometry::Box { origin, size } = g else {
@@ -515,7 +517,7 @@ fn box_bounds(link: &XLink, frame: Frame) -> Result<Option<[f64; 4]>, ModelError
                 frame.pitch + origin.rpy[1]
             )));
         }
-        let [cx, cz] = frame.point(origin.xyz[0], origin.xyz[2]);
+        let [cx, cz] = frame.offset(origin.xyz[0] - about[0], origin.xyz[2] - about[1]);
         let (hx, hz) = (size[0] / 2.0, size[2] / 2.0);
         let b = [cx - hx, cx + hx, cz - hz, cz + hz];
         out = Some(match out {
@@ -531,7 +533,8 @@ fn box_bounds(link: &XLink, frame: Frame) -> Result<Option<[f64; 4]>, ModelError
     Ok(out)
 }
 
-/// Heel and toe points in the world (zero pose) and where they came from.
+/// Heel and toe points relative to the ankle (zero pose, world-aligned) and where they came
+/// from.
 fn sole(
     tree: &Tree<'_>,
     foot: &XLink,
@@ -554,11 +557,9 @@ fn sole(
             for j in [h, t] {
                 planar_origin(&j.origin, &format!("joint `{}`", j.name), false)?;
             }
-            let hp = frame.then(&h.origin);
-            let tp = frame.then(&t.origin);
             Ok((
-                [hp.x, hp.z],
-                [tp.x, tp.z],
+                frame.offset(h.origin.xyz[0], h.origin.xyz[2]),
+                frame.offset(t.origin.xyz[0], t.origin.xyz[2]),
                 format!("fixed frames `{}` and `{}`", h.child, t.child),
             ))
         }
@@ -566,7 +567,7 @@ fn sole(
             "foot `{}` has one contact frame, `{}`, but not the other: give both a *heel* and a *toe* frame",
             foot.name, j.child
         ))),
-        (None, None) => match box_bounds(foot, frame)? {
+        (None, None) => match box_bounds(foot, frame, [0.0, 0.0])? {
             Some([x0, x1, z0, _]) => Ok((
                 [x0, z0],
                 [x1, z0],
@@ -747,23 +748,21 @@ pub fn biped_from_urdf_str(text: &str) -> Result<UrdfRobot, ModelError> {
         }
     };
     same_legs(&right, &left)?;
-    let hip = right.hip_point;
+    let hip = right.hip_local;
     let ti = inertial_of(trunk_link, "trunk")?;
-    let tc = frame.point(ti.origin.xyz[0], ti.origin.xyz[2]);
-    let trunk_com = [tc[0] - hip[0], tc[1] - hip[1]];
+    let trunk_com = frame.offset(ti.origin.xyz[0] - hip[0], ti.origin.xyz[2] - hip[1]);
     let tn = &trunk_link.name;
     let (trunk_length, length_source) = {
         let tops = named_frames(&tree, trunk_link, &["top", "head"]);
         if let Some(j) = tops.first() {
             planar_origin(&j.origin, &format!("joint `{}`", j.name), false)?;
-            let f = frame.then(&j.origin);
             (
-                f.z - hip[1],
+                frame.offset(j.origin.xyz[0] - hip[0], j.origin.xyz[2] - hip[1])[1],
                 format!("height of fixed frame `{}` above the hip point", j.child),
             )
-        } else if let Some([_, _, _, z1]) = box_bounds(trunk_link, frame)? {
+        } else if let Some([_, _, _, z1]) = box_bounds(trunk_link, frame, hip)? {
             (
-                z1 - hip[1],
+                z1,
                 format!("top of the collision box of `{tn}` above the hip point"),
             )
         } else {

@@ -52,6 +52,8 @@ fn message(text: &str) -> String {
 fn the_fixture_is_table_1() {
     let robot = biped_from_urdf_str(FIXTURE).unwrap();
     close(&robot.biped, &Biped::huang1999(), 1e-12).unwrap();
+    // Frames without pitch read the file's numbers as they are: bit for bit Table 1.
+    assert_eq!(robot.biped, Biped::huang1999());
     assert_eq!(robot.name, "biped7");
     assert_eq!(
         robot.joints,

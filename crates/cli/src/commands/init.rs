@@ -1,6 +1,8 @@
-//! `walkspec init DIR`: editable copies of the bundled input files.
+//! `walkspec init DIR`: editable copies of the bundled input files (`--from-urdf FILE`: the
+//! robot file read from a URDF instead).
 
 use std::io::Write;
+use std::path::Path;
 
 use crate::args::InitArgs;
 use crate::error::{CliError, CliResult};
@@ -27,12 +29,30 @@ const FILES: &[(&str, &str)] = &[
     ),
 ];
 
-/// Every file `init` writes: [`FILES`] and `sim.ron`.
-fn files() -> Vec<(&'static str, String)> {
-    let mut all: Vec<(&'static str, String)> =
-        FILES.iter().map(|(n, t)| (*n, (*t).to_string())).collect();
+/// Every file `init` writes: [`FILES`] and `sim.ron`; `robot.ron` from the URDF file when
+/// given.
+fn files(from_urdf: Option<&Path>) -> CliResult<Vec<(&'static str, String)>> {
+    let robot = match from_urdf {
+        Some(p) => {
+            let shown = p.file_name().map_or_else(
+                || p.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            );
+            Some(crate::input::load("URDF robot", p, |t| {
+                walkspec_model::biped_from_urdf_str(t).map(|r| r.to_commented_ron(&shown))
+            })?)
+        }
+        None => None,
+    };
+    let mut all: Vec<(&'static str, String)> = FILES
+        .iter()
+        .map(|(n, t)| match (*n, &robot) {
+            ("robot.ron", Some(r)) => (*n, r.clone()),
+            _ => (*n, (*t).to_string()),
+        })
+        .collect();
     all.push(("sim.ron", sim_ron()));
-    all
+    Ok(all)
 }
 
 /// The simulation settings file written by `init`: every field at its default
@@ -59,8 +79,8 @@ fn sim_ron() -> String {
 /// Writes [`files`] into the directory; refuses to overwrite any existing file (before writing
 /// anything) unless `--force`.
 pub(crate) fn run(args: &InitArgs, stdout: &mut dyn Write) -> CliResult<()> {
+    let files = files(args.from_urdf.as_deref())?;
     prepare_dir(&args.dir)?;
-    let files = files();
     if !args.force {
         let existing: Vec<String> = files
             .iter()

@@ -40,12 +40,23 @@ pub(crate) fn dispatch(command: Command, stdout: &mut dyn Write) -> CliResult<()
     }
 }
 
-/// The robot: the file if given, else the bundled Huang 1999 robot.
+/// The robot: the file if given (a `.urdf` file by the URDF mapping of
+/// `walkspec_model::biped_from_urdf_str`, anything else as RON), else the bundled Huang 1999
+/// robot.
 pub(crate) fn robot(path: Option<&Path>) -> CliResult<Biped> {
     match path {
+        Some(p) if is_urdf(p) => load("robot", p, |t| {
+            walkspec_model::biped_from_urdf_str(t).map(|r| r.biped)
+        }),
         Some(p) => load("robot", p, Biped::from_ron_str),
         None => Ok(Biped::huang1999()),
     }
+}
+
+/// Whether a robot file is URDF: its extension is `urdf` (any case).
+pub(crate) fn is_urdf(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
 }
 
 /// The ground: the file if given, else the bundled Huang 1999 ground (Hertz law).
