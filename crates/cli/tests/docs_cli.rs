@@ -8,7 +8,9 @@
 //! - `<<FILE name>>` ... `<<END>>`: writes the lines between into `name` and shows them as a
 //!   `ron` block;
 //! - `<<SHELL command>>`: runs `sh -c command` and shows it with its output (`sed`, `cut`,
-//!   `cat` on the files of the directory).
+//!   `cat` on the files of the directory);
+//! - `<<FIXTURE path>>`: copies `fixtures/path` into the directory and shows it as
+//!   `$ cp fixtures/path .`.
 //!
 //! No documented command prints a wall time, so the page is deterministic.
 
@@ -24,8 +26,8 @@ fn shown(out: &std::process::Output) -> String {
     text
 }
 
-/// Renders the template in `work`.
-fn render(template: &str, work: &Path) -> String {
+/// Renders the template in `work`; `root` is the workspace root.
+fn render(template: &str, work: &Path, root: &Path) -> String {
     let mut out: Vec<String> = Vec::new();
     let mut lines = template.split('\n');
     while let Some(line) = lines.next() {
@@ -60,6 +62,16 @@ fn render(template: &str, work: &Path) -> String {
                 out.push(format!("$ echo $?\n{code}"));
             }
             out.push("```".into());
+        } else if let Some(rel) = line
+            .strip_prefix("<<FIXTURE ")
+            .and_then(|l| l.strip_suffix(">>"))
+        {
+            let from = root.join("fixtures").join(rel);
+            let name = Path::new(rel).file_name().unwrap();
+            std::fs::copy(&from, work.join(name)).unwrap();
+            out.push("```text".into());
+            out.push(format!("$ cp fixtures/{rel} ."));
+            out.push("```".into());
         } else if let Some(cmd) = line
             .strip_prefix("<<SHELL ")
             .and_then(|l| l.strip_suffix(">>"))
@@ -90,7 +102,7 @@ fn docs_cli_md_is_the_output_of_its_commands() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let template = std::fs::read_to_string(root.join("crates/cli/tests/cli.md.in")).unwrap();
     let work = tempfile::tempdir().unwrap();
-    let page = render(&template, work.path());
+    let page = render(&template, work.path(), &root);
     let path = root.join("docs/cli.md");
     if std::env::var_os("WALKSPEC_BLESS").is_some_and(|v| v == "1") {
         std::fs::write(&path, &page).unwrap();

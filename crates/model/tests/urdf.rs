@@ -526,3 +526,28 @@ proptest! {
         close(&read(&text), &p.biped, 1e-12).map_err(TestCaseError::fail)?;
     }
 }
+
+#[test]
+fn limits_follow_the_axis_sign_and_the_joint_type() {
+    // The right knee about -y with limits [-0.1, 2.5]: in the model's sign, [-2.5, 0.1].
+    let flipped = FIXTURE.replacen(
+        "<axis xyz=\"0.0 1.0 0.0\"/>\n    <limit lower=\"-10.0\" upper=\"10.0\" effort=\"1e6\" velocity=\"1e6\"/>\n  </joint>\n  <link name=\"right_shin\">",
+        "<axis xyz=\"0.0 -1.0 0.0\"/>\n    <limit lower=\"-0.1\" upper=\"2.5\" effort=\"150\" velocity=\"6\"/>\n  </joint>\n  <link name=\"right_shin\">",
+        1,
+    );
+    assert_ne!(flipped, FIXTURE);
+    let r = biped_from_urdf_str(&flipped).unwrap();
+    assert_eq!(r.biped, Biped::huang1999());
+    let k = r.limits[walkspec_model::JointName::KneeR.index()];
+    assert_eq!(
+        (k.lower, k.upper, k.velocity, k.effort),
+        (-2.5, 0.1, 6.0, 150.0)
+    );
+    // A continuous left ankle has no position limit.
+    let continuous = FIXTURE.replace(
+        "<joint name=\"left_ankle\" type=\"revolute\">",
+        "<joint name=\"left_ankle\" type=\"continuous\">",
+    );
+    let a = biped_from_urdf_str(&continuous).unwrap().limits[5];
+    assert_eq!((a.lower, a.upper), (f64::NEG_INFINITY, f64::INFINITY));
+}
