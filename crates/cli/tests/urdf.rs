@@ -87,3 +87,58 @@ fn bad_urdf_files_exit_2_naming_the_joint_and_write_nothing() {
     assert!(o.stderr.contains("`left_ankle`"), "{}", o.stderr);
     assert!(!d.path().join("start").exists());
 }
+
+#[test]
+fn specs_say_which_urdf_limits_the_walk_breaks() {
+    let d = tempfile::tempdir().expect("temp dir");
+    let good = std::fs::read_to_string(urdf_path()).expect("fixture");
+    // The fixture's limits (10 rad, 1e6 rad/s, 1e6 N m) hold everywhere.
+    let o = exec(d.path(), &["specs", "--robot", &urdf_path(), "--out", "a"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let table = |stdout: &str| -> Vec<String> {
+        let from = stdout
+            .find("against the URDF's joint limits")
+            .expect("limits table");
+        stdout[from..]
+            .lines()
+            .skip(3)
+            .take(6)
+            .map(str::to_string)
+            .collect()
+    };
+    for row in table(&o.stdout) {
+        assert!(row.ends_with(" -"), "{row}");
+    }
+    // Knees limited to 60 N m and the right hip to 1 rad/s: the walk breaks those.
+    let tight = good
+        .replace(
+            "<child link=\"right_shin\"/>",
+            "<child link=\"right_shin\"/><limit lower=\"-10\" upper=\"10\" effort=\"60\" velocity=\"1e6\"/>",
+        )
+        .replacen(
+            "<limit lower=\"-10.0\" upper=\"10.0\" effort=\"1e6\" velocity=\"1e6\"/>\n  </joint>\n  <link name=\"right_thigh\">",
+            "<limit lower=\"-10.0\" upper=\"10.0\" effort=\"1e6\" velocity=\"1\"/>\n  </joint>\n  <link name=\"right_thigh\">",
+            1,
+        );
+    // One <limit> per joint: drop right_knee's original.
+    let tight = tight.replacen(
+        "<axis xyz=\"0.0 1.0 0.0\"/>\n    <limit lower=\"-10.0\" upper=\"10.0\" effort=\"1e6\" velocity=\"1e6\"/>\n  </joint>\n  <link name=\"right_shin\">",
+        "<axis xyz=\"0.0 1.0 0.0\"/>\n  </joint>\n  <link name=\"right_shin\">",
+        1,
+    );
+    let f = put(d.path(), "tight.urdf", tight);
+    let o = exec(d.path(), &["specs", "--robot", &f, "--out", "b"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let rows = table(&o.stdout);
+    assert!(
+        rows[0].starts_with("hip_r") && rows[0].ends_with(" velocity"),
+        "{rows:?}"
+    );
+    assert!(
+        rows[1].starts_with("knee_r") && rows[1].ends_with(" effort"),
+        "{rows:?}"
+    );
+    for row in &rows[2..] {
+        assert!(row.ends_with(" -"), "{row}");
+    }
+}

@@ -16,7 +16,7 @@ use std::path::Path;
 use walkspec_actuator::{Motor, load_motors_ron};
 use walkspec_dynamics::{Ground, SimParams};
 use walkspec_gait::{GaitError, WalkParams};
-use walkspec_model::Biped;
+use walkspec_model::{Biped, JointLimit, NJ};
 
 use crate::args::Command;
 use crate::error::{CliError, CliResult};
@@ -44,12 +44,20 @@ pub(crate) fn dispatch(command: Command, stdout: &mut dyn Write) -> CliResult<()
 /// `walkspec_model::biped_from_urdf_str`, anything else as RON), else the bundled Huang 1999
 /// robot.
 pub(crate) fn robot(path: Option<&Path>) -> CliResult<Biped> {
+    robot_and_limits(path).map(|(robot, _)| robot)
+}
+
+/// The robot as [`robot`] loads it, and the joint limits when the file is URDF (in
+/// [`walkspec_model::JointName::ALL`] order).
+pub(crate) fn robot_and_limits(
+    path: Option<&Path>,
+) -> CliResult<(Biped, Option<[JointLimit; NJ]>)> {
     match path {
-        Some(p) if is_urdf(p) => load("robot", p, |t| {
-            walkspec_model::biped_from_urdf_str(t).map(|r| r.biped)
-        }),
-        Some(p) => load("robot", p, Biped::from_ron_str),
-        None => Ok(Biped::huang1999()),
+        Some(p) if is_urdf(p) => {
+            load("robot", p, walkspec_model::biped_from_urdf_str).map(|r| (r.biped, Some(r.limits)))
+        }
+        Some(p) => load("robot", p, Biped::from_ron_str).map(|r| (r, None)),
+        None => Ok((Biped::huang1999(), None)),
     }
 }
 

@@ -2,7 +2,7 @@
 //! motion-driven simulation, specifications), then the outputs of each command.
 
 use std::io::Write;
-use walkspec_model::{NJ, NV};
+use walkspec_model::{JointLimit, NJ, NV};
 
 use walkspec_actuator::{JointColumns, gear_range};
 use walkspec_model::JointName;
@@ -26,9 +26,10 @@ pub(crate) enum Stage {
     Specs,
 }
 
-/// Loads the inputs of `simulate`/`specs`/`gears` and checks the walk against the robot.
-fn inputs(args: &SimulateArgs) -> CliResult<Inputs> {
-    let robot = super::robot(args.files.robot.as_deref())?;
+/// Loads the inputs of `simulate`/`specs`/`gears` and checks the walk against the robot;
+/// also the joint limits of a URDF robot.
+fn inputs(args: &SimulateArgs) -> CliResult<(Inputs, Option<[JointLimit; NJ]>)> {
+    let (robot, limits) = super::robot_and_limits(args.files.robot.as_deref())?;
     let walk = super::walk(
         args.files.walk.as_deref(),
         &robot,
@@ -36,13 +37,75 @@ fn inputs(args: &SimulateArgs) -> CliResult<Inputs> {
     )?;
     let ground = super::ground(args.ground.as_deref())?;
     let sim = super::sim_params(args.sim.as_deref())?;
-    Ok(Inputs {
-        robot,
-        ground,
-        walk,
-        sim,
-        reference: Default::default(),
-    })
+    Ok((
+        Inputs {
+            robot,
+            ground,
+            walk,
+            sim,
+            reference: Default::default(),
+        },
+        limits,
+    ))
+}
+
+/// The URDF's joint limits against the simulated walk (whole walk): each joint's position
+/// range, peak speed and peak torque beside its limit, and which limits the walk breaks.
+fn limits_table(r: &Results, limits: &[JointLimit; NJ]) -> String {
+    let sim = &r.simulation;
+    let rows: Vec<Vec<String>> = JointName::ALL
+        .iter()
+        .zip(limits)
+        .map(|(joint, l)| {
+            let j = joint.index();
+            let (lo, hi) = sim
+                .q
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
+                    (a.min(q[3 + j]), b.max(q[3 + j]))
+                });
+            let spec = &r.specs.whole[j];
+            let (speed, torque) = (spec.peak_speed.value, spec.peak_torque.value);
+            let mut broken = Vec::new();
+            if lo < l.lower || hi > l.upper {
+                broken.push("position");
+            }
+            if speed > l.velocity {
+                broken.push("velocity");
+            }
+            if torque > l.effort {
+                broken.push("effort");
+            }
+            vec![
+                joint.name().to_string(),
+                format!("{} .. {}", sig(lo), sig(hi)),
+                format!("{} .. {}", sig(l.lower), sig(l.upper)),
+                sig(speed),
+                sig(l.velocity),
+                sig(torque),
+                sig(l.effort),
+                if broken.is_empty() {
+                    "-".to_string()
+                } else {
+                    broken.join(", ")
+                },
+            ]
+        })
+        .collect();
+    aligned_table(
+        &[
+            "joint",
+            "position [rad]",
+            "limit [rad]",
+            "peak speed [rad/s]",
+            "velocity limit",
+            "peak torque [N m]",
+            "effort limit",
+            "breaks",
+        ],
+        &rows,
+        &[0, 7],
+    )
 }
 
 /// Runs the pipeline; its failure (e.g. the simulation diverged) is exit 1.
@@ -95,7 +158,7 @@ fn print_simulation(out: &mut dyn Write, r: &Results) {
 
 /// `simulate` and `specs`.
 pub(crate) fn run(args: &SimulateArgs, stage: Stage, out: &mut dyn Write) -> CliResult<()> {
-    let inputs = inputs(args)?;
+    let (inputs, limits) = inputs(args)?;
     let r = pipeline(&inputs)?;
     let mut files = vec![
         OutFile {
@@ -133,6 +196,13 @@ pub(crate) fn run(args: &SimulateArgs, stage: Stage, out: &mut dyn Write) -> Cli
             sig(r.whole_window.1)
         );
         let _ = write!(out, "{}", specs_table(&r.specs, SpecWindow::Whole));
+        if let Some(limits) = &limits {
+            let _ = writeln!(
+                out,
+                "\nagainst the URDF's joint limits, whole walk (position range simulated, peaks as above):"
+            );
+            let _ = write!(out, "{}", limits_table(&r, limits));
+        }
         let _ = writeln!(
             out,
             "\npeak torques over the steady steps: when, how long (above 90 % of the peak), where in the planned walk:"
@@ -167,7 +237,7 @@ pub(crate) fn run(args: &SimulateArgs, stage: Stage, out: &mut dyn Write) -> Cli
 
 /// `gears`.
 pub(crate) fn gears(args: &GearsArgs, out: &mut dyn Write) -> CliResult<()> {
-    let inputs = inputs(&args.sim)?;
+    let (inputs, _) = inputs(&args.sim)?;
     let motors = super::motors(args.motors.as_deref())?;
     let r = pipeline(&inputs)?;
     let sim = &r.simulation;
