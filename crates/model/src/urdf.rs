@@ -8,7 +8,9 @@
 //!   (non-`fixed`) child joints; it must have exactly two, the hips. The links above it (the
 //!   floating base, e.g. `world -> base_x (prismatic x) -> base_z (prismatic z) -> base_pitch
 //!   (revolute y)`) must be massless and their joints planar (prismatic in x-z, revolute about
-//!   y, `floating` or `planar`); a root that is the trunk itself implies a floating base.
+//!   y, `floating` or `planar`; a massless link's only `fixed` child joint is followed as well,
+//!   walkspec's base being free in any case); a root that is the trunk itself implies a
+//!   floating base.
 //! - Each hip starts a chain of exactly three revolute (or continuous) joints, hip, knee and
 //!   ankle, each about +y or -y; the link after the ankle is the foot and has no movable child.
 //!   Right and left come from the hip joint's name (else the thigh link's): lower-cased, it
@@ -680,7 +682,13 @@ pub fn biped_from_urdf_str(text: &str) -> Result<UrdfRobot, ModelError> {
         if moving.len() >= 2 {
             break moving;
         }
-        let Some(j) = moving.first() else {
+        let fixed = tree.fixed(&link.name);
+        let Some(j) = moving.first().or(match fixed.as_slice() {
+            // A massless link fixed to the next one (`world` bolted to `base_link`): walkspec's
+            // base is free anyway, so the fixed joint is followed like a base joint.
+            [only] if moving.is_empty() && mass_of(link) == 0.0 => Some(only),
+            _ => None,
+        }) else {
             return Err(err(format!(
                 "wrong topology: no link with two movable child joints (the hips) below root `{}`; the chain ends at link `{}`",
                 root.name, link.name
@@ -708,7 +716,7 @@ pub fn biped_from_urdf_str(text: &str) -> Result<UrdfRobot, ModelError> {
             "revolute" | "continuous" => {
                 pitch_axis(j)?;
             }
-            "floating" | "planar" => {}
+            "floating" | "planar" | "fixed" => {}
             other => {
                 return Err(err(format!(
                     "wrong topology: base joint `{}` is `{other}`",

@@ -187,6 +187,17 @@ fn a_root_trunk_and_named_sides_and_a_collision_box_foot() {
 }
 
 #[test]
+fn a_world_fixed_to_the_trunk_is_a_floating_base() {
+    // `world` bolted to the trunk (the root of the compact style) through a fixed joint.
+    let text = planar_urdf(&Params::table1(), Style::Compact).replace(
+        "<robot name=\"random\">\n",
+        "<robot name=\"random\">\n<link name=\"world\"/><joint name=\"bolt\" type=\"fixed\"><parent link=\"world\"/><child link=\"torso\"/></joint>\n",
+    );
+    assert!(text.contains("bolt"));
+    close(&read(&text), &Biped::huang1999(), 1e-12).unwrap();
+}
+
+#[test]
 fn errors_name_the_link_or_joint() {
     // An axis not along y.
     let m = message(&FIXTURE.replacen(
