@@ -138,25 +138,11 @@ pub(crate) enum SlurmCommand {
 /// Options of `slurm sweep`.
 #[derive(Debug, Args)]
 pub(crate) struct SlurmSweepArgs {
-    /// Sweep description (RON), as for `sweep`.
-    #[arg(long, value_name = "SWEEP.ron")]
-    pub(crate) sweep: PathBuf,
+    #[command(flatten)]
+    pub(crate) inputs: SweepInputs,
     /// Number of array tasks (shards) [count, >= 1].
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub(crate) tasks: u32,
-    /// Robot of every point (RON, or URDF if the name ends in .urdf). Default: the bundled
-    /// Huang 1999 robot.
-    #[arg(long, value_name = "ROBOT.ron|.urdf")]
-    pub(crate) robot: Option<PathBuf>,
-    /// Ground of every point (RON). Default: the bundled Huang 1999 ground.
-    #[arg(long, value_name = "GROUND.ron")]
-    pub(crate) ground: Option<PathBuf>,
-    /// Simulation settings of every point (RON). Default: all defaults.
-    #[arg(long, value_name = "SIM.ron")]
-    pub(crate) sim: Option<PathBuf>,
-    /// Run the sweep's dense variant, as for `sweep --dense`.
-    #[arg(long)]
-    pub(crate) dense: bool,
     /// Output directory of the run (scripts, logs, shards and the merged sweep.csv); on a
     /// cluster, a shared file system every node sees.
     #[arg(long, value_name = "DIR")]
@@ -238,9 +224,10 @@ pub(crate) struct GearsArgs {
     pub(crate) motors: Option<PathBuf>,
 }
 
-/// Options of `sweep`.
+/// What a sweep runs: the sweep file, the robot, ground and simulation settings of every
+/// point, and which variant (`sweep` and `slurm sweep` take the same).
 #[derive(Debug, Args)]
-pub(crate) struct SweepArgs {
+pub(crate) struct SweepInputs {
     /// Sweep description (RON): base robot, ground and walk, the parameter varied and its
     /// values (same format as fixtures/sweeps/).
     #[arg(long, value_name = "SWEEP.ron")]
@@ -255,12 +242,19 @@ pub(crate) struct SweepArgs {
     /// Simulation settings of every point (RON, as for `simulate`). Default: all defaults.
     #[arg(long, value_name = "SIM.ron")]
     pub(crate) sim: Option<PathBuf>,
-    #[command(flatten)]
-    pub(crate) out: OutDir,
     /// Run the sweep's dense variant: `dense` evenly spaced points per series between its
     /// first and last point (the file's `dense` field, >= 2).
     #[arg(long)]
     pub(crate) dense: bool,
+}
+
+/// Options of `sweep`.
+#[derive(Debug, Args)]
+pub(crate) struct SweepArgs {
+    #[command(flatten)]
+    pub(crate) inputs: SweepInputs,
+    #[command(flatten)]
+    pub(crate) out: OutDir,
     /// Worker threads [count, >= 1]. Default: one per CPU core. Results do not depend on it.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     pub(crate) jobs: Option<u16>,

@@ -34,9 +34,10 @@ pub(crate) fn run(command: &SlurmCommand, stdout: &mut dyn Write) -> CliResult<(
 
 fn sweep(args: &SlurmSweepArgs, stdout: &mut dyn Write) -> CliResult<()> {
     // Check the sweep here, not on the cluster: a bad file fails before anything is queued.
-    let spec = load("sweep", &args.sweep, SweepSpec::from_ron_str)?;
-    let points = expand(&spec, args.dense)
-        .map_err(|e| CliError::input(format!("sweep file `{}`: {e}", args.sweep.display())))?;
+    let spec = load("sweep", &args.inputs.sweep, SweepSpec::from_ron_str)?;
+    let points = expand(&spec, args.inputs.dense).map_err(|e| {
+        CliError::input(format!("sweep file `{}`: {e}", args.inputs.sweep.display()))
+    })?;
     let tasks = args.tasks as usize;
     if tasks > points.len() {
         return Err(CliError::input(format!(
@@ -61,12 +62,12 @@ fn sweep(args: &SlurmSweepArgs, stdout: &mut dyn Write) -> CliResult<()> {
     let d = quote(&dir.to_string_lossy());
     let mut inputs = format!(
         " --sweep {}",
-        quote(&absolute(&args.sweep, "sweep file")?.to_string_lossy())
+        quote(&absolute(&args.inputs.sweep, "sweep file")?.to_string_lossy())
     );
     for (flag, path, what) in [
-        ("--robot", &args.robot, "robot file"),
-        ("--ground", &args.ground, "ground file"),
-        ("--sim", &args.sim, "simulation settings"),
+        ("--robot", &args.inputs.robot, "robot file"),
+        ("--ground", &args.inputs.ground, "ground file"),
+        ("--sim", &args.inputs.sim, "simulation settings"),
     ] {
         if let Some(p) = path {
             inputs.push_str(&format!(
@@ -75,7 +76,7 @@ fn sweep(args: &SlurmSweepArgs, stdout: &mut dyn Write) -> CliResult<()> {
             ));
         }
     }
-    if args.dense {
+    if args.inputs.dense {
         inputs.push_str(" --dense");
     }
     let mut common = String::new();

@@ -183,17 +183,17 @@ fn sweep_table(outcomes: &[PointOutcome]) -> String {
 
 /// Runs the command.
 pub(crate) fn run(args: &SweepArgs, stdout: &mut dyn Write) -> CliResult<()> {
-    let spec = load("sweep", &args.sweep, SweepSpec::from_ron_str)?;
-    let robot = super::robot(args.robot.as_deref())?;
-    let ground = super::ground(args.ground.as_deref())?;
-    let sim = super::sim_params(args.sim.as_deref())?;
-    let shown = args.sweep.display();
-    if args.dense && spec.dense == 0 {
+    let spec = load("sweep", &args.inputs.sweep, SweepSpec::from_ron_str)?;
+    let robot = super::robot(args.inputs.robot.as_deref())?;
+    let ground = super::ground(args.inputs.ground.as_deref())?;
+    let sim = super::sim_params(args.inputs.sim.as_deref())?;
+    let shown = args.inputs.sweep.display();
+    if args.inputs.dense && spec.dense == 0 {
         return Err(CliError::input(format!(
             "sweep file `{shown}` has no dense variant (`dense` is 0): set `dense` to the number of points per series (>= 2) or drop --dense"
         )));
     }
-    let points = expand(&spec, args.dense)
+    let points = expand(&spec, args.inputs.dense)
         .map_err(|e| CliError::input(format!("sweep file `{shown}`: {e}")))?;
     if points.is_empty() {
         return Err(CliError::input(format!(
