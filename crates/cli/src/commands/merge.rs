@@ -7,7 +7,7 @@ use std::io::Write;
 use std::path::Path;
 
 use crate::args::MergeArgs;
-use crate::commands::sweep::SHARDS;
+use crate::commands::sweep::{SHARDS, failed_points};
 use crate::error::{CliError, CliResult};
 use crate::output::{OutFile, write_all};
 
@@ -176,9 +176,7 @@ pub(crate) fn run(args: &MergeArgs, stdout: &mut dyn Write) -> CliResult<()> {
         let _ = writeln!(stdout, "wrote {}", path.display());
     }
     if failed > 0 {
-        return Err(CliError::failed(format!(
-            "{failed} of {total} sweep points failed (rows marked `failed` in sweep.csv, with the reason in `error`)"
-        )));
+        return Err(CliError::failed(failed_points(failed, total)));
     }
     Ok(())
 }

@@ -15,6 +15,13 @@ use crate::tables::{aligned_table, sig};
 /// The folder of a sharded run's shard files, inside its output directory.
 pub(crate) const SHARDS: &str = "shards";
 
+/// The summary of a sweep whose points failed (`sweep` and `merge` exit 1 with it).
+pub(crate) fn failed_points(failed: usize, total: usize) -> String {
+    format!(
+        "{failed} of {total} sweep points failed (rows marked `failed` in sweep.csv, with the reason in `error`)"
+    )
+}
+
 /// The result columns of `sweep.csv` after the parameters, `status` and `error`.
 fn result_columns() -> Vec<String> {
     let mut h: Vec<String> = [
@@ -294,11 +301,7 @@ pub(crate) fn run(args: &SweepArgs, stdout: &mut dyn Write) -> CliResult<()> {
     if failed.is_empty() {
         return Ok(());
     }
-    let mut msg = format!(
-        "{} of {} sweep points failed (rows marked `failed` in sweep.csv, with the reason in `error`)",
-        failed.len(),
-        outcomes.len()
-    );
+    let mut msg = failed_points(failed.len(), outcomes.len());
     for o in failed.iter().take(10) {
         let reason = o.result.as_ref().err().map_or("", String::as_str);
         msg.push_str(&format!(
