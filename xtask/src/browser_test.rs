@@ -42,11 +42,9 @@ fn ensure_chromium() -> anyhow::Result<String> {
         return Ok(path);
     }
     eprintln!("browser-test: installing Debian's chromium (apt-get)");
-    status(
-        Command::new("apt-get")
-            .args(["install", "-y", "--no-install-recommends", "chromium"])
-            .env("DEBIAN_FRONTEND", "noninteractive"),
-        "apt-get install chromium (needs root; or set CHROMIUM to a chromium binary)",
+    crate::tools::apt_install(
+        &["chromium"],
+        "the browser test drives chromium; or set CHROMIUM to a chromium binary",
     )?;
     if !Path::new(&path).exists() {
         bail!("apt-get installed chromium but {path} is missing");
@@ -115,13 +113,7 @@ pub(crate) fn run(root: &Path, opts: &BrowserTest) -> anyhow::Result<()> {
     let script = dir.join("explorer.mjs");
     std::fs::copy(root.join("xtask/browser/explorer.mjs"), &script)?;
     eprintln!("browser-test: building walkspec");
-    status(
-        Command::new(env!("CARGO"))
-            .args(["build", "--quiet", "-p", "walkspec"])
-            .current_dir(root),
-        "cargo build -p walkspec",
-    )?;
-    let bin = root.join("target/debug/walkspec");
+    let bin = crate::tools::build_walkspec(root)?;
     let (server, url) = start_server(&bin)?;
     eprintln!("browser-test: server at {url} (pid {})", server.0.id());
     let shot = opts

@@ -17,6 +17,7 @@ mod plots;
 mod report;
 mod rows;
 mod tidy;
+mod tools;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

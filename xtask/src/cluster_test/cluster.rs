@@ -64,28 +64,7 @@ pub(crate) fn ensure_installed() -> anyhow::Result<()> {
         "cluster-test: installing Debian's {} (apt-get)",
         missing.join(" and ")
     );
-    let install = |update: bool| -> anyhow::Result<bool> {
-        if update {
-            let _ = Command::new("apt-get")
-                .args(["update", "-q"])
-                .env("DEBIAN_FRONTEND", "noninteractive")
-                .status();
-        }
-        let st = Command::new("apt-get")
-            .args(["install", "-y", "-q", "--no-install-recommends"])
-            .args(&missing)
-            .env("DEBIAN_FRONTEND", "noninteractive")
-            .status()
-            .context("cannot run apt-get (the test installs slurm-wlm and munge as root)")?;
-        Ok(st.success())
-    };
-    // A fresh machine may have no package lists yet: update only when the first try fails.
-    if !install(false)? && !install(true)? {
-        bail!(
-            "apt-get install {} failed (needs root and Debian's package sources)",
-            missing.join(" ")
-        );
-    }
+    crate::tools::apt_install(&missing, "the cluster test runs slurm-wlm and munge")?;
     for (program, package) in PROGRAMS {
         if which(program).is_none() {
             bail!("apt-get installed {package} but {program} is still missing");

@@ -81,7 +81,9 @@ pub(crate) fn run(root: &Path, opts: &ClusterTest) -> anyhow::Result<()> {
             );
             PathBuf::from(bin)
         }
-        None => t.step("cargo build -p walkspec", || build(root))?,
+        None => t.step("cargo build -p walkspec", || {
+            crate::tools::build_walkspec(root)
+        })?,
     };
     let local = base.join("local");
     let out1 = base.join("slurm");
@@ -312,19 +314,6 @@ impl Jobs {
 /// A path relative to the root when it is below it (what a user would type).
 fn rel(root: &Path, path: &Path) -> PathBuf {
     path.strip_prefix(root).unwrap_or(path).to_path_buf()
-}
-
-/// Builds the walkspec binary and returns its path.
-fn build(root: &Path) -> anyhow::Result<PathBuf> {
-    let st = Command::new(env!("CARGO"))
-        .args(["build", "--quiet", "-p", "walkspec"])
-        .current_dir(root)
-        .status()
-        .context("cannot run cargo build")?;
-    if !st.success() {
-        bail!("cargo build -p walkspec failed ({st})");
-    }
-    Ok(root.join("target/debug/walkspec"))
 }
 
 /// The plain-Slurm check: an array of `tasks` tasks each writing a file, and a job depending
