@@ -9,6 +9,22 @@
 //! Not owned: planning, simulation and specs (walkspec-pipeline), motors (walkspec-actuator).
 
 pub mod design;
+mod error;
+mod evaluate;
 pub mod front;
+mod journal;
 pub mod nsga2;
+mod output;
 pub mod rng;
+mod run;
+mod space;
+
+pub use error::ExploreError;
+pub use evaluate::{Fidelity, Outcome, evaluate, figures, unfit_joints};
+pub use journal::{DirJournal, Journal, NoJournal};
+pub use output::{OutputFile, files, walk_path};
+pub use run::{DESIGN_BATCH, Exploration, FRONT_BATCH, Options, Progress, Record, Stage, explore};
+pub use space::{
+    Bound, Constraints, FIGURES, FrontStage, Goal, Limits, N_FIGURES, NOT_EXPLORED, Objective,
+    Screen, Space, explorable, figure_index,
+};

@@ -4,7 +4,8 @@
 
 use walkspec_dynamics::{Data, Ground, Model, SimOutput, SimParams, Simulator};
 use walkspec_gait::{Pattern, WalkParams};
-use walkspec_model::Biped;
+use walkspec_actuator::{ActuatorError, JointColumns};
+use walkspec_model::{Biped, JointName};
 use walkspec_model::{NJ, NQ, NV};
 use walkspec_reaction::{GroundReference, ReferenceSettings};
 
@@ -135,6 +136,25 @@ impl Workspace {
         self.speed.clear();
         self.accel.clear();
         self.torque.clear();
+    }
+
+    /// The six joints' rows of the last [`crate::estimate`] with this workspace, as columns
+    /// labelled by joint name (angle [rad], speed [rad/s], acceleration [rad/s^2] and torque
+    /// [N m] per sample: the planned motion with the estimated torques), for per-joint
+    /// analyses such as `walkspec_actuator::gear_range` without copying the series out.
+    /// ([`crate::run_with`] ends with its estimate, so these are the estimate's rows after it
+    /// too; the simulation's are [`crate::simulated_joint_columns`].)
+    ///
+    /// Errors: no rows yet, or rows unusable as [`JointColumns::from_rows`] says.
+    pub fn joint_columns(&self) -> Result<JointColumns<NJ>, ActuatorError> {
+        JointColumns::from_rows(
+            JointName::ALL.map(JointName::name),
+            &self.t,
+            &self.angle,
+            &self.speed,
+            &self.accel,
+            &self.torque,
+        )
     }
 
     /// Specifications from the rows currently in the buffers.

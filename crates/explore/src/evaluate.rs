@@ -1,0 +1,141 @@
+//! One candidate walk's figures: screened (plan + inverse-dynamics estimate) or simulated
+//! (the whole pipeline), and whether its joints fit the motor catalogue.
+
+use walkspec_actuator::{JointColumns, JointSpec, Motor, gear_range};
+use walkspec_gait::{Pattern, WalkParams};
+use walkspec_model::{JointKind, NJ};
+use walkspec_pipeline::{FALL_PITCH, Inputs, Specs, Workspace, estimate, run_with};
+
+use crate::space::N_FIGURES;
+
+/// How a candidate was evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Fidelity {
+    /// Plan + inverse-dynamics estimate (no simulation): a few milliseconds.
+    Screen,
+    /// Plan + simulation + specs (`walkspec specs`): about ten times longer.
+    Simulate,
+}
+
+/// A candidate's figures ([`crate::FIGURES`] order), or why it has none.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// The figures; all NaN when `failure` is set.
+    pub figures: [f64; N_FIGURES],
+    /// [-] Joints (of six) that no motor of the catalogue fits (0 without a catalogue).
+    pub unfit_joints: usize,
+    /// Why the walk could not be evaluated (invalid, no plan, fell, diverged), if so.
+    pub failure: Option<String>,
+}
+
+impl Outcome {
+    /// A failed evaluation.
+    pub fn failed(why: impl Into<String>) -> Outcome {
+        Outcome {
+            figures: [f64::NAN; N_FIGURES],
+            unfit_joints: 0,
+            failure: Some(why.into()),
+        }
+    }
+}
+
+/// The figures of a walk from its pattern and specifications: the planned margin (walk's
+/// rule, whole walk), then per kind the larger leg's steady peak torque, speed, power and RMS
+/// torque, then the mechanical energy per metre (see [`crate::FIGURES`]).
+pub fn figures(pattern: &Pattern, specs: &Specs) -> [f64; N_FIGURES] {
+    let mut f = [0.0; N_FIGURES];
+    f[0] = pattern.search().margin.overall;
+    let s = &specs.steady;
+    let worst = |kind: JointKind, get: &dyn Fn(&JointSpec) -> f64| {
+        let [r, l] = kind.joints().map(|j| get(&s[j.index()]));
+        r.max(l)
+    };
+    for (k, kind) in JointKind::ALL.into_iter().enumerate() {
+        f[1 + k] = worst(kind, &|j| j.peak_torque.value);
+        f[4 + k] = worst(kind, &|j| j.peak_speed.value);
+        f[7 + k] = worst(kind, &|j| j.peak_power.value);
+        f[10 + k] = worst(kind, &|j| j.rms_torque);
+    }
+    let per_step: f64 = s.iter().map(|j| j.energy_per_step).sum();
+    f[13] = per_step / pattern.params().step_length;
+    f
+}
+
+/// [-] Joints of `columns` (six) for which no motor of `motors` has a non-empty gear range
+/// over `window` [s].
+pub fn unfit_joints(motors: &[Motor], columns: &JointColumns<NJ>, window: (f64, f64)) -> usize {
+    (0..NJ)
+        .filter(|&j| {
+            !motors.iter().any(|m| {
+                gear_range(m, &columns.series(j), window).is_ok_and(|r| r.range().is_some())
+            })
+        })
+        .count()
+}
+
+/// Evaluates `walk` with `base`'s robot, ground and settings at the given fidelity; with
+/// `motors` (non-empty) also counts the joints no motor fits. Never fails: a walk that cannot
+/// be evaluated is an [`Outcome::failed`] with the reason.
+pub fn evaluate(
+    ws: &mut Workspace,
+    base: &Inputs,
+    walk: &WalkParams,
+    fidelity: Fidelity,
+    motors: &[Motor],
+) -> Outcome {
+    let inputs = Inputs {
+        walk: walk.clone(),
+        ..base.clone()
+    };
+    match fidelity {
+        Fidelity::Screen => {
+            let pattern = match walkspec_gait::plan(&inputs.robot, walk) {
+                Ok(p) => p,
+                Err(e) => return Outcome::failed(format!("plan: {e}")),
+            };
+            let est = match estimate(ws, &inputs, &pattern) {
+                Ok(e) => e,
+                Err(e) => return Outcome::failed(e.to_string()),
+            };
+            let unfit = if motors.is_empty() {
+                0
+            } else {
+                match ws.joint_columns() {
+                    Ok(c) => unfit_joints(motors, &c, pattern.steady_window()),
+                    Err(e) => return Outcome::failed(format!("joint series: {e}")),
+                }
+            };
+            Outcome {
+                figures: figures(&pattern, &est.specs),
+                unfit_joints: unfit,
+                failure: None,
+            }
+        }
+        Fidelity::Simulate => {
+            let r = match run_with(ws, &inputs) {
+                Ok(r) => r,
+                Err(e) => return Outcome::failed(e.to_string()),
+            };
+            let d = r.base_deviation;
+            if d.pitch > FALL_PITCH {
+                return Outcome::failed(format!(
+                    "fell: the trunk pitched {:.3} rad away from the plan at t = {:.3} s (limit {FALL_PITCH} rad)",
+                    d.pitch, d.pitch_time
+                ));
+            }
+            let unfit = if motors.is_empty() {
+                0
+            } else {
+                match walkspec_pipeline::simulated_joint_columns(&r.simulation) {
+                    Ok(c) => unfit_joints(motors, &c, r.steady_window),
+                    Err(e) => return Outcome::failed(format!("joint series: {e}")),
+                }
+            };
+            Outcome {
+                figures: figures(&r.pattern, &r.specs),
+                unfit_joints: unfit,
+                failure: None,
+            }
+        }
+    }
+}

@@ -1,0 +1,90 @@
+//! End-to-end explorations of a small space: the front's invariants, determinism across
+//! thread counts, and stop-and-resume equal to an uninterrupted run.
+
+use walkspec_explore::{
+    DirJournal, ExploreError, NoJournal, Options, Space, explore, files, nsga2::dominates,
+};
+use walkspec_pipeline::Inputs;
+
+const SPACE: &str = r#"(
+    name: "small",
+    seed: 7,
+    parameters: {"T_c": (0.8, 1.0), "H_hmax": (0.76, 0.80)},
+    objectives: ["max margin", "min peak_torque_knee"],
+    screen: (initial: 12, population: 8, generations: 2),
+    front: (simulate: 3),
+)"#;
+
+fn run(space: &Space, jobs: usize) -> Vec<walkspec_explore::OutputFile> {
+    let ex = explore(
+        space,
+        &Inputs::huang1999(),
+        &[],
+        &mut NoJournal,
+        &Options {
+            jobs: Some(jobs),
+            ..Options::default()
+        },
+        &|_, _| {},
+    )
+    .unwrap();
+    files(&ex, space).unwrap()
+}
+
+#[test]
+fn the_front_is_non_dominated_and_the_same_for_any_thread_count() {
+    let space = Space::from_ron_str(SPACE).unwrap();
+    let one = run(&space, 1);
+    let two = run(&space, 2);
+    assert_eq!(one, two, "--jobs 1 and 2 differ");
+    let front = String::from_utf8(one[0].bytes.clone()).unwrap();
+    eprintln!("{front}");
+    let rows: Vec<Vec<String>> = front
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    assert!(!rows.is_empty());
+    // Columns: walk, H_hmax, T_c, margin (3), ..., peak_torque_knee (5).
+    let obj: Vec<[f64; 2]> = rows
+        .iter()
+        .map(|r| [-r[3].parse::<f64>().unwrap(), r[5].parse::<f64>().unwrap()])
+        .collect();
+    for a in &obj {
+        for b in &obj {
+            assert!(!dominates(a, b), "{a:?} dominates {b:?}");
+        }
+    }
+}
+
+#[test]
+fn a_stopped_run_resumes_to_the_same_files() {
+    let space = Space::from_ron_str(SPACE).unwrap();
+    let whole = run(&space, 2);
+    let dir = tempfile::tempdir().unwrap();
+    let inputs = Inputs::huang1999();
+    let mut stops = 0;
+    let resumed = loop {
+        let mut journal = DirJournal::new(dir.path(), 1);
+        let r = explore(
+            &space,
+            &inputs,
+            &[],
+            &mut journal,
+            &Options {
+                jobs: Some(2),
+                max_new_batches: Some(1),
+                ..Options::default()
+            },
+            &|_, _| {},
+        );
+        match r {
+            Ok(ex) => break files(&ex, &space).unwrap(),
+            Err(ExploreError::Stopped { batches: 1 }) => stops += 1,
+            Err(e) => panic!("{e}"),
+        }
+    };
+    // 1 design batch + 2 generations + 1 front batch: stopped after each but the last.
+    assert_eq!(stops, 3);
+    assert_eq!(resumed, whole);
+}
