@@ -77,6 +77,11 @@ pub(crate) enum Command {
     /// shard per task) and a merge job that depends on it.
     #[command(subcommand)]
     Slurm(SlurmCommand),
+    /// Design-space exploration: which walks in the space file's ranges the robot (and its
+    /// motors) can do, screened by plan + inverse-dynamics estimate, refined by NSGA-II,
+    /// the front simulated; writes front.csv, all.csv, walks/ and the front's pictures.
+    /// Stopped (Ctrl-C) and rerun, it continues where it stopped.
+    Explore(ExploreArgs),
 }
 
 /// A subset of a sweep's points: shard `K` of `N` (1-based) holds the points whose index `i`
@@ -261,6 +266,36 @@ pub(crate) struct SweepArgs {
     /// Run only shard K of N (`K/N`, 1 <= K <= N: the points whose row index i has
     /// i mod N = K - 1) and write DIR/shards/sweep.K-of-N.csv; `walkspec merge DIR` then
     /// writes DIR/sweep.csv. A shard whose points failed still exits 0 (the rows say why).
+    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+    pub(crate) shard: Option<Shard>,
+}
+
+/// Options of `explore`.
+#[derive(Debug, Args)]
+pub(crate) struct ExploreArgs {
+    /// Space file (RON): explored parameter ranges, objectives, constraints, seed, sizes
+    /// (see docs/explore.md; `walkspec init` writes an example).
+    #[arg(long, value_name = "SPACE.ron")]
+    pub(crate) space: PathBuf,
+    /// Robot (RON or URDF, as for `plan`). Default: the bundled Huang 1999 robot.
+    #[arg(long, value_name = "ROBOT.ron|.urdf")]
+    pub(crate) robot: Option<PathBuf>,
+    /// Ground (RON, as for `simulate`). Default: the bundled Huang 1999 ground.
+    #[arg(long, value_name = "GROUND.ron")]
+    pub(crate) ground: Option<PathBuf>,
+    /// Simulation settings (RON, as for `simulate`). Default: all defaults.
+    #[arg(long, value_name = "SIM.ron")]
+    pub(crate) sim: Option<PathBuf>,
+    /// Motor catalogue (RON) for the `fits_motors` constraint. Default: the bundled one.
+    #[arg(long, value_name = "MOTORS.ron")]
+    pub(crate) motors: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) out: OutDir,
+    /// Worker threads [count, >= 1]. Default: one per CPU core. Results do not depend on it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub(crate) jobs: Option<u16>,
+    /// Screen only the islands of shard K of N (island i with i mod N = K - 1) into
+    /// DIR/journal; rerunning without --shard then simulates the front from the journal.
     #[arg(long, value_name = "K/N", value_parser = parse_shard)]
     pub(crate) shard: Option<Shard>,
 }

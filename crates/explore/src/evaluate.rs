@@ -4,7 +4,9 @@
 use walkspec_actuator::{JointColumns, JointSpec, Motor, gear_range};
 use walkspec_gait::{Pattern, WalkParams};
 use walkspec_model::{JointKind, NJ};
-use walkspec_pipeline::{FALL_PITCH, Inputs, Specs, Workspace, estimate, run_with};
+use walkspec_pipeline::{
+    FALL_PITCH, Inputs, Specs, WALKED, Workspace, estimate, run_with, walked_values,
+};
 
 use crate::space::N_FIGURES;
 
@@ -26,6 +28,10 @@ pub struct Outcome {
     pub unfit_joints: usize,
     /// Why the walk could not be evaluated (invalid, no plan, fell, diverged), if so.
     pub failure: Option<String>,
+    /// Simulated walks only: the consistent-walking figures it broke
+    /// (`walkspec_pipeline::WALKED`: the simulated robot did not walk the plan as closely
+    /// as a credible spec needs), e.g. `contact event time, seen - planned 38.0 ms (<= 10.0 ms)`.
+    pub not_walked: Option<String>,
 }
 
 impl Outcome {
@@ -35,6 +41,7 @@ impl Outcome {
             figures: [f64::NAN; N_FIGURES],
             unfit_joints: 0,
             failure: Some(why.into()),
+            not_walked: None,
         }
     }
 }
@@ -109,6 +116,7 @@ pub fn evaluate(
                 figures: figures(&pattern, &est.specs),
                 unfit_joints: unfit,
                 failure: None,
+                not_walked: None,
             }
         }
         Fidelity::Simulate => {
@@ -131,10 +139,21 @@ pub fn evaluate(
                     Err(e) => return Outcome::failed(format!("joint series: {e}")),
                 }
             };
+            let values = walked_values(&r.base_deviation, &r.tracking);
+            let broken: Vec<String> = WALKED
+                .iter()
+                .zip(values)
+                .filter(|(w, v)| !w.holds(*v))
+                .map(|(w, v)| {
+                    let side = if w.at_least { ">=" } else { "<=" };
+                    format!("{} {} ({side} {})", w.name, w.show(v), w.show(w.bound))
+                })
+                .collect();
             Outcome {
                 figures: figures(&r.pattern, &r.specs),
                 unfit_joints: unfit,
                 failure: None,
+                not_walked: (!broken.is_empty()).then(|| broken.join(", ")),
             }
         }
     }

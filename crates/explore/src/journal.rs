@@ -117,14 +117,14 @@ impl Journal for DirJournal {
     }
 }
 
-/// `unfit<TAB>bits bits ...<TAB>failure` (failure `-` when none; tabs and newlines escaped).
+/// `unfit<TAB>bits bits ...<TAB>failure<TAB>not_walked` (`-` when none; text escaped).
 fn format_line(o: &Outcome) -> String {
     let bits: Vec<String> = o
         .figures
         .iter()
         .map(|v| format!("{:016x}", v.to_bits()))
         .collect();
-    let failure = match &o.failure {
+    let text = |t: &Option<String>| match t {
         None => "-".to_string(),
         Some(f) => format!(
             "!{}",
@@ -133,11 +133,17 @@ fn format_line(o: &Outcome) -> String {
                 .replace('\n', "\\n")
         ),
     };
-    format!("{}\t{}\t{}", o.unfit_joints, bits.join(" "), failure)
+    format!(
+        "{}\t{}\t{}\t{}",
+        o.unfit_joints,
+        bits.join(" "),
+        text(&o.failure),
+        text(&o.not_walked)
+    )
 }
 
 fn parse_line(line: &str) -> Option<Outcome> {
-    let mut parts = line.splitn(3, '\t');
+    let mut parts = line.splitn(4, '\t');
     let unfit_joints = parts.next()?.parse().ok()?;
     let bits: Vec<f64> = parts
         .next()?
@@ -145,14 +151,19 @@ fn parse_line(line: &str) -> Option<Outcome> {
         .map(|b| u64::from_str_radix(b, 16).ok().map(f64::from_bits))
         .collect::<Option<_>>()?;
     let figures: [f64; N_FIGURES] = bits.try_into().ok()?;
-    let failure = match parts.next()? {
-        "-" => None,
-        f => Some(unescape(f.strip_prefix('!')?)),
+    let mut text = || -> Option<Option<String>> {
+        match parts.next()? {
+            "-" => Some(None),
+            f => Some(Some(unescape(f.strip_prefix('!')?))),
+        }
     };
+    let failure = text()?;
+    let not_walked = text()?;
     Some(Outcome {
         figures,
         unfit_joints,
         failure,
+        not_walked,
     })
 }
 
@@ -188,6 +199,7 @@ mod tests {
             figures: std::array::from_fn(|i| 0.1 * i as f64 + 1e-17 * i as f64),
             unfit_joints: 3,
             failure: None,
+            not_walked: Some("base x deviation 12.0 mm (<= 10.0 mm)".into()),
         };
         assert_eq!(j.load("k", 2).unwrap(), None);
         j.store("k", &[a.clone(), b.clone()]).unwrap();

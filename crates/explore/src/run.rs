@@ -349,7 +349,7 @@ pub fn explore(
         })
         .collect();
     if feasible.is_empty() {
-        return Err(nothing_feasible(&records, &limits));
+        return Err(nothing_feasible(&records, &limits, false));
     }
     let minimised = |records: &[Record], i: usize| -> Vec<f64> {
         objectives
@@ -399,7 +399,9 @@ pub fn explore(
         let outcomes = runner.batch(&format!("front-{c}"), &just, Fidelity::Simulate)?;
         for (k, o) in outcomes.into_iter().enumerate() {
             let screened_of = chosen[c * FRONT_BATCH + k];
-            let violation = judge(&o, &objectives, &limits).violation;
+            let not_walked = space.front.require_walked && o.not_walked.is_some();
+            let violation =
+                judge(&o, &objectives, &limits).violation + if not_walked { 1.0 } else { 0.0 };
             let mut status = status_of(&o, &limits);
             if o.failure.is_none() {
                 let est = &records[screened_of].outcome.figures;
@@ -420,6 +422,9 @@ pub fn explore(
                     );
                 }
             }
+            if let Some(n) = &o.not_walked {
+                status = format!("{status}; did not walk the plan: {n}");
+            }
             records.push(Record {
                 island: records[screened_of].island,
                 stage: Stage::Simulated,
@@ -436,7 +441,11 @@ pub fn explore(
         .filter(|&i| records[i].outcome.failure.is_none() && records[i].violation <= 0.0)
         .collect();
     if simulated.is_empty() {
-        return Err(nothing_feasible(&records[screened..], &limits));
+        return Err(nothing_feasible(
+            &records[screened..],
+            &limits,
+            space.front.require_walked,
+        ));
     }
     let objs: Vec<Vec<f64>> = simulated.iter().map(|&i| minimised(&records, i)).collect();
     let refs: Vec<&[f64]> = objs.iter().map(|v| v.as_slice()).collect();
@@ -469,14 +478,18 @@ pub fn explore(
 }
 
 /// The error for a set of records none of which is feasible: which constraint removed most.
-fn nothing_feasible(records: &[Record], limits: &Limits) -> ExploreError {
+fn nothing_feasible(records: &[Record], limits: &Limits, require_walked: bool) -> ExploreError {
     let names = limits.names();
     let mut counts = vec![0usize; names.len()];
     let mut failed = 0;
+    let mut not_walked = 0;
     for r in records {
         if r.outcome.failure.is_some() {
             failed += 1;
             continue;
+        }
+        if require_walked && r.outcome.not_walked.is_some() {
+            not_walked += 1;
         }
         for (c, v) in counts
             .iter_mut()
@@ -492,6 +505,12 @@ fn nothing_feasible(records: &[Record], limits: &Limits) -> ExploreError {
         "the walk plans and evaluates (invalid, no plan, fell)".into(),
         failed,
     ));
+    if require_walked {
+        all.push((
+            "front.require_walked (the simulated robot walks the plan)".into(),
+            not_walked,
+        ));
+    }
     all.sort_by(|a, b| b.1.cmp(&a.1));
     let (constraint, removed) = all[0].clone();
     let others: Vec<String> = all[1..]

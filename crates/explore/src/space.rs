@@ -152,6 +152,10 @@ pub struct FrontStage {
     /// this fraction is marked in `status`, in `(0, 10]`. Default 0.2 (the default walk's
     /// steady torque peaks agree within 11 %).
     pub tolerance: f64,
+    /// Only walks the simulated robot walks as planned may be on the front (every figure of
+    /// `walkspec_pipeline::WALKED` within its bound: the specs of a walk the robot does not
+    /// walk are not worth optimising). Default true; false keeps them, marked in `status`.
+    pub require_walked: bool,
 }
 
 impl Default for FrontStage {
@@ -159,6 +163,7 @@ impl Default for FrontStage {
         FrontStage {
             simulate: 32,
             tolerance: 0.2,
+            require_walked: true,
         }
     }
 }

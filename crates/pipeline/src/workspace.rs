@@ -2,9 +2,9 @@
 //! pair, series buffers) and the [`Inputs`] it is built for; the stages every driver shares
 //! (the ground-compensated reference, the start state, the motion-driven simulation).
 
+use walkspec_actuator::{ActuatorError, JointColumns};
 use walkspec_dynamics::{Data, Ground, Model, SimOutput, SimParams, Simulator};
 use walkspec_gait::{Pattern, WalkParams};
-use walkspec_actuator::{ActuatorError, JointColumns};
 use walkspec_model::{Biped, JointName};
 use walkspec_model::{NJ, NQ, NV};
 use walkspec_reaction::{GroundReference, ReferenceSettings};

@@ -1,43 +1,21 @@
 //! The figures' charts: the paper's 2x3 bar-chart layout, the dense sweeps as curves, joint
 //! torques over a cycle and the ZMP in its support interval, as PNG and SVG.
 //!
-//! Text uses the bundled DejaVu Sans (`assets/DejaVuSans.ttf`), registered once as plotters'
+//! Text uses the DejaVu Sans bundled in walkspec-plot, registered once as plotters'
 //! `sans-serif` font, so no system font is needed.
 //!
 //! Here: the font, the palette and drawing one chart into PNG and SVG (`png_and_svg!`);
 //! the sweeps' 2x3 grids are `grids`, the default walk's cycle series are `cycle`.
 
-use std::sync::OnceLock;
-
 use anyhow::anyhow;
-use plotters::prelude::*;
-use plotters::style::FontStyle;
 
-/// The bundled font.
-static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
-
-/// Registers the bundled font as `sans-serif` (once per process).
+/// Registers the bundled font (walkspec-plot) as `sans-serif` (once per process).
 pub(crate) fn register_font() -> anyhow::Result<()> {
-    static DONE: OnceLock<Result<(), String>> = OnceLock::new();
-    DONE.get_or_init(|| {
-        plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
-            .map_err(|_| "the bundled DejaVu Sans font is invalid".to_string())
-    })
-    .clone()
-    .map_err(|e| anyhow!(e))
+    walkspec_plot::register_font().map_err(|e| anyhow!(e))
 }
 
 /// Colours of the groups (series x hip mode), cycled.
-pub(crate) const PALETTE: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(127, 127, 127),
-];
+pub(crate) use walkspec_plot::PALETTE;
 
 fn draw_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("drawing failed: {e:?}")

@@ -27,6 +27,10 @@ const FILES: &[(&str, &str)] = &[
         "sweep.ron",
         include_str!("../../../../fixtures/sweeps/fig7.ron"),
     ),
+    (
+        "explore.ron",
+        include_str!("../../../../fixtures/spaces/explore.ron"),
+    ),
 ];
 
 /// Every file `init` writes: [`FILES`] and `sim.ron`; `robot.ron` from the URDF file when

@@ -1,6 +1,7 @@
 //! The commands: load inputs (bundled defaults when a file is not given), run the library,
 //! print a summary, write the result files.
 
+mod explore;
 mod init;
 mod merge;
 mod plan;
@@ -35,6 +36,7 @@ pub(crate) fn dispatch(command: Command, stdout: &mut dyn Write) -> CliResult<()
         Command::Sweep(a) => sweep::run(&a, stdout),
         Command::Merge(a) => merge::run(&a, stdout),
         Command::Slurm(c) => slurm::run(&c, stdout),
+        Command::Explore(a) => explore::run(&a, stdout),
         #[cfg(feature = "serve")]
         Command::Serve(a) => serve::run(&a, stdout),
     }

@@ -1,0 +1,207 @@
+//! `walkspec explore`: which walks the robot and its motors can do, and the front of
+//! stability against actuator demand (walkspec-explore), with a progress bar, resumable.
+
+use std::io::Write;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use walkspec_explore::{DirJournal, ExploreError, Options, Space, explore, files};
+use walkspec_pipeline::Inputs;
+
+use crate::args::ExploreArgs;
+use crate::error::{CliError, CliResult};
+use crate::input::load;
+use crate::output::{OutFile, write_all};
+use crate::tables::{aligned_table, sig};
+
+mod pictures;
+
+/// FNV-1a over the texts that make a run: a journal is only reused by the same run.
+fn fingerprint(parts: &[&str]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for p in parts {
+        for b in p.bytes().chain([0xff]) {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    h
+}
+
+fn explore_error(e: ExploreError) -> CliError {
+    if e.is_input_error() {
+        CliError::input(e.to_string())
+    } else {
+        CliError::failed(e.to_string())
+    }
+}
+
+/// Runs the command.
+pub(crate) fn run(args: &ExploreArgs, stdout: &mut dyn Write) -> CliResult<()> {
+    let shown = args.space.display().to_string();
+    let space = load("space", &args.space, |t| {
+        Space::from_ron_str(t).map_err(|e| e.to_string())
+    })?;
+    let robot = super::robot(args.robot.as_deref())?;
+    let ground = super::ground(args.ground.as_deref())?;
+    let sim = super::sim_params(args.sim.as_deref())?;
+    let motors = if space.constraints.fits_motors {
+        super::motors(args.motors.as_deref())?
+    } else {
+        Vec::new()
+    };
+    let walk = space.base_walk().map_err(explore_error)?;
+    walk.validate(&robot).map_err(|e| {
+        CliError::input(format!(
+            "space file `{shown}`: the base walk is invalid: {e}"
+        ))
+    })?;
+    let base = Inputs {
+        robot,
+        ground,
+        walk,
+        sim,
+        reference: Default::default(),
+    };
+    let motors_text: Vec<String> = motors.iter().map(|m| m.to_ron_string()).collect();
+    let fp = fingerprint(&[
+        &space.to_ron_string(),
+        &base.robot.to_ron_string(),
+        &base.ground.to_ron_string(),
+        &format!("{:?}", base.sim),
+        &motors_text.join("\n"),
+    ]);
+    crate::output::prepare_dir(&args.out.out)?;
+    let mut journal = DirJournal::new(&args.out.out, fp);
+    let islands = args.shard.map(|s| {
+        (0..space.screen.islands)
+            .filter(|&i| s.holds(i))
+            .collect::<Vec<_>>()
+    });
+    let bar = ProgressBar::with_draw_target(Some(1), ProgressDrawTarget::stderr());
+    if let Ok(style) = ProgressStyle::with_template(
+        "{spinner} explore {msg} [{bar:30}] {pos}/{len} walks, {elapsed} (eta {eta})",
+    ) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar.set_message(space.name.clone());
+    let options = Options {
+        jobs: args.jobs.map(usize::from),
+        islands,
+        max_new_batches: None,
+    };
+    let ex = explore(
+        &space,
+        &base,
+        &motors,
+        &mut journal,
+        &options,
+        &|done, total| {
+            bar.set_length(total as u64);
+            bar.set_position(done as u64);
+        },
+    );
+    bar.finish_and_clear();
+    let ex = ex.map_err(explore_error)?;
+    let screened = ex
+        .records
+        .iter()
+        .filter(|r| r.stage != walkspec_explore::Stage::Simulated)
+        .count();
+    if let Some(shard) = args.shard {
+        let _ = writeln!(
+            stdout,
+            "shard {}/{}: screened {} islands ({screened} walks) into {}",
+            shard.index,
+            shard.count,
+            options.islands.as_ref().map_or(0, Vec::len),
+            args.out.out.join("journal").display()
+        );
+        return Ok(());
+    }
+    let mut top = Vec::new();
+    let mut walks = Vec::new();
+    for f in files(&ex, &space).map_err(explore_error)? {
+        match f.path.strip_prefix("walks/") {
+            Some(name) => walks.push(OutFile {
+                name: name.to_string(),
+                bytes: f.bytes,
+            }),
+            None => top.push(OutFile {
+                name: f.path,
+                bytes: f.bytes,
+            }),
+        }
+    }
+    top.extend(pictures::front_pictures(&ex).map_err(CliError::failed)?);
+    let n_walks = walks.len();
+    write_all(&args.out.out.join("walks"), walks)?;
+    let written = write_all(&args.out.out, top)?;
+
+    let simulated = ex.records.len() - screened;
+    let _ = writeln!(
+        stdout,
+        "explore `{}`: {screened} walks screened (plan + inverse-dynamics estimate), {simulated} simulated, {} on the front",
+        space.name,
+        ex.front.len()
+    );
+    if let Some(b) = &ex.base_figures {
+        let _ = writeln!(
+            stdout,
+            "base walk (estimate): {}",
+            ex.limits
+                .max
+                .iter()
+                .chain(&ex.limits.min)
+                .map(|(i, _)| format!("{} = {}", walkspec_explore::FIGURES[*i], sig(b[*i])))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    if !ex.limits.names().is_empty() {
+        let _ = writeln!(stdout, "constraints: {}", ex.limits.names().join(", "));
+    }
+    let mut header: Vec<String> = vec!["walk".into()];
+    header.extend(ex.names.iter().cloned());
+    header.extend(ex.objectives.iter().map(|o| {
+        format!(
+            "{} {}",
+            if o.goal == walkspec_explore::Goal::Max {
+                "max"
+            } else {
+                "min"
+            },
+            o.name()
+        )
+    }));
+    header.push("status".into());
+    let rows: Vec<Vec<String>> = ex
+        .front
+        .iter()
+        .enumerate()
+        .map(|(k, &i)| {
+            let r = &ex.records[i];
+            let mut row = vec![walkspec_explore::walk_path(k)];
+            row.extend(r.values.iter().map(|&v| sig(v)));
+            row.extend(
+                ex.objectives
+                    .iter()
+                    .map(|o| sig(r.outcome.figures[o.figure])),
+            );
+            row.push(r.status.clone());
+            row
+        })
+        .collect();
+    let refs: Vec<&str> = header.iter().map(String::as_str).collect();
+    let _ = write!(
+        stdout,
+        "{}",
+        aligned_table(&refs, &rows, &[0, header.len() - 1])
+    );
+    let _ = writeln!(
+        stdout,
+        "wrote {n_walks} walk files in {} (walkspec specs --walk FILE reproduces a row)",
+        args.out.out.join("walks").display()
+    );
+    super::print_written(stdout, &written);
+    Ok(())
+}
