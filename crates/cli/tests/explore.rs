@@ -1,0 +1,218 @@
+//! `walkspec explore` end to end: the front's walk files reproduce its rows through
+//! `walkspec specs`, the files do not depend on --jobs, a run stopped by Ctrl-C (SIGINT) and
+//! rerun ends with the files of an uninterrupted run, and bad or hopeless spaces exit 2 / 1.
+
+mod common;
+
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use common::bin;
+use walkspec_pipeline::Specs;
+
+const SMALL: &str = r#"(
+    name: "small",
+    seed: 11,
+    parameters: {"T_c": (0.85, 1.0), "H_hmax": (0.76, 0.79)},
+    objectives: ["max margin", "min peak_torque_knee", "min energy_per_m"],
+    screen: (initial: 8, population: 4, generations: 1),
+    front: (simulate: 2, require_walked: false),
+)"#;
+
+fn read(dir: &Path, rel: &str) -> Vec<u8> {
+    std::fs::read(dir.join(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"))
+}
+
+/// Every output file of an exploration directory (journal excluded), by relative path.
+fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut out = Vec::new();
+    for sub in ["", "walks"] {
+        let d = dir.join(sub);
+        let mut names: Vec<String> = std::fs::read_dir(&d)
+            .unwrap()
+            .map(|e| e.unwrap())
+            .filter(|e| e.file_type().unwrap().is_file())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        for n in names {
+            let rel = if sub.is_empty() {
+                n
+            } else {
+                format!("{sub}/{n}")
+            };
+            out.push((rel.clone(), read(dir, &rel)));
+        }
+    }
+    out
+}
+
+fn explore(space: &Path, out: &Path, jobs: &str) -> assert_cmd::assert::Assert {
+    bin()
+        .args(["explore", "--space"])
+        .arg(space)
+        .arg("--out")
+        .arg(out)
+        .args(["--jobs", jobs])
+        .assert()
+}
+
+#[test]
+fn front_rows_are_reproduced_by_their_walk_files_and_jobs_do_not_matter() {
+    let tmp = tempfile::tempdir().unwrap();
+    let space = tmp.path().join("space.ron");
+    std::fs::write(&space, SMALL).unwrap();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    explore(&space, &a, "1").success();
+    explore(&space, &b, "2").success();
+    assert_eq!(
+        outputs(&a),
+        outputs(&b),
+        "--jobs 1 and --jobs 2 wrote different files"
+    );
+    for f in [
+        "front.csv",
+        "all.csv",
+        "front_objectives.png",
+        "front_parallel.svg",
+    ] {
+        assert!(a.join(f).is_file(), "{f} missing");
+    }
+
+    let front = String::from_utf8(read(&a, "front.csv")).unwrap();
+    let mut lines = front.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    assert!(!rows.is_empty());
+    let rel = |x: f64, y: f64| (x - y).abs() / y.abs().max(1e-300);
+    for row in &rows {
+        // The walk file through `walkspec specs`: the row's figures to 1e-9 relative.
+        let specs_dir = tmp
+            .path()
+            .join(format!("specs-{}", row[0].replace('/', "-")));
+        bin()
+            .args(["specs", "--walk"])
+            .arg(a.join(&row[0]))
+            .arg("--out")
+            .arg(&specs_dir)
+            .assert()
+            .success();
+        let specs: Specs =
+            ron::from_str(&String::from_utf8(read(&specs_dir, "specs.ron")).unwrap()).unwrap();
+        let peaks = specs.max_over_legs().steady;
+        for (k, kind) in ["hip", "knee", "ankle"].iter().enumerate() {
+            let got: f64 = row[col(&format!("peak_torque_{kind}"))].parse().unwrap();
+            assert!(
+                rel(got, peaks[k].peak_torque) < 1e-9,
+                "{kind}: {got} vs {}",
+                peaks[k].peak_torque
+            );
+            let got: f64 = row[col(&format!("peak_power_{kind}"))].parse().unwrap();
+            assert!(rel(got, peaks[k].peak_power) < 1e-9);
+        }
+        let walk =
+            walkspec_gait::WalkParams::from_ron_str(&String::from_utf8(read(&a, &row[0])).unwrap())
+                .unwrap();
+        let energy: f64 =
+            specs.steady.iter().map(|j| j.energy_per_step).sum::<f64>() / walk.step_length;
+        let got: f64 = row[col("energy_per_m")].parse().unwrap();
+        assert!(rel(got, energy) < 1e-9, "energy {got} vs {energy}");
+        let pattern = walkspec_gait::plan(&walkspec_model::Biped::huang1999(), &walk).unwrap();
+        let got: f64 = row[col("margin")].parse().unwrap();
+        assert!(rel(got, pattern.search().margin.overall) < 1e-9);
+    }
+}
+
+#[test]
+fn a_run_stopped_by_sigint_resumes_to_the_uninterrupted_files() {
+    // Two design batches (256 + 44 walks): the signal lands after the first is journalled.
+    let space_text = SMALL
+        .replace(
+            "initial: 8, population: 4, generations: 1",
+            "initial: 300, population: 4, generations: 0",
+        )
+        .replace("simulate: 2", "simulate: 1");
+    let tmp = tempfile::tempdir().unwrap();
+    let space = tmp.path().join("space.ron");
+    std::fs::write(&space, space_text).unwrap();
+    let whole = tmp.path().join("whole");
+    explore(&space, &whole, "2").success();
+
+    let dir = tmp.path().join("stopped");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_walkspec"))
+        .args(["explore", "--jobs", "2", "--space"])
+        .arg(&space)
+        .arg("--out")
+        .arg(&dir)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let first = dir.join("journal/i0-design-0.txt");
+    let start = Instant::now();
+    while !first.exists() {
+        assert!(
+            start.elapsed() < Duration::from_secs(300),
+            "no batch journalled"
+        );
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!("explore ended before it was stopped: {status}");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let killed = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    assert!(!status.success(), "the stopped run must not report success");
+    assert!(
+        !dir.join("front.csv").exists(),
+        "a stopped run wrote front.csv"
+    );
+
+    explore(&space, &dir, "1").success();
+    assert_eq!(outputs(&dir), outputs(&whole));
+}
+
+#[test]
+fn bad_spaces_exit_2_naming_the_field_and_hopeless_ones_exit_1() {
+    let tmp = tempfile::tempdir().unwrap();
+    let space = tmp.path().join("space.ron");
+    for (text, expect) in [
+        (SMALL.replace("\"T_c\": (0.85, 1.0)", "\"T_x\": (0.85, 1.0)"), "`parameters` names `T_x`"),
+        (SMALL.replace("(0.85, 1.0)", "(1.0, 0.85)"), "`parameters.T_c`"),
+        (SMALL.replace("(0.85, 1.0)", "(NaN, 1.0)"), "`parameters.T_c.min` = NaN"),
+        (
+            SMALL.replace(
+                "front:",
+                "constraints: (min: {\"margin\": Value(0.5)}, max: {\"margin\": Value(0.1)}), front:",
+            ),
+            "`constraints.margin` contradicts itself",
+        ),
+    ] {
+        std::fs::write(&space, text).unwrap();
+        let out = explore(&space, &tmp.path().join("o"), "1").code(2);
+        let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+        assert!(stderr.contains(expect), "expected {expect:?} in: {stderr}");
+    }
+    // A margin no walk reaches: nothing feasible, exit 1, the constraint named.
+    std::fs::write(
+        &space,
+        SMALL.replace(
+            "front:",
+            "constraints: (min: {\"margin\": Value(0.2)}), front:",
+        ),
+    )
+    .unwrap();
+    let out = explore(&space, &tmp.path().join("o"), "1").code(1);
+    let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+    assert!(
+        stderr.contains("no feasible walk") && stderr.contains("`margin >= 0.2` removed the most"),
+        "{stderr}"
+    );
+}
