@@ -10,6 +10,7 @@
 //! the Rust multi-objective crates found (`moors`, `optirustic`) own the evaluation loop and
 //! its threads, which would take away the cache, the resume and the deterministic batches.
 
+use crate::front::pareto_front;
 use crate::rng::SplitMix64;
 
 /// One candidate's outcome as the optimiser sees it.
@@ -126,11 +127,64 @@ struct Standing {
     crowding: f64,
 }
 
+/// The fronts of [`non_dominated_sort`], computed by peeling [`pareto_front`] off the feasible
+/// candidates (fast for the large designs that seed a population: O(N F) per front instead
+/// of O(N^2) once), then the infeasible ones grouped by equal violation, least first. Equal to
+/// [`non_dominated_sort`] (a test checks it); feasible candidates with a NaN objective come
+/// last, in one front.
+pub fn fronts(evals: &[&Evaluation]) -> Vec<Vec<usize>> {
+    let mut remaining: Vec<usize> = (0..evals.len()).filter(|&i| evals[i].feasible()).collect();
+    let mut out = Vec::new();
+    while !remaining.is_empty() {
+        let objs: Vec<&[f64]> = remaining
+            .iter()
+            .map(|&i| evals[i].objectives.as_slice())
+            .collect();
+        let local = pareto_front(&objs);
+        if local.is_empty() {
+            out.push(std::mem::take(&mut remaining));
+            break;
+        }
+        let mut keep = Vec::with_capacity(remaining.len() - local.len());
+        let mut front = Vec::with_capacity(local.len());
+        let mut next = local.iter().peekable();
+        for (k, &i) in remaining.iter().enumerate() {
+            if next.peek() == Some(&&k) {
+                next.next();
+                front.push(i);
+            } else {
+                keep.push(i);
+            }
+        }
+        out.push(front);
+        remaining = keep;
+    }
+    let mut infeasible: Vec<usize> = (0..evals.len()).filter(|&i| !evals[i].feasible()).collect();
+    infeasible.sort_by(|&a, &b| {
+        evals[a]
+            .violation
+            .total_cmp(&evals[b].violation)
+            .then(a.cmp(&b))
+    });
+    let mut k = 0;
+    while k < infeasible.len() {
+        let v = evals[infeasible[k]].violation;
+        let group: Vec<usize> = infeasible[k..]
+            .iter()
+            .copied()
+            .take_while(|&i| evals[i].violation == v)
+            .collect();
+        k += group.len();
+        out.push(group);
+    }
+    out
+}
+
 /// The best `keep` of `evals` by (front, crowding distance descending), ties by index; with
 /// their standings. The selection of NSGA-II's next population.
 fn select(evals: &[&Evaluation], keep: usize) -> Vec<(usize, Standing)> {
     let mut chosen = Vec::with_capacity(keep);
-    for (rank, front) in non_dominated_sort(evals).into_iter().enumerate() {
+    for (rank, front) in fronts(evals).into_iter().enumerate() {
         if chosen.len() >= keep {
             break;
         }
@@ -140,17 +194,7 @@ fn select(evals: &[&Evaluation], keep: usize) -> Vec<(usize, Standing)> {
             .zip(&crowd)
             .map(|(&i, &crowding)| (i, Standing { rank, crowding }))
             .collect();
-        if !evals[front[0]].feasible() {
-            // One "front" of equal violation after another, least violation first.
-            members.sort_by(|a, b| {
-                evals[a.0]
-                    .violation
-                    .total_cmp(&evals[b.0].violation)
-                    .then(a.0.cmp(&b.0))
-            });
-        } else {
-            members.sort_by(|a, b| b.1.crowding.total_cmp(&a.1.crowding).then(a.0.cmp(&b.0)));
-        }
+        members.sort_by(|a, b| b.1.crowding.total_cmp(&a.1.crowding).then(a.0.cmp(&b.0)));
         let room = keep - chosen.len();
         chosen.extend(members.into_iter().take(room));
     }
@@ -404,6 +448,24 @@ mod tests {
         assert!(!constrained_dominates(&i1, &f));
         assert!(constrained_dominates(&i1, &i2));
         assert!(constrained_dominates(&f, &g));
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        /// Peeling equals the fast non-dominated sort, feasible and infeasible alike.
+        #[test]
+        fn peeled_fronts_equal_the_sort(seed in 0u64..u64::MAX, n in 0usize..60, m in 1usize..4) {
+            let mut g = SplitMix64::new(seed);
+            let e: Vec<Evaluation> = (0..n)
+                .map(|_| {
+                    let o: Vec<f64> = (0..m).map(|_| (g.uniform() * 5.0).floor()).collect();
+                    let v = if g.uniform() < 0.3 { (g.uniform() * 3.0).floor() + 1.0 } else { 0.0 };
+                    eval(&o, v)
+                })
+                .collect();
+            let refs: Vec<&Evaluation> = e.iter().collect();
+            proptest::prop_assert_eq!(fronts(&refs), non_dominated_sort(&refs));
+        }
     }
 
     #[test]
