@@ -133,9 +133,15 @@ struct Standing {
 /// [`non_dominated_sort`] (a test checks it); feasible candidates with a NaN objective come
 /// last, in one front.
 pub fn fronts(evals: &[&Evaluation]) -> Vec<Vec<usize>> {
+    fronts_until(evals, usize::MAX)
+}
+
+/// [`fronts`] until they hold at least `count` candidates (the rest is not sorted).
+fn fronts_until(evals: &[&Evaluation], count: usize) -> Vec<Vec<usize>> {
+    let mut taken = 0usize;
     let mut remaining: Vec<usize> = (0..evals.len()).filter(|&i| evals[i].feasible()).collect();
     let mut out = Vec::new();
-    while !remaining.is_empty() {
+    while !remaining.is_empty() && taken < count {
         let objs: Vec<&[f64]> = remaining
             .iter()
             .map(|&i| evals[i].objectives.as_slice())
@@ -156,8 +162,12 @@ pub fn fronts(evals: &[&Evaluation]) -> Vec<Vec<usize>> {
                 keep.push(i);
             }
         }
+        taken += front.len();
         out.push(front);
         remaining = keep;
+    }
+    if taken >= count {
+        return out;
     }
     let mut infeasible: Vec<usize> = (0..evals.len()).filter(|&i| !evals[i].feasible()).collect();
     infeasible.sort_by(|&a, &b| {
@@ -184,7 +194,7 @@ pub fn fronts(evals: &[&Evaluation]) -> Vec<Vec<usize>> {
 /// their standings. The selection of NSGA-II's next population.
 fn select(evals: &[&Evaluation], keep: usize) -> Vec<(usize, Standing)> {
     let mut chosen = Vec::with_capacity(keep);
-    for (rank, front) in fronts(evals).into_iter().enumerate() {
+    for (rank, front) in fronts_until(evals, keep).into_iter().enumerate() {
         if chosen.len() >= keep {
             break;
         }
