@@ -122,7 +122,7 @@ fn front_rows_are_reproduced_by_their_walk_files_and_jobs_do_not_matter() {
         assert!(rel(got, energy) < 1e-9, "energy {got} vs {energy}");
         let pattern = walkspec_gait::plan(&walkspec_model::Biped::huang1999(), &walk).unwrap();
         let got: f64 = row[col("margin")].parse().unwrap();
-        assert!(rel(got, pattern.search().margin.overall) < 1e-9);
+        assert!(rel(got, pattern.search().steady.overall) < 1e-9);
     }
 }
 

@@ -47,11 +47,11 @@ impl Outcome {
 }
 
 /// The figures of a walk from its pattern and specifications: the planned margin (walk's
-/// rule, whole walk), then per kind the larger leg's steady peak torque, speed, power and RMS
+/// rule, steady steps), then per kind the larger leg's steady peak torque, speed, power and RMS
 /// torque, then the mechanical energy per metre (see [`crate::FIGURES`]).
 pub fn figures(pattern: &Pattern, specs: &Specs) -> [f64; N_FIGURES] {
     let mut f = [0.0; N_FIGURES];
-    f[0] = pattern.search().margin.overall;
+    f[0] = pattern.search().steady.overall;
     let s = &specs.steady;
     let worst = |kind: JointKind, get: &dyn Fn(&JointSpec) -> f64| {
         let [r, l] = kind.joints().map(|j| get(&s[j.index()]));

@@ -12,7 +12,8 @@ use crate::ExploreError;
 /// kind they are the larger of the two legs' figures over the steady steps (as
 /// `walkspec specs` reports them).
 pub const FIGURES: [&str; 14] = [
-    // [m] The planned ZMP stability margin under the walk's rule, whole walk.
+    // [m] The planned ZMP stability margin under the walk's rule over the steady steps (the
+    // objective of the (x_sd, x_ed) search; `margin_steady` of sweep.csv).
     "margin",
     // [N m]
     "peak_torque_hip",

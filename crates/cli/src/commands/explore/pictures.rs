@@ -55,6 +55,7 @@ fn png_encoder(out: &mut Vec<u8>, size: (u32, u32)) -> Result<png::Writer<&mut V
     let mut e = png::Encoder::new(out, size.0, size.1);
     e.set_color(png::ColorType::Rgb);
     e.set_depth(png::BitDepth::Eight);
+    e.set_compression(png::Compression::Best);
     e.write_header().map_err(err)
 }
 
@@ -134,6 +135,7 @@ fn scatter<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, ex: &Exploration) 
             .configure_mesh()
             .x_labels(4)
             .y_labels(4)
+            .max_light_lines(0)
             .x_desc(name(col))
             .y_desc(name(row))
             .label_style(("sans-serif", 11))
@@ -184,7 +186,7 @@ fn parallel<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, ex: &Exploration)
         )
         .margin(20)
         .x_label_area_size(50)
-        .build_cartesian_2d(-0.3..(n as f64 - 0.7), -0.08..1.08)
+        .build_cartesian_2d(-0.3..(n as f64 - 0.4), -0.16..1.08)
         .map_err(err)?;
     for (a, ((name, _), r)) in axes.iter().zip(&ranges).enumerate() {
         let x = a as f64;
@@ -193,7 +195,7 @@ fn parallel<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, ex: &Exploration)
             .map_err(err)?;
         for (y, text) in [
             (1.04, crate::tables::sig(r.1)),
-            (-0.05, crate::tables::sig(r.0)),
+            (-0.03, crate::tables::sig(r.0)),
         ] {
             chart
                 .draw_series([Text::new(text, (x - 0.1, y), ("sans-serif", 12))])
