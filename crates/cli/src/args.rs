@@ -138,6 +138,13 @@ pub(crate) enum SlurmCommand {
     /// submits both jobs and prints their ids; `bash DIR/submit.sh --missing` submits only the
     /// tasks whose shard file is absent, and a new merge job.
     Sweep(SlurmSweepArgs),
+    /// Job scripts for an exploration on a Slurm cluster: its islands sharded over a job
+    /// array (`explore --shard`), then a merge job that simulates the front.
+    ///
+    /// Writes DIR/submit.sh, DIR/task.sh, DIR/merge.sh and DIR/logs/. `bash DIR/submit.sh`
+    /// submits both jobs and prints their ids; `bash DIR/submit.sh --missing` submits only the
+    /// tasks that did not finish (their journalled batches are kept), and a new merge job.
+    Explore(SlurmExploreArgs),
 }
 
 /// Options of `slurm sweep`.
@@ -145,10 +152,39 @@ pub(crate) enum SlurmCommand {
 pub(crate) struct SlurmSweepArgs {
     #[command(flatten)]
     pub(crate) inputs: SweepInputs,
+    #[command(flatten)]
+    pub(crate) slurm: SlurmOptions,
+}
+
+/// Options of `slurm explore`.
+#[derive(Debug, Args)]
+pub(crate) struct SlurmExploreArgs {
+    /// Space file (RON), as for `explore`; its `screen.islands` must be at least --tasks.
+    #[arg(long, value_name = "SPACE.ron")]
+    pub(crate) space: PathBuf,
+    /// Robot (RON or URDF), as for `explore`.
+    #[arg(long, value_name = "ROBOT.ron|.urdf")]
+    pub(crate) robot: Option<PathBuf>,
+    /// Ground (RON), as for `explore`.
+    #[arg(long, value_name = "GROUND.ron")]
+    pub(crate) ground: Option<PathBuf>,
+    /// Simulation settings (RON), as for `explore`.
+    #[arg(long, value_name = "SIM.ron")]
+    pub(crate) sim: Option<PathBuf>,
+    /// Motor catalogue (RON), as for `explore`.
+    #[arg(long, value_name = "MOTORS.ron")]
+    pub(crate) motors: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) slurm: SlurmOptions,
+}
+
+/// The Slurm options shared by `slurm sweep` and `slurm explore`.
+#[derive(Debug, Args)]
+pub(crate) struct SlurmOptions {
     /// Number of array tasks (shards) [count, >= 1].
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub(crate) tasks: u32,
-    /// Output directory of the run (scripts, logs, shards and the merged sweep.csv); on a
+    /// Output directory of the run (scripts, logs, shards and the merged results); on a
     /// cluster, a shared file system every node sees.
     #[arg(long, value_name = "DIR")]
     pub(crate) out: PathBuf,
@@ -158,7 +194,8 @@ pub(crate) struct SlurmSweepArgs {
     /// Time limit of each task (`sbatch --time`, e.g. 00:30:00). Default: the partition's.
     #[arg(long, value_name = "TIME")]
     pub(crate) time: Option<String>,
-    /// CPUs of each task [count, >= 1]: the sweep's worker threads in that task.
+    /// CPUs of each task [count, >= 1]: its worker threads (for explore also the merge
+    /// job's, which simulates the front).
     #[arg(long, value_name = "C", default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..))]
     pub(crate) cpus_per_task: u16,
     /// Extra `#SBATCH` lines for both jobs, e.g. `--sbatch "--account=lab"` (repeatable).

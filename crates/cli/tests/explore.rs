@@ -216,3 +216,44 @@ fn bad_spaces_exit_2_naming_the_field_and_hopeless_ones_exit_1() {
         "{stderr}"
     );
 }
+
+#[test]
+fn sharded_islands_merge_into_the_one_machine_files() {
+    let space_text = SMALL.replace(
+        "screen: (initial: 8, population: 4, generations: 1)",
+        "screen: (initial: 6, population: 4, generations: 1, islands: 3)",
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    let space = tmp.path().join("space.ron");
+    std::fs::write(&space, space_text).unwrap();
+    let whole = tmp.path().join("whole");
+    explore(&space, &whole, "2").success();
+
+    let dir = tmp.path().join("sharded");
+    let shard = |k: &str| {
+        bin()
+            .args(["explore", "--jobs", "1", "--shard", k, "--space"])
+            .arg(&space)
+            .arg("--out")
+            .arg(&dir)
+            .assert()
+    };
+    shard("2/2").success();
+    // One shard missing: merge names it.
+    let out = bin().arg("merge").arg(&dir).assert().code(1);
+    let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+    assert!(stderr.contains("missing shards 1 of 2"), "{stderr}");
+    shard("1/2").success();
+    bin().arg("merge").arg(&dir).assert().success();
+    let strip = |files: Vec<(String, Vec<u8>)>| -> Vec<(String, Vec<u8>)> {
+        files
+            .into_iter()
+            .filter(|(n, _)| n != "explore.inputs.ron")
+            .collect()
+    };
+    assert_eq!(strip(outputs(&dir)), outputs(&whole));
+    // More shards than islands is a usage error.
+    let out = shard("1/4").code(2);
+    let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+    assert!(stderr.contains("screen.islands"), "{stderr}");
+}

@@ -18,9 +18,9 @@ struct ShardFile {
     failed: usize,
 }
 
-/// `(K, N)` of a file name `sweep.K-of-N.csv`.
-fn shard_of(name: &str) -> Option<(usize, usize)> {
-    let middle = name.strip_prefix("sweep.")?.strip_suffix(".csv")?;
+/// `(K, N)` of a file name `PREFIXK-of-NSUFFIX` (`sweep.2-of-4.csv`, `explore.2-of-4.done`).
+pub(crate) fn shard_of(name: &str, prefix: &str, suffix: &str) -> Option<(usize, usize)> {
+    let middle = name.strip_prefix(prefix)?.strip_suffix(suffix)?;
     let (k, n) = middle.split_once("-of-")?;
     let (k, n) = (k.parse().ok()?, n.parse().ok()?);
     (k >= 1 && k <= n).then_some((k, n))
@@ -77,6 +77,13 @@ fn read_shard(path: &Path) -> CliResult<ShardFile> {
 
 /// Runs the command.
 pub(crate) fn run(args: &MergeArgs, stdout: &mut dyn Write) -> CliResult<()> {
+    if args
+        .dir
+        .join(crate::commands::explore::INPUTS_FILE)
+        .exists()
+    {
+        return crate::commands::explore::merge(&args.dir, stdout);
+    }
     let dir = args.dir.join(SHARDS);
     let shown = dir.display();
     let entries = std::fs::read_dir(&dir).map_err(|e| {
@@ -89,7 +96,7 @@ pub(crate) fn run(args: &MergeArgs, stdout: &mut dyn Write) -> CliResult<()> {
     let mut found: BTreeMap<usize, BTreeMap<usize, std::path::PathBuf>> = BTreeMap::new();
     for entry in entries.flatten() {
         let name = entry.file_name();
-        if let Some((k, n)) = name.to_str().and_then(shard_of) {
+        if let Some((k, n)) = name.to_str().and_then(|n| shard_of(n, "sweep.", ".csv")) {
             found.entry(n).or_default().insert(k, entry.path());
         }
     }
@@ -187,10 +194,15 @@ mod tests {
 
     #[test]
     fn shard_names() {
-        assert_eq!(shard_of("sweep.2-of-4.csv"), Some((2, 4)));
-        assert_eq!(shard_of("sweep.5-of-4.csv"), None);
-        assert_eq!(shard_of("sweep.0-of-4.csv"), None);
-        assert_eq!(shard_of(".sweep.2-of-4.csv.tmp-12"), None);
-        assert_eq!(shard_of("sweep.csv"), None);
+        let of = |n| shard_of(n, "sweep.", ".csv");
+        assert_eq!(of("sweep.2-of-4.csv"), Some((2, 4)));
+        assert_eq!(of("sweep.5-of-4.csv"), None);
+        assert_eq!(of("sweep.0-of-4.csv"), None);
+        assert_eq!(of(".sweep.2-of-4.csv.tmp-12"), None);
+        assert_eq!(of("sweep.csv"), None);
+        assert_eq!(
+            shard_of("explore.3-of-4.done", "explore.", ".done"),
+            Some((3, 4))
+        );
     }
 }

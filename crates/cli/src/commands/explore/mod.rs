@@ -2,18 +2,112 @@
 //! stability against actuator demand (walkspec-explore), with a progress bar, resumable.
 
 use std::io::Write;
+use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use walkspec_explore::{DirJournal, ExploreError, Options, Space, explore, files};
 use walkspec_pipeline::Inputs;
 
 use crate::args::ExploreArgs;
+use crate::commands::sweep::SHARDS;
 use crate::error::{CliError, CliResult};
 use crate::input::load;
 use crate::output::{OutFile, write_all};
 use crate::tables::{aligned_table, sig};
 
 mod pictures;
+
+/// The inputs of a sharded exploration, recorded in DIR by every shard (absolute paths) so
+/// that `walkspec merge DIR` reruns the exploration from the journal with the same inputs.
+pub(crate) const INPUTS_FILE: &str = "explore.inputs.ron";
+
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RecordedInputs {
+    space: PathBuf,
+    robot: Option<PathBuf>,
+    ground: Option<PathBuf>,
+    sim: Option<PathBuf>,
+    motors: Option<PathBuf>,
+}
+
+/// The marker a finished shard writes: `DIR/shards/explore.K-of-N.done`.
+pub(crate) fn done_marker(k: usize, n: usize) -> String {
+    format!("explore.{k}-of-{n}.done")
+}
+
+/// [`done_marker`] for shell scripts, with `$k` for the shard number.
+pub(crate) fn done_marker_pattern(n: usize) -> String {
+    format!("explore.$k-of-{n}.done")
+}
+
+fn absolute(path: &Path, what: &str) -> CliResult<PathBuf> {
+    std::fs::canonicalize(path)
+        .map_err(|e| CliError::input(format!("{what} `{}`: {e}", path.display())))
+}
+
+/// `walkspec merge DIR` of a sharded exploration: every shard's marker must be there (else
+/// exit 1 naming the missing ones); then the exploration runs again with the recorded inputs,
+/// reads every screened batch from DIR/journal, simulates the front and writes the files of
+/// the one-machine run.
+pub(crate) fn merge(dir: &Path, stdout: &mut dyn Write) -> CliResult<()> {
+    let inputs_path = dir.join(INPUTS_FILE);
+    let recorded: RecordedInputs = load("exploration inputs", &inputs_path, |t| {
+        ron::from_str::<RecordedInputs>(t).map_err(|e| e.to_string())
+    })?;
+    let shards = dir.join(SHARDS);
+    let mut counts = std::collections::BTreeMap::<usize, Vec<usize>>::new();
+    for entry in std::fs::read_dir(&shards)
+        .map_err(|e| CliError::failed(format!("cannot read `{}`: {e}", shards.display())))?
+        .flatten()
+    {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if let Some((k, n)) = crate::commands::merge::shard_of(&name, "explore.", ".done") {
+            counts.entry(n).or_default().push(k);
+        }
+    }
+    let (count, found) = match counts.len() {
+        0 => {
+            return Err(CliError::failed(format!(
+                "no finished explore shards (`explore.K-of-N.done`) in `{}`",
+                shards.display()
+            )));
+        }
+        1 => counts.into_iter().next().unwrap_or_default(),
+        _ => {
+            return Err(CliError::input(format!(
+                "`{}` holds explore shards of runs with different shard counts: keep one run's files",
+                shards.display()
+            )));
+        }
+    };
+    let missing: Vec<String> = (1..=count)
+        .filter(|k| !found.contains(k))
+        .map(|k| k.to_string())
+        .collect();
+    if !missing.is_empty() {
+        return Err(CliError::failed(format!(
+            "missing shards {} of {count} in `{}` (`bash {} --missing` reruns them)",
+            missing.join(", "),
+            shards.display(),
+            dir.join("submit.sh").display()
+        )));
+    }
+    let _ = writeln!(stdout, "merging {count} explore shards");
+    let args = ExploreArgs {
+        space: recorded.space,
+        robot: recorded.robot,
+        ground: recorded.ground,
+        sim: recorded.sim,
+        motors: recorded.motors,
+        out: crate::args::OutDir {
+            out: dir.to_path_buf(),
+        },
+        jobs: None,
+        shard: None,
+    };
+    run(&args, stdout)
+}
 
 /// FNV-1a over the texts that make a run: a journal is only reused by the same run.
 fn fingerprint(parts: &[&str]) -> u64 {
@@ -72,6 +166,14 @@ pub(crate) fn run(args: &ExploreArgs, stdout: &mut dyn Write) -> CliResult<()> {
     ]);
     crate::output::prepare_dir(&args.out.out)?;
     let mut journal = DirJournal::new(&args.out.out, fp);
+    if let Some(s) = args.shard
+        && s.count > space.screen.islands
+    {
+        return Err(CliError::input(format!(
+            "--shard {}/{}: the space has {} island(s) (screen.islands) and shards split islands: set screen.islands >= {}",
+            s.index, s.count, space.screen.islands, s.count
+        )));
+    }
     let islands = args.shard.map(|s| {
         (0..space.screen.islands)
             .filter(|&i| s.holds(i))
@@ -108,6 +210,32 @@ pub(crate) fn run(args: &ExploreArgs, stdout: &mut dyn Write) -> CliResult<()> {
         .filter(|r| r.stage != walkspec_explore::Stage::Simulated)
         .count();
     if let Some(shard) = args.shard {
+        let abs = |p: &Option<PathBuf>, what: &str| -> CliResult<Option<PathBuf>> {
+            p.as_deref().map(|p| absolute(p, what)).transpose()
+        };
+        let recorded = RecordedInputs {
+            space: absolute(&args.space, "space file")?,
+            robot: abs(&args.robot, "robot file")?,
+            ground: abs(&args.ground, "ground file")?,
+            sim: abs(&args.sim, "simulation settings")?,
+            motors: abs(&args.motors, "motors file")?,
+        };
+        let text = ron::ser::to_string_pretty(&recorded, ron::ser::PrettyConfig::default())
+            .map_err(|e| CliError::failed(format!("cannot record the inputs: {e}")))?;
+        write_all(
+            &args.out.out,
+            vec![OutFile {
+                name: INPUTS_FILE.into(),
+                bytes: text.into_bytes(),
+            }],
+        )?;
+        write_all(
+            &args.out.out.join(SHARDS),
+            vec![OutFile {
+                name: done_marker(shard.index, shard.count),
+                bytes: format!("{:?}\n", options.islands.as_deref().unwrap_or(&[])).into_bytes(),
+            }],
+        )?;
         let _ = writeln!(
             stdout,
             "shard {}/{}: screened {} islands ({screened} walks) into {}",
