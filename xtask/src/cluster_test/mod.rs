@@ -1,4 +1,4 @@
-//! `cargo xtask cluster-test`: walkspec's Slurm sweep on a real (one-node, localhost) Slurm
+//! `cargo xtask cluster-test`: walkspec's Slurm sweep and exploration on a real (one-node, localhost) Slurm
 //! cluster. Installs Debian's `slurm-wlm` and `munge` if absent, starts `munged`, `slurmctld`
 //! and `slurmd` with a private key and configuration under `target/cluster-test/`, checks the
 //! cluster with a plain array plus an `afterok` job, then
@@ -11,6 +11,9 @@
 //!    `walkspec merge` fails naming shard 2, no shard 2 file exists; `submit.sh --missing`
 //!    cancels the stale merge job, reruns task 2 alone and merges, and that `sweep.csv` must
 //!    again be the local one byte for byte,
+//! 4. runs a small exploration (one island per task) locally and as `walkspec slurm explore`
+//!    (islands screened by the array, the front simulated by the merge job) and compares
+//!    `front.csv`, `all.csv` and every walk file byte for byte,
 //!
 //! and stops the daemons it started, by their pids, also on failure.
 
@@ -289,14 +292,92 @@ pub(crate) fn run(root: &Path, opts: &ClusterTest) -> anyhow::Result<()> {
         same_bytes(&expected_bytes, &expected, &out2.join("sweep.csv"))
     })?;
 
+    // Run 3: an exploration, its islands sharded over the array, the front simulated by the
+    // merge job.
+    let space = base.join("space.ron");
+    fs::write(&space, explore_space(opts.tasks))?;
+    let local_ex = base.join("local-explore");
+    let out3 = base.join("slurm-explore");
+    for dir in [&local_ex, &out3] {
+        if dir.exists() {
+            fs::remove_dir_all(dir).with_context(|| format!("removing {}", dir.display()))?;
+        }
+    }
+    t.step("local exploration (walkspec explore)", || {
+        output(
+            Command::new(&bin)
+                .args(["explore", "--space"])
+                .arg(&space)
+                .arg("--out")
+                .arg(&local_ex),
+            "walkspec explore",
+        )
+    })?;
+    t.step("run 3: walkspec slurm explore", || {
+        output(
+            Command::new(&bin)
+                .args(["slurm", "explore", "--space"])
+                .arg(rel(root, &space))
+                .arg("--tasks")
+                .arg(opts.tasks.to_string())
+                .arg("--out")
+                .arg(rel(root, &out3))
+                .args(["--cpus-per-task", "1", "--partition", PARTITION])
+                .current_dir(root),
+            "walkspec slurm explore",
+        )
+    })?;
+    let jobs4 = t.step("run 3: submit.sh", || submit(&cluster, &out3, &[]))?;
+    t.step("run 3: array and merge jobs ran", || {
+        let stuck = cluster.wait_jobs(&jobs4.ids(), timeout)?;
+        if !stuck.is_empty() {
+            bail!(
+                "jobs {} will never run: an array task failed\n{}",
+                stuck.join(","),
+                job_report(&cluster, &jobs4, &out3)
+            );
+        }
+        expect_completed(&cluster, &jobs4, opts.tasks, &out3)
+    })?;
+    let compared = t.step(
+        "run 3: front.csv, all.csv and walks/ equal the local run",
+        || {
+            let mut names = vec!["front.csv".to_string(), "all.csv".to_string()];
+            let mut walks: Vec<String> = fs::read_dir(local_ex.join("walks"))?
+                .flatten()
+                .map(|e| format!("walks/{}", e.file_name().to_string_lossy()))
+                .collect();
+            walks.sort();
+            names.extend(walks);
+            for name in &names {
+                let want = local_ex.join(name);
+                let bytes =
+                    fs::read(&want).with_context(|| format!("reading {}", want.display()))?;
+                same_bytes(&bytes, &want, &out3.join(name))?;
+            }
+            Ok(names.len())
+        },
+    )?;
+
     drop(cluster);
     summary(&t, started);
     eprintln!(
         "cluster-test: passed: {points} sweep points in {} array tasks, sweep.csv identical to \
-         the local run twice (all tasks; task 2 cancelled and resubmitted with --missing)",
-        opts.tasks
+         the local run twice (all tasks; task 2 cancelled and resubmitted with --missing); an \
+         exploration of {} islands in {} tasks, {compared} files identical to the local run",
+        opts.tasks, opts.tasks, opts.tasks
     );
     Ok(())
+}
+
+/// A small exploration with one island per array task (about a second of screening each).
+fn explore_space(islands: usize) -> String {
+    format!(
+        "(\n    name: \"cluster\",\n    seed: 5,\n    parameters: {{\"T_c\": (0.85, 1.0), \"H_hmax\": (0.76, 0.79)}},\n    \
+         objectives: [\"max margin\", \"min peak_torque_knee\"],\n    \
+         screen: (initial: 8, population: 4, generations: 1, islands: {islands}),\n    \
+         front: (simulate: 3, require_walked: false),\n)\n"
+    )
 }
 
 /// The array and merge job ids printed by `submit.sh`.
