@@ -511,7 +511,7 @@ fn nothing_feasible(records: &[Record], limits: &Limits, require_walked: bool) -
             not_walked,
         ));
     }
-    all.sort_by(|a, b| b.1.cmp(&a.1));
+    all.sort_by_key(|c| std::cmp::Reverse(c.1));
     let (constraint, removed) = all[0].clone();
     let others: Vec<String> = all[1..]
         .iter()
