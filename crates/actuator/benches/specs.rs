@@ -52,6 +52,9 @@ fn motor(rated: f64, peak: f64) -> Motor {
             max: 160.0,
         }),
         gear_peak_torque: None,
+        torque_constant: None,
+        winding_resistance: None,
+        mass: None,
     }
 }
 

@@ -89,6 +89,16 @@ pub enum ActuatorError {
         /// The allowed range, in words.
         allowed: String,
     },
+    /// A motor lacks an optional field a computation needs.
+    #[error("motor `{motor}` has no `{field}`: {needed_for} needs it (add it to the motor file)")]
+    MissingMotorField {
+        /// The motor's name.
+        motor: String,
+        /// The missing field, e.g. `torque_constant`.
+        field: &'static str,
+        /// What needs it, e.g. `the electrical energy`.
+        needed_for: &'static str,
+    },
     /// Two motors of one catalogue share a name.
     #[error(
         "motor name `{name}` appears at motors[{first}] and motors[{second}]: names must be unique"

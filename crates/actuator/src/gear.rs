@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::ActuatorError;
 use crate::drive::gear_load;
+use crate::energy::sig;
 use crate::motor::Motor;
 use crate::series::{JointSeries, trapezoid_weight, window_indices};
 
@@ -94,6 +95,57 @@ impl GearRange {
             GearRange::Feasible { min, max, .. } => Some((min, max)),
             GearRange::Empty { .. } => None,
         }
+    }
+
+    /// Why the range is empty, in words: which limit fails, where and by how much (numbers
+    /// to four significant figures); `None` when feasible. The one wording of the CLI
+    /// (`walkspec gears`, `walkspec fit`) and the explorer.
+    pub fn empty_reason(&self) -> Option<String> {
+        let GearRange::Empty {
+            limit,
+            time,
+            ratio,
+            factor,
+            excess,
+            needed,
+        } = self
+        else {
+            return None;
+        };
+        Some(match limit {
+            Limit::Envelope => format!(
+                "torque-speed envelope exceeded at t = {} s even at the best ratio {}: peak torque and no-load speed would need x{} ({} N m short on the motor shaft)",
+                sig(*time),
+                sig(*ratio),
+                sig(*factor),
+                sig(*excess)
+            ),
+            Limit::Thermal => format!(
+                "thermal limit: RMS motor torque {}x the rated torque at the coolest ratio {} ({} N m over), worst at t = {} s",
+                sig(*factor),
+                sig(*ratio),
+                sig(*excess),
+                sig(*time)
+            ),
+            Limit::Gearbox => {
+                let need = needed.map_or_else(String::new, |(a, b)| {
+                    format!("needs a ratio in [{}, {}], ", sig(a), sig(b))
+                });
+                format!(
+                    "gearbox: {need}the nearest available is {} (x{} away; {} N m short there at t = {} s)",
+                    sig(*ratio),
+                    sig(*factor),
+                    sig(*excess),
+                    sig(*time)
+                )
+            }
+            Limit::GearTorque => format!(
+                "gearbox torque: the joint needs {} N m at t = {} s, x{} the gearbox's repeated peak torque, whatever the ratio",
+                sig(*excess + (*excess / (*factor - 1.0))),
+                sig(*time),
+                sig(*factor)
+            ),
+        })
     }
 }
 

@@ -14,6 +14,10 @@
 //! - [`Drive`]: a motor behind one ratio seen from the joint, the same model the other way
 //!   round: the joint torques it can give at a speed and acceleration (for torque-limited
 //!   simulations).
+//! - [`electrical_energy`]: the energy a motor behind a ratio draws from its supply (copper
+//!   loss from the torque constant and winding resistance, plus mechanical power, with or
+//!   without [`Regeneration`]); [`fit_motor`]: whether one motor at one ratio fits a group of
+//!   joints (a robot's two knees), the ratio range and the energy at the coolest ratio.
 //!
 //! ```
 //! use walkspec_actuator::{GearRange, JointSeries, Motor, RatioLimits, gear_range, joint_spec};
@@ -34,6 +38,9 @@
 //!     gear_efficiency: 0.8,
 //!     gear_ratios: Some(RatioLimits { min: 50.0, max: 160.0 }),
 //!     gear_peak_torque: None,
+//!     torque_constant: None,
+//!     winding_resistance: None,
+//!     mass: None,
 //! };
 //! // Thermal: 20 / (0.8 n) <= 0.2 needs n >= 125; the gearboxes stop at 160.
 //! let range = gear_range(&motor, &s, (0.0, 1.0))?.range().unwrap();
@@ -42,6 +49,7 @@
 //! ```
 
 mod drive;
+mod energy;
 mod error;
 mod gear;
 mod motor;
@@ -49,6 +57,9 @@ mod series;
 mod spec;
 
 pub use drive::Drive;
+pub use energy::{
+    ElectricalEnergy, Fit, NoFit, Regeneration, electrical_constants, electrical_energy, fit_motor,
+};
 pub use error::ActuatorError;
 pub use gear::{Bound, GearRange, Limit, RatioCheck, check_ratio, gear_range};
 pub use motor::{Motor, RatioLimits, load_motors_ron};

@@ -46,6 +46,19 @@ pub struct Motor {
     /// exceed it, whatever the ratio. > 0.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gear_peak_torque: Option<f64>,
+    /// [N m/A] Torque constant k_t: motor torque per ampere of winding current (in SI units
+    /// also the back-EMF constant in V s/rad), > 0, if known. Needed for the electrical
+    /// energy ([`crate::electrical_energy`]), not for the gear range.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque_constant: Option<f64>,
+    /// [ohm] Terminal (winding) resistance R, phase to phase, > 0, if known: the copper loss
+    /// is `i^2 R` with `i = tau_m / k_t`. Needed for the electrical energy.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub winding_resistance: Option<f64>,
+    /// [kg] Mass of the motor (the gearbox's only where the catalogue entry says so), > 0, if
+    /// known: `walkspec fit` lists the lightest fitting motors first.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f64>,
 }
 
 impl Motor {
@@ -124,6 +137,25 @@ impl Motor {
             && !positive(t)
         {
             return bad("gear_peak_torque", t, "finite and > 0 N m".into());
+        }
+        for (field, value, allowed) in [
+            (
+                "torque_constant",
+                self.torque_constant,
+                "finite and > 0 N m/A",
+            ),
+            (
+                "winding_resistance",
+                self.winding_resistance,
+                "finite and > 0 ohm",
+            ),
+            ("mass", self.mass, "finite and > 0 kg"),
+        ] {
+            if let Some(x) = value
+                && !positive(x)
+            {
+                return bad(field, x, allowed.into());
+            }
         }
         if let Some(limits) = self.gear_ratios {
             if !positive(limits.min) {

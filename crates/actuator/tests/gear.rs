@@ -26,6 +26,9 @@ fn motor(rated: f64, peak: f64, no_load: f64, inertia: f64, eta: f64) -> Motor {
         gear_efficiency: eta,
         gear_ratios: None,
         gear_peak_torque: None,
+        torque_constant: None,
+        winding_resistance: None,
+        mass: None,
     }
 }
 
@@ -98,6 +101,9 @@ fn constant_torque_hold() {
             max: 160.0,
         }),
         gear_peak_torque: None,
+        torque_constant: None,
+        winding_resistance: None,
+        mass: None,
         ..m
     };
     let GearRange::Feasible {
@@ -370,6 +376,9 @@ fn empty_gearbox_on_either_side() {
             max: 100.0,
         }),
         gear_peak_torque: None,
+        torque_constant: None,
+        winding_resistance: None,
+        mass: None,
         ..motor(0.2, 2.0, 800.0, 1e-5, 0.8)
     };
     let GearRange::Empty {
@@ -404,6 +413,9 @@ fn empty_gearbox_on_either_side() {
             max: 160.0,
         }),
         gear_peak_torque: None,
+        torque_constant: None,
+        winding_resistance: None,
+        mass: None,
         ..motor(0.2, 2.0, 800.0, 1e-5, 0.8)
     };
     let GearRange::Empty {
@@ -443,6 +455,9 @@ fn empty_gear_torque_whatever_the_ratio() {
     );
     let within = Motor {
         gear_peak_torque: Some(40.0),
+        torque_constant: None,
+        winding_resistance: None,
+        mass: None,
         ..free.clone()
     };
     assert_eq!(
@@ -452,6 +467,9 @@ fn empty_gear_torque_whatever_the_ratio() {
     );
     let m = Motor {
         gear_peak_torque: Some(30.0),
+        torque_constant: None,
+        winding_resistance: None,
+        mass: None,
         ..free
     };
     let GearRange::Empty {

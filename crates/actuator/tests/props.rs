@@ -106,6 +106,9 @@ fn fitting_motor(s: &Series, n0: f64, f: (f64, f64, f64), gear: Option<(f64, f64
         gear_efficiency: 0.75,
         gear_ratios: None,
         gear_peak_torque: None,
+        torque_constant: None,
+        winding_resistance: None,
+        mass: None,
     };
     let w_max = s.speed.iter().fold(0.0f64, |a, w| a.max(w.abs())).max(1e-3);
     m.no_load_speed = n0 * w_max * f.0;
@@ -171,6 +174,9 @@ proptest! {
             gear_efficiency: 0.7,
             gear_ratios: gear.map(|(lo, f)| RatioLimits { min: lo, max: lo * f }),
             gear_peak_torque: None,
+            torque_constant: None,
+            winding_resistance: None,
+            mass: None,
         };
         match gear_range(&m, &s.view(), s.window()).unwrap() {
             GearRange::Empty { factor, ratio, .. } => {

@@ -138,6 +138,9 @@ fn motor_round_trips_through_ron() {
     let none = Motor {
         gear_ratios: None,
         gear_peak_torque: None,
+        torque_constant: None,
+        winding_resistance: None,
+        mass: None,
         ..load_motors_ron(CATALOGUE).unwrap()[0].clone()
     };
     assert_eq!(Motor::from_ron_str(&none.to_ron_string()).unwrap(), none);

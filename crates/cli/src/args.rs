@@ -47,6 +47,15 @@ pub(crate) enum Command {
     /// An empty range names the limit that fails (torque, speed, RMS torque...), where and by
     /// how much. Writes DIR/gears.csv.
     Gears(GearsArgs),
+    /// Which motors of the catalogue fit each joint, lightest first, and the electrical
+    /// energy they draw.
+    ///
+    /// Per joint kind (hip, knee, ankle: both legs, one motor each at one ratio, over the
+    /// steady steps of the simulation or, with --estimate, of the inverse-dynamics
+    /// estimate): the fitting motors with their ratio range, the coolest ratio and the
+    /// electrical energy per metre walked [J/m] there, then the others with the binding
+    /// limit. Writes DIR/fit.csv.
+    Fit(FitArgs),
     /// Run a parameter sweep (same file format as fixtures/sweeps/) in parallel.
     ///
     /// Writes DIR/sweep.csv, one row per point with a `status` and an `error` column. Points
@@ -222,6 +231,26 @@ pub(crate) struct GearsArgs {
     /// [kg m^2] and gear efficiency [-]. Default: the bundled catalogue.
     #[arg(long, value_name = "MOTORS.ron")]
     pub(crate) motors: Option<PathBuf>,
+}
+
+/// Options of `fit`.
+#[derive(Debug, Args)]
+pub(crate) struct FitArgs {
+    #[command(flatten)]
+    pub(crate) sim: SimulateArgs,
+    /// Motor catalogue (RON), as for `gears`; the electrical energy needs each motor's
+    /// torque_constant [N m/A] and winding_resistance [ohm], the order its mass [kg].
+    /// Default: the bundled catalogue.
+    #[arg(long, value_name = "MOTORS.ron")]
+    pub(crate) motors: Option<PathBuf>,
+    /// Use the inverse-dynamics estimate along the plan (no simulation; much faster)
+    /// instead of the simulated torques and motion.
+    #[arg(long)]
+    pub(crate) estimate: bool,
+    /// Let the drives recover the power the joints return, with this efficiency [-] in
+    /// [0, 1]. Default: no regeneration (returned power is lost).
+    #[arg(long, value_name = "EFFICIENCY")]
+    pub(crate) regeneration: Option<f64>,
 }
 
 /// What a sweep runs: the sweep file, the robot, ground and simulation settings of every

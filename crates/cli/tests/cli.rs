@@ -14,7 +14,7 @@ fn help_explains_every_command_and_units() {
     let d = tmp();
     let o = exec(d.path(), &["--help"]);
     assert_eq!(o.code, 0, "{}", o.stderr);
-    for cmd in ["plan", "simulate", "specs", "gears", "sweep", "init"] {
+    for cmd in ["plan", "simulate", "specs", "gears", "fit", "sweep", "init"] {
         assert!(o.stdout.contains(cmd), "--help misses {cmd}: {}", o.stdout);
     }
     let o = exec(d.path(), &["simulate", "--help"]);
@@ -247,6 +247,82 @@ fn bad_motor_files_exit_2_naming_the_motor_and_field() {
     );
     bad("rated_torque: 0.17,", "", "rated_torque");
     check_bad("gears", "motors", "motors", b"[]", "lists no motor");
+    bad(
+        "winding_resistance: Some(1.16)",
+        "winding_resistance: Some(-1.16)",
+        "winding_resistance",
+    );
+    check_bad("fit", "motors", "motors", b"[]", "lists no motor");
+}
+
+/// `walkspec fit --estimate`: per joint kind the fitting motors lightest first, fit.csv with
+/// its header; a motor without electrical data fits without an energy; a bad
+/// `--regeneration` is exit 2 naming it.
+#[test]
+fn fit_lists_the_fitting_motors_lightest_first() {
+    let d = tmp();
+    // The bundled catalogue without the frameless motor's winding resistance.
+    let motors = fixture("motors/catalogue.ron").replacen("winding_resistance: Some(0.4),", "", 1);
+    let path = put(d.path(), "motors.ron", motors.as_bytes());
+    let o = exec(
+        d.path(),
+        &["fit", "--estimate", "--motors", &path, "--out", "o"],
+    );
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    assert!(o.stdout.contains("knee (knee_r and knee_l"), "{}", o.stdout);
+    let csv = std::fs::read_to_string(d.path().join("o/fit.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "joint,motor,mass,fits,min_ratio,max_ratio,ratio,electrical_energy_per_m,reason"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 15, "five motors x three kinds: {csv}");
+    for kind in ["hip", "knee", "ankle"] {
+        let of: Vec<&Vec<&str>> = rows.iter().filter(|r| r[0] == kind).collect();
+        let fitting: Vec<&&Vec<&str>> = of.iter().take_while(|r| r[3] == "true").collect();
+        assert!(
+            of[fitting.len()..]
+                .iter()
+                .all(|r| r[3] == "false" && !r[8].is_empty())
+        );
+        let masses: Vec<f64> = fitting.iter().map(|r| r[2].parse().unwrap()).collect();
+        assert!(
+            masses.windows(2).all(|m| m[0] <= m[1]),
+            "{kind}: {masses:?}"
+        );
+        for r in &fitting {
+            let (lo, hi, n): (f64, f64, f64) = (
+                r[4].parse().unwrap(),
+                r[5].parse().unwrap(),
+                r[6].parse().unwrap(),
+            );
+            assert!(lo <= n && n <= hi, "{r:?}");
+            if r[1] == "frameless-85mm-csg25-class" {
+                assert_eq!((r[7], r[8]), ("", "no winding_resistance"), "{r:?}");
+            } else {
+                assert!(r[7].parse::<f64>().unwrap() > 0.0, "{r:?}");
+            }
+        }
+    }
+    // The knee of the default walk: only the frameless motor fits (docs/cli.md).
+    assert!(
+        rows.iter()
+            .any(|r| r[0] == "knee" && r[1] == "frameless-85mm-csg25-class" && r[3] == "true")
+    );
+    for bad in ["1.5", "-0.1", "NaN"] {
+        let flag = format!("--regeneration={bad}");
+        let o = exec(d.path(), &["fit", "--estimate", &flag, "--out", "p"]);
+        assert_eq!(o.code, 2, "{bad}: {}", o.stderr);
+        assert!(o.stderr.contains("--regeneration"), "{}", o.stderr);
+        assert!(!d.path().join("p").exists());
+    }
+    let o = exec(
+        d.path(),
+        &["fit", "--estimate", "--regeneration", "1", "--out", "q"],
+    );
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    assert!(o.stdout.contains("recovered at 1"), "{}", o.stdout);
 }
 
 #[test]

@@ -14,6 +14,10 @@
 //!    contact events, centre of pressure against the planned ZMP, torques against the
 //!    estimate).
 //!
+//! 5. the energy: [`walk_energy`] (the six joints' mechanical work per metre walked and the
+//!    cost of transport) and [`fits`] (per joint kind, the catalogue's motors that fit and
+//!    the electrical energy per metre they draw).
+//!
 //! Every intermediate is kept in [`Results`]. Beside it: the fast inverse-dynamics
 //! [`estimate`] (no simulation), the torque-driven [`check_actuators`] of chosen motors and
 //! gears, and parameter sweeps ([`SweepSpec`], [`expand`], [`run_sweep`]) run in parallel
@@ -28,6 +32,7 @@
 //! ```
 
 mod check;
+mod energy;
 mod error;
 mod estimate;
 mod run;
@@ -38,6 +43,10 @@ mod tracking;
 mod workspace;
 
 pub use check::{ActuatorCheck, CheckParams, FeedForward, check_actuators, check_actuators_with};
+pub use energy::{
+    KindFit, MotorFit, WalkEnergy, estimated_joint_columns, fits, fits_every_joint,
+    least_electrical_energy_per_m, walk_energy, walked_distance,
+};
 pub use error::{PipelineError, Stage};
 pub use estimate::{Estimate, StateEstimate, estimate, estimate_state};
 pub use run::{Results, run, run_pattern, run_with};

@@ -7,7 +7,7 @@
 
 use serde::Serialize;
 use serde_json::Value;
-use walkspec_actuator::{Bound, GearRange, JointColumns, JointSpec, Limit, gear_range};
+use walkspec_actuator::{Bound, GearRange, JointColumns, JointSpec, gear_range};
 use walkspec_dynamics::SimParams;
 use walkspec_gait::WalkParams;
 use walkspec_model::{JointName, NJ, joint_part};
@@ -211,33 +211,14 @@ fn motor_fit(name: &str, range: &GearRange) -> MotorFit {
                 bound_name(max_set_by)
             ),
         },
-        GearRange::Empty {
-            limit,
-            time,
-            ratio,
-            factor,
-            excess,
-            ..
-        } => {
-            let what = match limit {
-                Limit::Envelope => "the torque-speed envelope",
-                Limit::Thermal => "the thermal (RMS torque) limit",
-                Limit::Gearbox => "the gearbox's ratios",
-                Limit::GearTorque => "the gearbox's peak torque",
-                #[allow(unreachable_patterns)]
-                _ => "a limit",
-            };
-            MotorFit {
-                name: name.to_string(),
-                feasible: false,
-                min_ratio: None,
-                max_ratio: None,
-                best_ratio: None,
-                reason: format!(
-                    "{what} fails at t = {time:.4} s, ratio {ratio:.4}: x{factor:.4} short ({excess:.4} N m)"
-                ),
-            }
-        }
+        GearRange::Empty { .. } => MotorFit {
+            name: name.to_string(),
+            feasible: false,
+            min_ratio: None,
+            max_ratio: None,
+            best_ratio: None,
+            reason: range.empty_reason().unwrap_or_default(),
+        },
         #[allow(unreachable_patterns)]
         other => MotorFit {
             name: name.to_string(),

@@ -32,6 +32,7 @@ pub(crate) fn dispatch(command: Command, stdout: &mut dyn Write) -> CliResult<()
         Command::Simulate(a) => simulate::run(&a, simulate::Stage::Simulate, stdout),
         Command::Specs(a) => simulate::run(&a, simulate::Stage::Specs, stdout),
         Command::Gears(a) => simulate::gears(&a, stdout),
+        Command::Fit(a) => simulate::fit(&a, stdout),
         Command::Sweep(a) => sweep::run(&a, stdout),
         Command::Merge(a) => merge::run(&a, stdout),
         Command::Slurm(c) => slurm::run(&c, stdout),

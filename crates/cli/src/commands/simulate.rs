@@ -4,19 +4,20 @@
 use std::io::Write;
 use walkspec_model::{JointLimit, NJ};
 
-use walkspec_actuator::gear_range;
+use walkspec_actuator::{Regeneration, gear_range};
 use walkspec_model::JointName;
 use walkspec_pipeline::SpecWindow;
 use walkspec_pipeline::{
-    Inputs, Results, WALKED, run as run_pipeline, simulated_joint_columns, walked_values,
+    Inputs, Results, WALKED, WalkEnergy, Workspace, estimate, estimated_joint_columns, fits,
+    run as run_pipeline, simulated_joint_columns, walk_energy, walked_distance, walked_values,
 };
 
-use crate::args::{GearsArgs, SimulateArgs};
+use crate::args::{FitArgs, GearsArgs, SimulateArgs};
 use crate::error::{CliError, CliResult};
 use crate::output::{OutFile, write_all};
 use crate::tables::{
-    GearRow, aligned_table, gears_csv, gears_table, peaks_table, sig, simulation_csv,
-    specs_against_estimate, specs_csv, specs_ron, specs_table,
+    GearRow, aligned_table, fit_csv, fit_table, gears_csv, gears_table, peaks_table, sig,
+    simulation_csv, specs_against_estimate, specs_csv, specs_ron, specs_table,
 };
 
 /// What the command writes besides the simulation.
@@ -158,6 +159,33 @@ fn print_simulation(out: &mut dyn Write, r: &Results) {
     );
 }
 
+/// The six joints' mechanical energy per metre and cost of transport over one window.
+fn print_energy(out: &mut dyn Write, r: &Results, inputs: &Inputs, which: SpecWindow) {
+    match walk_energy(&r.specs, which, &r.pattern, &inputs.robot) {
+        Ok(WalkEnergy {
+            distance,
+            energy_per_m,
+            cost_of_transport,
+            net_energy_per_m,
+            net_cost_of_transport,
+            ..
+        }) => {
+            let _ = writeln!(
+                out,
+                "mechanical energy (the hip advances {} m): positive work of the six joints {} J/m, cost of transport {}; net of the returned work {} J/m, {}",
+                sig(distance),
+                sig(energy_per_m),
+                sig(cost_of_transport),
+                sig(net_energy_per_m),
+                sig(net_cost_of_transport)
+            );
+        }
+        Err(e) => {
+            let _ = writeln!(out, "mechanical energy: not available ({e})");
+        }
+    }
+}
+
 /// `simulate` and `specs`.
 pub(crate) fn run(args: &SimulateArgs, stage: Stage, out: &mut dyn Write) -> CliResult<()> {
     let (inputs, limits) = inputs(args)?;
@@ -191,6 +219,7 @@ pub(crate) fn run(args: &SimulateArgs, stage: Stage, out: &mut dyn Write) -> Cli
             sig(r.steady_window.1)
         );
         let _ = write!(out, "{}", specs_table(&r.specs, SpecWindow::Steady));
+        print_energy(out, &r, &inputs, SpecWindow::Steady);
         let _ = writeln!(
             out,
             "\nover the whole walk, start and stop included ({} .. {} s):",
@@ -198,6 +227,7 @@ pub(crate) fn run(args: &SimulateArgs, stage: Stage, out: &mut dyn Write) -> Cli
             sig(r.whole_window.1)
         );
         let _ = write!(out, "{}", specs_table(&r.specs, SpecWindow::Whole));
+        print_energy(out, &r, &inputs, SpecWindow::Whole);
         if let Some(limits) = &limits {
             let _ = writeln!(
                 out,
@@ -275,6 +305,69 @@ pub(crate) fn gears(args: &GearsArgs, out: &mut dyn Write) -> CliResult<()> {
         vec![OutFile {
             name: "gears.csv".into(),
             bytes: gears_csv(&rows),
+        }],
+    )?;
+    super::print_written(out, &written);
+    Ok(())
+}
+
+/// `fit`.
+pub(crate) fn fit(args: &FitArgs, out: &mut dyn Write) -> CliResult<()> {
+    let (inputs, _) = inputs(&args.sim)?;
+    let motors = super::motors(args.motors.as_deref())?;
+    let regeneration = match args.regeneration {
+        None => Regeneration::Off,
+        Some(efficiency) if (0.0..=1.0).contains(&efficiency) => Regeneration::On { efficiency },
+        Some(efficiency) => {
+            return Err(CliError::input(format!(
+                "--regeneration = {efficiency} is invalid: must be an efficiency in [0, 1]"
+            )));
+        }
+    };
+    let unusable = |e: walkspec_actuator::ActuatorError| {
+        CliError::failed(format!("the joint series are unusable: {e}"))
+    };
+    let (columns, window, pattern, source) = if args.estimate {
+        let pattern = walkspec_gait::plan(&inputs.robot, &inputs.walk)
+            .map_err(|e| CliError::failed(format!("the run failed: planning: {e}")))?;
+        let mut ws = Workspace::new(&inputs);
+        let e = estimate(&mut ws, &inputs, &pattern)
+            .map_err(|e| CliError::failed(format!("the run failed: {e}")))?;
+        let columns = estimated_joint_columns(&pattern, &e).map_err(unusable)?;
+        let window = pattern.steady_window();
+        (
+            columns,
+            window,
+            pattern,
+            "the inverse-dynamics estimate along the plan",
+        )
+    } else {
+        let r = pipeline(&inputs)?;
+        let columns = simulated_joint_columns(&r.simulation).map_err(unusable)?;
+        (columns, r.steady_window, r.pattern, "the simulation")
+    };
+    let distance = walked_distance(&pattern, window);
+    let fits = fits(&motors, &columns, window, distance, regeneration)
+        .map_err(|e| CliError::failed(format!("the motor fit failed: {e}")))?;
+    let regen = match regeneration {
+        Regeneration::On { efficiency } => {
+            format!("returned power recovered at {}", sig(efficiency))
+        }
+        _ => "no regeneration".to_string(),
+    };
+    let _ = writeln!(
+        out,
+        "motors that fit, over the steady steps of {source} ({} .. {} s, the hip advances {} m); electrical energy of the two drives at the coolest ratio, {regen}:",
+        sig(window.0),
+        sig(window.1),
+        sig(distance)
+    );
+    let _ = write!(out, "{}", fit_table(&fits, &motors));
+    let written = write_all(
+        &args.sim.out.out,
+        vec![OutFile {
+            name: "fit.csv".into(),
+            bytes: fit_csv(&fits, &motors),
         }],
     )?;
     super::print_written(out, &written);

@@ -43,56 +43,10 @@ fn limit_name(l: Limit) -> &'static str {
     }
 }
 
-/// Why a range is empty, in words: which limit fails, where and by how much.
+/// Why a range is empty, in words: which limit fails, where and by how much
+/// ([`GearRange::empty_reason`], the wording `walkspec serve` shares).
 pub(crate) fn empty_reason(range: &GearRange) -> Option<String> {
-    let GearRange::Empty {
-        limit,
-        time,
-        ratio,
-        factor,
-        excess,
-        needed,
-    } = range
-    else {
-        return None;
-    };
-    let what = match limit {
-        Limit::Envelope => format!(
-            "torque-speed envelope exceeded at t = {} s even at the best ratio {}: peak torque and no-load speed would need x{} ({} N m short on the motor shaft)",
-            sig(*time),
-            sig(*ratio),
-            sig(*factor),
-            sig(*excess)
-        ),
-        Limit::Thermal => format!(
-            "thermal limit: RMS motor torque {}x the rated torque at the coolest ratio {} ({} N m over), worst at t = {} s",
-            sig(*factor),
-            sig(*ratio),
-            sig(*excess),
-            sig(*time)
-        ),
-        Limit::Gearbox => {
-            let need = needed.map_or_else(String::new, |(a, b)| {
-                format!("needs a ratio in [{}, {}], ", sig(a), sig(b))
-            });
-            format!(
-                "gearbox: {need}the nearest available is {} (x{} away; {} N m short there at t = {} s)",
-                sig(*ratio),
-                sig(*factor),
-                sig(*excess),
-                sig(*time)
-            )
-        }
-        Limit::GearTorque => format!(
-            "gearbox torque: the joint needs {} N m at t = {} s, x{} the gearbox's repeated peak torque, whatever the ratio",
-            sig(*excess + (*excess / (*factor - 1.0))),
-            sig(*time),
-            sig(*factor)
-        ),
-        #[allow(unreachable_patterns)]
-        _ => format!("{range:?}"),
-    };
-    Some(what)
+    range.empty_reason()
 }
 
 /// `gears.csv`: one row per (motor, joint); empty fields where not applicable.
