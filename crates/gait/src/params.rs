@@ -206,6 +206,23 @@ pub struct WalkParams {
     /// rest; a simulation settles on the ground during it), in `[0, 100]`. Default 0.5 s.
     #[serde(default = "default_stand")]
     pub stand: f64,
+    /// [rad] Constant trunk pitch (positive: leaning forward, the sign convention of the
+    /// joint angles), in `[-0.5, 0.5]`; default 0 (upright, omitted from files when 0). The
+    /// hip joint angles are relative to the inclined trunk; leaning moves the trunk's centre
+    /// of mass and with it the ZMP, which the hip search compensates.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub trunk_pitch: f64,
+    /// [rad] Amplitude of a per-step trunk oscillation about `trunk_pitch`:
+    /// `trunk_sway sin(2 pi (t - t0) / T_c)` (`t0` the first step's start; negative: the
+    /// opposite phase), faded in and out with the hip's start and stop so the trunk is at
+    /// rest while standing; in `[-0.2, 0.2]` with `|trunk_pitch| + |trunk_sway| <= 0.5`;
+    /// default 0 (omitted from files when 0).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub trunk_sway: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 /// The f64 fields of [`WalkParams`] by their walk-file names: one list for `get` and `set`.
@@ -242,6 +259,8 @@ float_fields! {
     "H_hmax" => hip_height_max,
     "sample_rate" => sample_rate,
     "stand" => stand,
+    "trunk_pitch" => trunk_pitch,
+    "trunk_sway" => trunk_sway,
 }
 
 impl WalkParams {
@@ -266,12 +285,15 @@ impl WalkParams {
             search: SearchSettings::default(),
             sample_rate: 200.0,
             stand: 0.5,
+            trunk_pitch: 0.0,
+            trunk_sway: 0.0,
         }
     }
 
     /// The walk-file names of the numeric fields that [`WalkParams::get`] and
     /// [`WalkParams::set`] take (sweeps and explorations vary these), sorted.
-    pub const PARAMETERS: [&'static str; 13] = [
+    /// `T_f` is the sequential heel-toe split (`heel_toe: Some(Sequential(T_f: ..))`).
+    pub const PARAMETERS: [&'static str; 16] = [
         "D_s",
         "H_ao",
         "H_hmax",
@@ -279,19 +301,28 @@ impl WalkParams {
         "L_ao",
         "T_c",
         "T_d",
+        "T_f",
         "T_o",
         "q_b",
         "q_f",
         "sample_rate",
         "stand",
         "steps",
+        "trunk_pitch",
+        "trunk_sway",
     ];
 
     /// The value of the numeric field named `name` as in the walk file (`D_s`, `H_ao`,
     /// `steps`, ...; see [`WalkParams::PARAMETERS`]), in its unit; `None` for another name.
+    /// `T_f` [s] is the effective sequential split ([`WalkParams::heel_toe`]: `T_d / 2`
+    /// when `heel_toe` is omitted); `None` for the simultaneous timing, which has none.
     pub fn get(&self, name: &str) -> Option<f64> {
         match name {
             "steps" => Some(self.steps as f64),
+            "T_f" => match self.heel_toe() {
+                HeelToe::Sequential { flat_time } => Some(flat_time),
+                HeelToe::Simultaneous => None,
+            },
             _ => self.float_field(name),
         }
     }
@@ -317,6 +348,8 @@ impl WalkParams {
                 return Err(GaitError::invalid(name, value, "a non-negative integer"));
             }
             self.steps = value as usize;
+        } else if name == "T_f" {
+            self.heel_toe = Some(HeelToe::Sequential { flat_time: value });
         } else if let Some(field) = self.float_field_mut(name) {
             *field = value;
         }
@@ -572,6 +605,18 @@ impl WalkParams {
         )?;
         in_range("sample_rate", p.sample_rate, 10.0, true, 1e5, true, "Hz")?;
         in_range("stand", p.stand, 0.0, true, 100.0, true, "s")?;
+        in_range("trunk_pitch", p.trunk_pitch, -0.5, true, 0.5, true, "rad")?;
+        in_range("trunk_sway", p.trunk_sway, -0.2, true, 0.2, true, "rad")?;
+        if p.trunk_pitch.abs() + p.trunk_sway.abs() > 0.5 {
+            return Err(GaitError::Relation {
+                fields: "trunk_pitch, trunk_sway".into(),
+                relation: "|trunk_pitch| + |trunk_sway| <= 0.5 rad".into(),
+                detail: format!(
+                    "trunk_pitch = {} rad, trunk_sway = {} rad",
+                    p.trunk_pitch, p.trunk_sway
+                ),
+            });
+        }
         Ok(())
     }
 }

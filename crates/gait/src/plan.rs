@@ -25,6 +25,79 @@ pub(crate) struct WalkPlan {
     /// x_h(t) = sum_j c_j B_j(t) with `c = HipParams::coefficients()`, eq. (5) and the start
     /// and stop, at rest at both ends.
     pub(crate) hip_x: [HipCurve; HIP_BASIS],
+    /// The trunk's planned pitch (`trunk_pitch`, `trunk_sway`).
+    pub(crate) trunk: Trunk,
+}
+
+/// The trunk's planned pitch [rad]: `phi(t) = trunk_pitch + trunk_sway w(t) sin(2 pi (t -
+/// t0) / T_c)`, one oscillation per step (each step the same, as the hip's eq. 5 motion),
+/// faded in over the hip's start ramp `[t_a, t0]` and out over its stop ramp `[t_f, t_b]` by
+/// `w`, the quintic smoothstep `10 u^3 - 15 u^4 + 6 u^5` (0 with zero rate and acceleration
+/// at rest, 1 with zero rate and acceleration at the walk's ends): the pitch is C2 and at
+/// rest (`trunk_pitch`, zero rates) while standing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Trunk {
+    /// [rad] Constant pitch, `trunk_pitch`.
+    pitch: f64,
+    /// [rad] Oscillation amplitude, `trunk_sway`.
+    sway: f64,
+    /// [s] Fade-in window `[t_a, t0]`, steps from `t0` with period `tc`, fade-out `[t_f, t_b]`.
+    t_a: f64,
+    t0: f64,
+    tc: f64,
+    t_f: f64,
+    t_b: f64,
+}
+
+impl Trunk {
+    pub(crate) fn new(p: &WalkParams, tl: &Timeline) -> Trunk {
+        Trunk {
+            pitch: p.trunk_pitch,
+            sway: p.trunk_sway,
+            t_a: tl.t_a,
+            t0: tl.t0,
+            tc: tl.tc,
+            t_f: tl.t_f,
+            t_b: tl.t_b,
+        }
+    }
+
+    /// [rad, rad/s, rad/s^2] The pitch and its rates at `t` [s] (exactly `(trunk_pitch, 0,
+    /// 0)` without sway).
+    #[inline]
+    pub(crate) fn at(&self, t: f64) -> (f64, f64, f64) {
+        if self.sway == 0.0 || t <= self.t_a || t >= self.t_b {
+            return (self.pitch, 0.0, 0.0);
+        }
+        // The fade w(t) and its rates.
+        let smooth = |u: f64| {
+            let u2 = u * u;
+            (
+                u2 * u * (10.0 - 15.0 * u + 6.0 * u2),
+                30.0 * u2 * (1.0 - u) * (1.0 - u),
+                60.0 * u * (1.0 - u) * (1.0 - 2.0 * u),
+            )
+        };
+        let (w, wd, wdd) = if t < self.t0 {
+            let l = self.t0 - self.t_a;
+            let (s, sd, sdd) = smooth((t - self.t_a) / l);
+            (s, sd / l, sdd / (l * l))
+        } else if t > self.t_f {
+            let l = self.t_b - self.t_f;
+            let (s, sd, sdd) = smooth((self.t_b - t) / l);
+            (s, -sd / l, sdd / (l * l))
+        } else {
+            (1.0, 0.0, 0.0)
+        };
+        let om = 2.0 * std::f64::consts::PI / self.tc;
+        let (sn, cs) = (om * (t - self.t0)).sin_cos();
+        let a = self.sway;
+        (
+            self.pitch + a * w * sn,
+            a * (wd * sn + w * om * cs),
+            a * (wdd * sn + 2.0 * wd * om * cs - w * om * om * sn),
+        )
+    }
 }
 
 /// Inner hip-x knots of each transition (the start's ramp and the stop's).
@@ -146,6 +219,8 @@ pub(crate) struct Frame {
     pub(crate) phase: Phase,
     /// Heel and toe x [m], `[heel_R, toe_R, heel_L, toe_L]`.
     pub(crate) points_x: [f64; 4],
+    /// The trunk pitch's (value, rate, acceleration) [rad, rad/s, rad/s^2].
+    pub(crate) pitch: (f64, f64, f64),
 }
 
 /// The joint kinematics of a hip motion and two ankle motions (each leg's inverse
@@ -161,15 +236,36 @@ pub(crate) fn kin_of(
     let l = leg_ik(biped, hip, left).map_err(|e| (Side::Left, e))?;
     Ok(Kin {
         q: [
-            hip.pos.x, hip.pos.z, 0.0, r.angle[0], r.angle[1], r.angle[2], l.angle[0], l.angle[1],
+            hip.pos.x,
+            hip.pos.z,
+            hip.pos.pitch,
+            r.angle[0],
+            r.angle[1],
+            r.angle[2],
+            l.angle[0],
+            l.angle[1],
             l.angle[2],
         ],
         v: [
-            hip.vel.x, hip.vel.z, 0.0, r.speed[0], r.speed[1], r.speed[2], l.speed[0], l.speed[1],
+            hip.vel.x,
+            hip.vel.z,
+            hip.vel.pitch,
+            r.speed[0],
+            r.speed[1],
+            r.speed[2],
+            l.speed[0],
+            l.speed[1],
             l.speed[2],
         ],
         a: [
-            hip.acc.x, hip.acc.z, 0.0, r.accel[0], r.accel[1], r.accel[2], l.accel[0], l.accel[1],
+            hip.acc.x,
+            hip.acc.z,
+            hip.acc.pitch,
+            r.accel[0],
+            r.accel[1],
+            r.accel[2],
+            l.accel[0],
+            l.accel[1],
             l.accel[2],
         ],
     })
@@ -320,6 +416,7 @@ impl WalkPlan {
             swing,
             hip_z,
             hip_x,
+            trunk: Trunk::new(p, &tl),
         })
     }
 
@@ -377,6 +474,7 @@ impl WalkPlan {
             contacts,
             phase,
             points_x: [f64::NAN; 4],
+            pitch: self.trunk.at(t),
         }
     }
 }
@@ -393,7 +491,11 @@ impl Frame {
                     (x + cj * b.0, v + cj * b.1, a + cj * b.2)
                 })
         };
-        hip_motion(combine(&self.hip_x, &c.x), combine(&self.hip_z, &c.z))
+        hip_motion(
+            combine(&self.hip_x, &c.x),
+            combine(&self.hip_z, &c.z),
+            self.pitch,
+        )
     }
 
     /// [m] Hip height of the walk's own knots (standing at `H_hmin`), what the reach check
@@ -445,7 +547,17 @@ impl WalkPlan {
         let b = &self.biped;
         let pull = |a: &Motion2| within_reach(b, hip, a);
         kin_of(b, hip, &pull(right), &pull(left)).unwrap_or(Kin {
-            q: [hip.pos.x, hip.pos.z, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            q: [
+                hip.pos.x,
+                hip.pos.z,
+                hip.pos.pitch,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
             v: [0.0; NQ],
             a: [0.0; NQ],
         })
@@ -467,7 +579,11 @@ impl WalkPlan {
     pub(crate) fn body(&self, hip: &BakedHip, t: f64) -> Body {
         let (contacts, phase) = self.timeline.contacts(t);
         Body {
-            hip: hip_motion(self.hip_curve_at(&hip.x, t), self.hip_curve_at(&hip.z, t)),
+            hip: hip_motion(
+                self.hip_curve_at(&hip.x, t),
+                self.hip_curve_at(&hip.z, t),
+                self.trunk.at(t),
+            ),
             right: self.ankle(Side::Right, t),
             left: self.ankle(Side::Left, t),
             contacts,
@@ -476,15 +592,15 @@ impl WalkPlan {
     }
 }
 
-/// The upright hip motion of `x` and `z` given as `(value, rate, acceleration)` [m, m/s,
-/// m/s^2].
+/// The hip motion of `x`, `z` and the trunk `pitch`, each given as `(value, rate,
+/// acceleration)` [m, m/s, m/s^2; rad, rad/s, rad/s^2].
 #[inline]
-fn hip_motion(x: (f64, f64, f64), z: (f64, f64, f64)) -> Motion2 {
-    let pose = |x: f64, z: f64| Pose2 { x, z, pitch: 0.0 };
+fn hip_motion(x: (f64, f64, f64), z: (f64, f64, f64), pitch: (f64, f64, f64)) -> Motion2 {
+    let pose = |x: f64, z: f64, pitch: f64| Pose2 { x, z, pitch };
     Motion2 {
-        pos: pose(x.0, z.0),
-        vel: pose(x.1, z.1),
-        acc: pose(x.2, z.2),
+        pos: pose(x.0, z.0, pitch.0),
+        vel: pose(x.1, z.1, pitch.1),
+        acc: pose(x.2, z.2, pitch.2),
     }
 }
 
@@ -507,5 +623,117 @@ pub(crate) fn leg_failure(side: Side, e: &ModelError) -> String {
             "the {side} leg is stretched straight (hip-ankle distance {distance:.6} m, knee bend below ~2e-5 rad)"
         ),
         other => format!("{side} leg: {other}"),
+    }
+}
+
+#[cfg(test)]
+mod trunk_tests {
+    use super::*;
+
+    fn walk(pitch: f64, sway: f64) -> WalkParams {
+        WalkParams {
+            trunk_pitch: pitch,
+            trunk_sway: sway,
+            ..WalkParams::huang1999()
+        }
+    }
+
+    /// With the same hip point and ankles, inclining the trunk by phi turns every hip joint
+    /// angle by -phi (the thigh keeps its world pitch) and leaves knees and ankles as they
+    /// are: the joint angles are relative to the inclined trunk.
+    #[test]
+    fn hip_angles_shift_by_the_incline_where_the_legs_are_unchanged() {
+        let b = Biped::huang1999();
+        let phi = 0.2;
+        let (upright, leaning) = (
+            WalkPlan::new(&b, &walk(0.0, 0.0)).unwrap(),
+            WalkPlan::new(&b, &walk(phi, 0.0)).unwrap(),
+        );
+        let c = HipParams::centred(0.1, 0.1, 0.5, 0.74).coefficients();
+        let tl = upright.timeline;
+        let mut t = 0.0;
+        while t < tl.duration {
+            let (k0, k1) = (
+                upright.frame(t).kin(&b, &c).unwrap(),
+                leaning.frame(t).kin(&b, &c).unwrap(),
+            );
+            assert_eq!((k1.q[2], k1.v[2], k1.a[2]), (phi, 0.0, 0.0), "t {t}");
+            assert_eq!((k0.q[2], k0.v[2], k0.a[2]), (0.0, 0.0, 0.0), "t {t}");
+            for hip in [3, 6] {
+                assert!((k1.q[hip] - (k0.q[hip] - phi)).abs() < 1e-12, "t {t}");
+                assert!((k1.v[hip] - k0.v[hip]).abs() < 1e-9, "t {t}");
+                assert!((k1.a[hip] - k0.a[hip]).abs() < 1e-9, "t {t}");
+            }
+            for j in [0, 1, 4, 5, 7, 8] {
+                assert!((k1.q[j] - k0.q[j]).abs() < 1e-12, "t {t} q[{j}]");
+            }
+            t += 0.05;
+        }
+    }
+
+    /// Standing still (all rates zero) the ZMP is the centre of mass: inclining the trunk
+    /// moves it by the trunk's mass share times its centre of mass's move,
+    /// `m_0 (c_x (cos phi - 1) + c_z sin phi) / M` (the trunk's centre of mass `(c_x, c_z)`
+    /// in its frame, turned by phi toward +x).
+    #[test]
+    fn the_zmp_moves_with_the_trunk_centre_of_mass_at_a_standing_pose() {
+        let b = Biped::huang1999();
+        let c = HipParams::centred(0.1, 0.1, 0.5, 0.74).coefficients();
+        let t = 0.2; // standing: before t_a = 0.5 s
+        let zmp = |phi: f64| {
+            let plan = WalkPlan::new(&b, &walk(phi, 0.0)).unwrap();
+            let k = plan.frame(t).kin(&b, &c).unwrap();
+            assert!(k.v.iter().chain(&k.a).all(|x| *x == 0.0));
+            zmp_of(&b, &k).unwrap()
+        };
+        let z0 = zmp(0.0);
+        let [cx, cz] = b.trunk.com;
+        for phi in [-0.3_f64, 0.1, 0.25] {
+            let hand = b.trunk.mass * (cx * (phi.cos() - 1.0) + cz * phi.sin()) / b.total_mass();
+            let moved = zmp(phi) - z0;
+            assert!((moved - hand).abs() < 1e-12, "phi {phi}: {moved} vs {hand}");
+            assert!(hand.abs() > 1e-3, "a visible move");
+        }
+    }
+
+    /// The sway: `trunk_pitch` while standing, rates the derivatives of the pitch (central
+    /// differences), continuous through the fade's ends, the full oscillation between them.
+    #[test]
+    fn sway_is_c2_and_at_rest_while_standing() {
+        let b = Biped::huang1999();
+        let (p0, a) = (0.1, 0.05);
+        let plan = WalkPlan::new(&b, &walk(p0, a)).unwrap();
+        let tr = plan.trunk;
+        let tl = plan.timeline;
+        assert_eq!(tr.at(0.0), (p0, 0.0, 0.0));
+        assert_eq!(tr.at(tl.t_a), (p0, 0.0, 0.0));
+        assert_eq!(tr.at(tl.t_b), (p0, 0.0, 0.0));
+        assert_eq!(tr.at(tl.duration), (p0, 0.0, 0.0));
+        let h = 1e-5;
+        let mut t = tl.t_a + 1e-3;
+        while t < tl.t_b {
+            let (p, v, acc) = tr.at(t);
+            let (pm, vm, _) = tr.at(t - h);
+            let (pp, vp, _) = tr.at(t + h);
+            assert!((v - (pp - pm) / (2.0 * h)).abs() < 1e-7, "t {t}: rate");
+            assert!(
+                (acc - (vp - vm) / (2.0 * h)).abs() < 1e-5,
+                "t {t}: acceleration"
+            );
+            assert!((p - p0).abs() <= a + 1e-15, "t {t}");
+            t += 0.0137;
+        }
+        // Continuity of value, rate and acceleration at the fade's ends.
+        for edge in [tl.t_a, tl.t0, tl.t_f, tl.t_b] {
+            let (l, r) = (tr.at(edge - 1e-9), tr.at(edge + 1e-9));
+            assert!(
+                (l.0 - r.0).abs() < 1e-9 && (l.1 - r.1).abs() < 1e-7,
+                "{edge}"
+            );
+            assert!((l.2 - r.2).abs() < 1e-5, "{edge}: {l:?} {r:?}");
+        }
+        // Between the fades: the full sine, a quarter period after a step's start.
+        let (p, _, _) = tr.at(tl.t0 + 1.25 * tl.tc);
+        assert!((p - (p0 + a)).abs() < 1e-12);
     }
 }

@@ -435,6 +435,10 @@ fn parameters_are_the_numeric_fields_of_the_walk_file() {
             _ => None,
         })
         .collect();
+    // Beside the top-level numbers: the heel-toe split `T_f` (inside `heel_toe`) and the
+    // trunk's pitch and sway (omitted from the file when 0, as in this walk).
+    assert!(!text.contains("trunk_"), "{text}");
+    numeric.extend(["T_f", "trunk_pitch", "trunk_sway"].map(String::from));
     numeric.sort();
     assert_eq!(numeric, WalkParams::PARAMETERS);
     for (i, name) in WalkParams::PARAMETERS.iter().enumerate() {
@@ -446,8 +450,19 @@ fn parameters_are_the_numeric_fields_of_the_walk_file() {
         // this field's value only.
         let mut back = walk.clone();
         back.set(name, walk.get(name).unwrap()).unwrap();
+        if *name == "T_f" {
+            // Setting the effective split writes it out: the same timing, now explicit.
+            assert_eq!(back.heel_toe(), walk.heel_toe());
+            assert_eq!(back.heel_toe, Some(walk.heel_toe()));
+            back.heel_toe = None;
+        }
         assert_eq!(back, walk, "{name}");
         for other in WalkParams::PARAMETERS.iter().filter(|o| *o != name) {
+            if (*name, *other) == ("T_d", "T_f") {
+                // Without `heel_toe` the effective split follows T_d: T_f = T_d / 2.
+                assert_eq!(w.get(other), Some(0.5 * value));
+                continue;
+            }
             assert_eq!(w.get(other), walk.get(other), "{name} changed {other}");
         }
     }

@@ -53,7 +53,8 @@ pub struct CheckParams {
     pub kd: [f64; 3],
     /// The feed-forward torques (default [`FeedForward::MotionDriven`]).
     pub feed_forward: FeedForward,
-    /// [rad] Fallen when |phi_b| exceeds this (default 0.5).
+    /// [rad] Fallen when the trunk pitch is more than this off the planned pitch,
+    /// `|phi_b - phi_planned| > fall_pitch` (default 0.5).
     pub fall_pitch: f64,
     /// [m] Fallen when the hip drops below this height above the ground at x_b
     /// (default 0.5: well below any walking hip height of a 0.9 m leg).
@@ -83,7 +84,7 @@ impl Default for CheckParams {
 /// The outcome of the torque-driven check.
 #[derive(Debug, Clone)]
 pub struct ActuatorCheck {
-    /// Whether the robot fell: trunk pitch beyond `fall_pitch`, hip below `fall_height`,
+    /// Whether the robot fell: trunk pitch more than `fall_pitch` off the plan, hip below `fall_height`,
     /// or the simulation diverged.
     pub fell: bool,
     /// [s] When it fell (first sample beyond a threshold, or the divergence time).
@@ -191,10 +192,15 @@ pub fn check_actuators_with(
     let mut last_ok = out.len();
     for (k, q) in out.q.iter().enumerate() {
         let height = q[1] - ground_z(q[0]);
-        let reason = if q[2].abs() > params.fall_pitch {
+        // Off the planned trunk pitch (0 for an upright walk; `trunk_pitch` leans it).
+        let planned = reference.eval(out.t[k]).q[2];
+        let reason = if (q[2] - planned).abs() > params.fall_pitch {
             Some(format!(
-                "trunk pitch {:.3} rad beyond {:.3} rad",
-                q[2], params.fall_pitch
+                "trunk pitch {:.3} rad, {:.3} rad off the plan's {:.3} rad: beyond {:.3} rad",
+                q[2],
+                q[2] - planned,
+                planned,
+                params.fall_pitch
             ))
         } else if height < params.fall_height {
             Some(format!(

@@ -116,7 +116,8 @@ pub struct BaseDeviation {
     pub x: f64,
     /// [m] max |z_b - z_h|.
     pub z: f64,
-    /// [rad] max |phi_b - phi_h| (planned trunk pitch: 0 on level ground).
+    /// [rad] max |phi_b - phi_h| (phi_h the planned trunk pitch: 0 for an upright walk, else
+    /// the walk's `trunk_pitch` and `trunk_sway`).
     pub pitch: f64,
     /// [m] x_b - x_h at the end of the walk (the distance gained or lost).
     pub final_x: f64,

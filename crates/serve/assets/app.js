@@ -4,7 +4,8 @@
 
 const UNITS = {
   D_s: "m", T_c: "s", T_d: "s", T_o: "s", L_ao: "m", H_ao: "m", q_b: "rad", q_f: "rad",
-  H_hmin: "m", H_hmax: "m", steps: "", sample_rate: "Hz", stand: "s",
+  H_hmin: "m", H_hmax: "m", steps: "", sample_rate: "Hz", stand: "s", T_f: "s",
+  trunk_pitch: "rad", trunk_sway: "rad",
 };
 const JOINTS = ["hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"];
 const COLORS = ["#1f77b4", "#d62728", "#2ca02c", "#7fb2e5", "#f08a8b", "#98d594"];

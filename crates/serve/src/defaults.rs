@@ -79,6 +79,14 @@ pub(crate) fn range_of(name: &str, robot: &Biped) -> Option<Range> {
         ),
         "sample_rate" => range(50.0, 1000.0, 10.0, "[10, 100000] Hz; slider 50 to 1000 Hz"),
         "stand" => range(0.0, 2.0, 0.05, "[0, 100] s; slider to 2 s"),
+        "T_f" => range(0.01, 0.79, 0.01, "(0, T_d) s: heel_toe Sequential(T_f)"),
+        "trunk_pitch" => range(-0.5, 0.5, 0.01, "[-0.5, 0.5] rad, forward positive"),
+        "trunk_sway" => range(
+            -0.2,
+            0.2,
+            0.01,
+            "[-0.2, 0.2] rad, |trunk_pitch| + |trunk_sway| <= 0.5",
+        ),
         _ => return None,
     })
 }
