@@ -123,6 +123,14 @@ fn catalogue_fixture_loads() {
         // Every entry states a rated point inside its own torque-speed line.
         assert!(m.rated_torque <= m.peak_torque * (1.0 - m.rated_speed / m.no_load_speed));
         assert!(m.gear_ratios.is_some());
+        // Every entry has the electrical data and a mass (the energy and `walkspec fit`).
+        let (k_t, r) = walkspec_actuator::electrical_constants(m).unwrap();
+        assert!(m.mass.is_some(), "{}", m.name);
+        // k_t = U_N / no_load_speed for a 24-48 V winding (the fixture's derivation).
+        let u = k_t * m.no_load_speed;
+        assert!((23.0..=49.0).contains(&u), "{}: U_N = {u} V", m.name);
+        // The stall current U_N / R gives at least the catalogue's peak torque.
+        assert!(k_t * u / r >= 0.95 * m.peak_torque, "{}", m.name);
     }
 }
 

@@ -1,13 +1,14 @@
 //! Criterion benches of the pipeline: the full default walk (plan + simulate + specs), the
-//! fast inverse-dynamics estimate of the same walk, a 6-step walk, and the sweeps of
-//! `cargo xtask reproduce-figures` (Figs. 7-9, both gait sets: 80 points) on the default
-//! thread pool.
+//! fast inverse-dynamics estimate of the same walk, the motor fit on it, a 6-step walk, and
+//! the sweeps of `cargo xtask reproduce-figures` (Figs. 7-9, both gait sets: 80 points) on
+//! the default thread pool.
 //!
 //! Run: `cargo bench -p walkspec-pipeline -- --warm-up-time 1 --measurement-time 2`.
 //!
 //! Timing notes (2-core machine shared with other builds, 2026-12-13, default walk of
 //! walkspec-gait at that date): full default (4 steps) 163 ms, estimate 2.3 ms, plan 34 ms,
-//! full 6 steps 199 ms (target < 250 ms on one core).
+//! full 6 steps 199 ms (target < 250 ms on one core). 2026-12-15: `fits_of_estimate` of the
+//! bundled catalogue (5 motors, 3 joint kinds) on the default estimate 1.2 ms (estimate 2.3 ms).
 
 use std::hint::black_box;
 
@@ -33,6 +34,23 @@ fn bench(c: &mut Criterion) {
     let pattern = walkspec_gait::plan(&default.robot, &default.walk).expect("default walk plans");
     group.bench_function("estimate_default", |b| {
         b.iter(|| estimate(&mut ws, black_box(&default), black_box(&pattern)).expect("estimate"))
+    });
+
+    // The motor fit of the bundled catalogue on the estimate (the explorer's screening).
+    let catalogue =
+        walkspec_actuator::load_motors_ron(include_str!("../../../fixtures/motors/catalogue.ron"))
+            .expect("bundled catalogue");
+    let e = estimate(&mut ws, &default, &pattern).expect("estimate");
+    group.bench_function("fits_of_estimate_default", |b| {
+        b.iter(|| {
+            walkspec_pipeline::fits_of_estimate(
+                black_box(&catalogue),
+                black_box(&pattern),
+                black_box(&e),
+                walkspec_actuator::Regeneration::Off,
+            )
+            .expect("fits")
+        })
     });
 
     group.bench_function("plan_default", |b| {

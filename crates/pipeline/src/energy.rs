@@ -8,7 +8,8 @@
 //! kind, the motors that fit and their electrical energy per metre, with
 //! [`fits_every_joint`] (the constraint "fits a motor of the catalogue at every joint") and
 //! [`least_electrical_energy_per_m`] (the walk's electrical energy per metre with the
-//! least-energy fitting motor at each joint). The joint series:
+//! least-energy fitting motor at each joint); [`fits_of_estimate`] and [`fits_of_results`]
+//! call [`fits`] on the steady steps of an estimate or a full run. The joint series:
 //! [`crate::simulated_joint_columns`] (what `walkspec gears` and `walkspec fit` use) or
 //! [`estimated_joint_columns`].
 
@@ -213,6 +214,35 @@ pub fn fits(
         .unwrap_or_else(|_| unreachable!("three joint kinds")))
 }
 
+/// [`fits`] over the steady steps of a full run, from the simulated series (what
+/// `walkspec fit` shows): `results` of a walk of `robot`'s.
+pub fn fits_of_results(
+    catalogue: &[Motor],
+    results: &crate::Results,
+    regeneration: Regeneration,
+) -> Result<[KindFit; 3], PipelineError> {
+    let columns = crate::simulated_joint_columns(&results.simulation)
+        .map_err(PipelineError::actuator(Stage::Specs))?;
+    let window = results.steady_window;
+    let distance = walked_distance(&results.pattern, window);
+    fits(catalogue, &columns, window, distance, regeneration)
+}
+
+/// [`fits`] over the steady steps of `pattern` from its inverse-dynamics `estimate` (no
+/// simulation: what `walkspec fit --estimate` shows, and the explorer's screening).
+pub fn fits_of_estimate(
+    catalogue: &[Motor],
+    pattern: &Pattern,
+    estimate: &Estimate,
+    regeneration: Regeneration,
+) -> Result<[KindFit; 3], PipelineError> {
+    let columns = estimated_joint_columns(pattern, estimate)
+        .map_err(PipelineError::actuator(Stage::Specs))?;
+    let window = pattern.steady_window();
+    let distance = walked_distance(pattern, window);
+    fits(catalogue, &columns, window, distance, regeneration)
+}
+
 /// Whether every joint kind has at least one fitting motor (the explorer's constraint
 /// "fits a motor of the catalogue at every joint").
 pub fn fits_every_joint(fits: &[KindFit; 3]) -> bool {
@@ -321,6 +351,10 @@ mod tests {
                 assert!((per_m - sum / d).abs() < 1e-12 * per_m);
             }
         }
+        assert_eq!(
+            fits_of_estimate(&catalogue, &pattern, &e, Regeneration::Off).unwrap(),
+            f
+        );
         // The default walk's knee needs the big motors (the catalogue's comment says so);
         // the constraint and the sum agree with the lists.
         let every = f.iter().all(|k| !k.fitting.is_empty());

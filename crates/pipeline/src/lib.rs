@@ -45,7 +45,7 @@ mod workspace;
 pub use check::{ActuatorCheck, CheckParams, FeedForward, check_actuators, check_actuators_with};
 pub use energy::{
     KindFit, MotorFit, WalkEnergy, estimated_joint_columns, fits, fits_every_joint,
-    least_electrical_energy_per_m, walk_energy, walked_distance,
+    fits_of_estimate, fits_of_results, least_electrical_energy_per_m, walk_energy, walked_distance,
 };
 pub use error::{PipelineError, Stage};
 pub use estimate::{Estimate, StateEstimate, estimate, estimate_state};

@@ -8,7 +8,7 @@ use walkspec_actuator::{Regeneration, gear_range};
 use walkspec_model::JointName;
 use walkspec_pipeline::SpecWindow;
 use walkspec_pipeline::{
-    Inputs, Results, WALKED, WalkEnergy, Workspace, estimate, estimated_joint_columns, fits,
+    Inputs, Results, WALKED, WalkEnergy, Workspace, estimate, fits_of_estimate, fits_of_results,
     run as run_pipeline, simulated_joint_columns, walk_energy, walked_distance, walked_values,
 };
 
@@ -324,31 +324,29 @@ pub(crate) fn fit(args: &FitArgs, out: &mut dyn Write) -> CliResult<()> {
             )));
         }
     };
-    let unusable = |e: walkspec_actuator::ActuatorError| {
-        CliError::failed(format!("the joint series are unusable: {e}"))
-    };
-    let (columns, window, pattern, source) = if args.estimate {
+    let failed =
+        |e: walkspec_pipeline::PipelineError| CliError::failed(format!("the run failed: {e}"));
+    let (fits, window, distance, source) = if args.estimate {
         let pattern = walkspec_gait::plan(&inputs.robot, &inputs.walk)
             .map_err(|e| CliError::failed(format!("the run failed: planning: {e}")))?;
         let mut ws = Workspace::new(&inputs);
-        let e = estimate(&mut ws, &inputs, &pattern)
-            .map_err(|e| CliError::failed(format!("the run failed: {e}")))?;
-        let columns = estimated_joint_columns(&pattern, &e).map_err(unusable)?;
+        let e = estimate(&mut ws, &inputs, &pattern).map_err(failed)?;
         let window = pattern.steady_window();
         (
-            columns,
+            fits_of_estimate(&motors, &pattern, &e, regeneration).map_err(failed)?,
             window,
-            pattern,
+            walked_distance(&pattern, window),
             "the inverse-dynamics estimate along the plan",
         )
     } else {
         let r = pipeline(&inputs)?;
-        let columns = simulated_joint_columns(&r.simulation).map_err(unusable)?;
-        (columns, r.steady_window, r.pattern, "the simulation")
+        (
+            fits_of_results(&motors, &r, regeneration).map_err(failed)?,
+            r.steady_window,
+            walked_distance(&r.pattern, r.steady_window),
+            "the simulation",
+        )
     };
-    let distance = walked_distance(&pattern, window);
-    let fits = fits(&motors, &columns, window, distance, regeneration)
-        .map_err(|e| CliError::failed(format!("the motor fit failed: {e}")))?;
     let regen = match regeneration {
         Regeneration::On { efficiency } => {
             format!("returned power recovered at {}", sig(efficiency))
