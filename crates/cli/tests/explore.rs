@@ -116,11 +116,22 @@ fn front_rows_are_reproduced_by_their_walk_files_and_jobs_do_not_matter() {
         let walk =
             walkspec_gait::WalkParams::from_ron_str(&String::from_utf8(read(&a, &row[0])).unwrap())
                 .unwrap();
-        let energy: f64 =
-            specs.steady.iter().map(|j| j.energy_per_step).sum::<f64>() / walk.step_length;
-        let got: f64 = row[col("energy_per_m")].parse().unwrap();
-        assert!(rel(got, energy) < 1e-9, "energy {got} vs {energy}");
-        let pattern = walkspec_gait::plan(&walkspec_model::Biped::huang1999(), &walk).unwrap();
+        let robot = walkspec_model::Biped::huang1999();
+        let pattern = walkspec_gait::plan(&robot, &walk).unwrap();
+        let energy = walkspec_pipeline::walk_energy(
+            &specs,
+            walkspec_pipeline::SpecWindow::Steady,
+            &pattern,
+            &robot,
+        )
+        .unwrap();
+        for (name, want) in [
+            ("energy_per_m", energy.energy_per_m),
+            ("cost_of_transport", energy.cost_of_transport),
+        ] {
+            let got: f64 = row[col(name)].parse().unwrap();
+            assert!(rel(got, want) < 1e-9, "{name} {got} vs {want}");
+        }
         let got: f64 = row[col("margin")].parse().unwrap();
         assert!(rel(got, pattern.search().steady.overall) < 1e-9);
     }

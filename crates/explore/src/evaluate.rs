@@ -1,11 +1,13 @@
 //! One candidate walk's figures: screened (plan + inverse-dynamics estimate) or simulated
 //! (the whole pipeline), and whether its joints fit the motor catalogue.
 
-use walkspec_actuator::{JointColumns, JointSpec, Motor, gear_range};
+use walkspec_actuator::{JointSpec, Motor, Regeneration};
 use walkspec_gait::{Pattern, WalkParams};
-use walkspec_model::{JointKind, NJ};
+use walkspec_model::{Biped, JointKind};
 use walkspec_pipeline::{
-    FALL_PITCH, Inputs, Specs, WALKED, Workspace, estimate, run_with, walked_values,
+    FALL_PITCH, Inputs, KindFit, PipelineError, SpecWindow, Specs, WALKED, Workspace, estimate,
+    fits_of_estimate, fits_of_results, least_electrical_energy_per_m, run_with, walk_energy,
+    walked_values,
 };
 
 use crate::space::N_FIGURES;
@@ -24,8 +26,9 @@ pub enum Fidelity {
 pub struct Outcome {
     /// The figures; all NaN when `failure` is set.
     pub figures: [f64; N_FIGURES],
-    /// [-] Joints (of six) that no motor of the catalogue fits (0 without a catalogue).
-    pub unfit_joints: usize,
+    /// [-] Joint kinds (of hip, knee, ankle) that no motor of the catalogue fits in both legs
+    /// (0 without a catalogue).
+    pub unfit_kinds: usize,
     /// Why the walk could not be evaluated (invalid, no plan, fell, diverged), if so.
     pub failure: Option<String>,
     /// Simulated walks only: the consistent-walking figures it broke
@@ -39,7 +42,7 @@ impl Outcome {
     pub fn failed(why: impl Into<String>) -> Outcome {
         Outcome {
             figures: [f64::NAN; N_FIGURES],
-            unfit_joints: 0,
+            unfit_kinds: 0,
             failure: Some(why.into()),
             not_walked: None,
         }
@@ -48,9 +51,14 @@ impl Outcome {
 
 /// The figures of a walk from its pattern and specifications: the planned margin (walk's
 /// rule, steady steps), then per kind the larger leg's steady peak torque, speed, power and RMS
-/// torque, then the mechanical energy per metre (see [`crate::FIGURES`]).
-pub fn figures(pattern: &Pattern, specs: &Specs) -> [f64; N_FIGURES] {
-    let mut f = [0.0; N_FIGURES];
+/// torque, then the mechanical energy per metre and cost of transport; the electrical energy
+/// is NaN here (see [`electrical`]). Errors: the energy's (a walk whose hip does not advance).
+pub fn figures(
+    pattern: &Pattern,
+    specs: &Specs,
+    robot: &Biped,
+) -> Result<[f64; N_FIGURES], PipelineError> {
+    let mut f = [f64::NAN; N_FIGURES];
     f[0] = pattern.search().steady.overall;
     let s = &specs.steady;
     let worst = |kind: JointKind, get: &dyn Fn(&JointSpec) -> f64| {
@@ -63,21 +71,20 @@ pub fn figures(pattern: &Pattern, specs: &Specs) -> [f64; N_FIGURES] {
         f[7 + k] = worst(kind, &|j| j.peak_power.value);
         f[10 + k] = worst(kind, &|j| j.rms_torque);
     }
-    let per_step: f64 = s.iter().map(|j| j.energy_per_step).sum();
-    f[13] = per_step / pattern.params().step_length;
-    f
+    let e = walk_energy(specs, SpecWindow::Steady, pattern, robot)?;
+    f[13] = e.energy_per_m;
+    f[14] = e.cost_of_transport;
+    Ok(f)
 }
 
-/// [-] Joints of `columns` (six) for which no motor of `motors` has a non-empty gear range
-/// over `window` [s].
-pub fn unfit_joints(motors: &[Motor], columns: &JointColumns<NJ>, window: (f64, f64)) -> usize {
-    (0..NJ)
-        .filter(|&j| {
-            !motors.iter().any(|m| {
-                gear_range(m, &columns.series(j), window).is_ok_and(|r| r.range().is_some())
-            })
-        })
-        .count()
+/// From a motor fit: the joint kinds no motor fits and the least electrical energy per metre
+/// [J/m] (NaN when undefined).
+fn electrical(fits: &[KindFit; 3]) -> (usize, f64) {
+    let unfit = fits.iter().filter(|k| k.fitting.is_empty()).count();
+    (
+        unfit,
+        least_electrical_energy_per_m(fits).unwrap_or(f64::NAN),
+    )
 }
 
 /// Evaluates `walk` with `base`'s robot, ground and settings at the given fidelity; with
@@ -104,17 +111,20 @@ pub fn evaluate(
                 Ok(e) => e,
                 Err(e) => return Outcome::failed(e.to_string()),
             };
-            let unfit = if motors.is_empty() {
-                0
-            } else {
-                match ws.joint_columns() {
-                    Ok(c) => unfit_joints(motors, &c, pattern.steady_window()),
-                    Err(e) => return Outcome::failed(format!("joint series: {e}")),
-                }
+            let mut figures = match figures(&pattern, &est.specs, &inputs.robot) {
+                Ok(f) => f,
+                Err(e) => return Outcome::failed(e.to_string()),
             };
+            let mut unfit = 0;
+            if !motors.is_empty() {
+                match fits_of_estimate(motors, &pattern, &est, Regeneration::Off) {
+                    Ok(fits) => (unfit, figures[15]) = electrical(&fits),
+                    Err(e) => return Outcome::failed(format!("motor fit: {e}")),
+                }
+            }
             Outcome {
-                figures: figures(&pattern, &est.specs),
-                unfit_joints: unfit,
+                figures,
+                unfit_kinds: unfit,
                 failure: None,
                 not_walked: None,
             }
@@ -131,14 +141,17 @@ pub fn evaluate(
                     d.pitch, d.pitch_time
                 ));
             }
-            let unfit = if motors.is_empty() {
-                0
-            } else {
-                match walkspec_pipeline::simulated_joint_columns(&r.simulation) {
-                    Ok(c) => unfit_joints(motors, &c, r.steady_window),
-                    Err(e) => return Outcome::failed(format!("joint series: {e}")),
-                }
+            let mut figures = match figures(&r.pattern, &r.specs, &inputs.robot) {
+                Ok(f) => f,
+                Err(e) => return Outcome::failed(e.to_string()),
             };
+            let mut unfit = 0;
+            if !motors.is_empty() {
+                match fits_of_results(motors, &r, Regeneration::Off) {
+                    Ok(fits) => (unfit, figures[15]) = electrical(&fits),
+                    Err(e) => return Outcome::failed(format!("motor fit: {e}")),
+                }
+            }
             let values = walked_values(&r.base_deviation, &r.tracking);
             let broken: Vec<String> = WALKED
                 .iter()
@@ -150,8 +163,8 @@ pub fn evaluate(
                 })
                 .collect();
             Outcome {
-                figures: figures(&r.pattern, &r.specs),
-                unfit_joints: unfit,
+                figures,
+                unfit_kinds: unfit,
                 failure: None,
                 not_walked: (!broken.is_empty()).then(|| broken.join(", ")),
             }

@@ -135,7 +135,7 @@ fn format_line(o: &Outcome) -> String {
     };
     format!(
         "{}\t{}\t{}\t{}",
-        o.unfit_joints,
+        o.unfit_kinds,
         bits.join(" "),
         text(&o.failure),
         text(&o.not_walked)
@@ -144,7 +144,7 @@ fn format_line(o: &Outcome) -> String {
 
 fn parse_line(line: &str) -> Option<Outcome> {
     let mut parts = line.splitn(4, '\t');
-    let unfit_joints = parts.next()?.parse().ok()?;
+    let unfit_kinds = parts.next()?.parse().ok()?;
     let bits: Vec<f64> = parts
         .next()?
         .split(' ')
@@ -161,7 +161,7 @@ fn parse_line(line: &str) -> Option<Outcome> {
     let not_walked = text()?;
     Some(Outcome {
         figures,
-        unfit_joints,
+        unfit_kinds,
         failure,
         not_walked,
     })
@@ -194,10 +194,10 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let mut j = DirJournal::new(dir.path(), 42);
         let mut a = Outcome::failed("plan: no\tfeasible\ncandidate \\ here");
-        a.unfit_joints = 0;
+        a.unfit_kinds = 0;
         let b = Outcome {
             figures: std::array::from_fn(|i| 0.1 * i as f64 + 1e-17 * i as f64),
-            unfit_joints: 3,
+            unfit_kinds: 3,
             failure: None,
             not_walked: Some("base x deviation 12.0 mm (<= 10.0 mm)".into()),
         };

@@ -20,7 +20,7 @@ mod run;
 mod space;
 
 pub use error::ExploreError;
-pub use evaluate::{Fidelity, Outcome, evaluate, figures, unfit_joints};
+pub use evaluate::{Fidelity, Outcome, evaluate, figures};
 pub use journal::{DirJournal, Journal, NoJournal};
 pub use output::{OutputFile, files, walk_path};
 pub use run::{DESIGN_BATCH, Exploration, FRONT_BATCH, Options, Progress, Record, Stage, explore};

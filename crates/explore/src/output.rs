@@ -32,7 +32,7 @@ pub fn walk_path(k: usize) -> String {
 
 /// The files of `ex` (explored with `space`): `front.csv` (one row per front walk: `walk`,
 /// the explored parameters, the [`FIGURES`] of its simulation, `status`), `all.csv` (every
-/// evaluation: `island`, `stage`, parameters, figures, `unfit_joints`, `violation`,
+/// evaluation: `island`, `stage`, parameters, figures, `unfit_kinds`, `violation`,
 /// `status`) and `walks/NNNN.ron`, a walk file per front row that `walkspec specs --walk`
 /// turns back into the row's figures (with the exploration's robot, ground and settings).
 pub fn files(ex: &Exploration, space: &Space) -> Result<Vec<OutputFile>, ExploreError> {
@@ -73,13 +73,13 @@ pub fn files(ex: &Exploration, space: &Space) -> Result<Vec<OutputFile>, Explore
     let mut header: Vec<String> = vec!["island".into(), "stage".into()];
     header.extend(ex.names.iter().cloned());
     header.extend(FIGURES.iter().map(|f| f.to_string()));
-    header.extend(["unfit_joints", "violation", "status"].map(String::from));
+    header.extend(["unfit_kinds", "violation", "status"].map(String::from));
     all.write_record(&header).map_err(csv_err)?;
     for r in &ex.records {
         let mut row = vec![r.island.to_string(), r.stage.to_string()];
         row.extend(r.values.iter().map(|&v| num(v)));
         row.extend(r.outcome.figures.iter().map(|&v| num(v)));
-        row.push(r.outcome.unfit_joints.to_string());
+        row.push(r.outcome.unfit_kinds.to_string());
         row.push(num(r.violation));
         row.push(r.status.clone());
         all.write_record(&row).map_err(csv_err)?;

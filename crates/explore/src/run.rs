@@ -183,26 +183,47 @@ fn judge(o: &Outcome, objectives: &[Objective], limits: &Limits) -> Evaluation {
             violation: FAILED,
         };
     }
+    // An objective without a value (the electrical energy when no motor fits) counts as a
+    // violation: the walk cannot be ranked on it.
+    let undefined = objectives
+        .iter()
+        .filter(|ob| o.figures[ob.figure].is_nan())
+        .count();
     Evaluation {
         objectives: objectives
             .iter()
             .map(|ob| ob.minimised(o.figures[ob.figure]))
             .collect(),
-        violation: limits.violations(&o.figures, o.unfit_joints).iter().sum(),
+        violation: limits
+            .violations(&o.figures, o.unfit_kinds)
+            .iter()
+            .sum::<f64>()
+            + undefined as f64,
     }
 }
 
-fn status_of(o: &Outcome, limits: &Limits) -> String {
+fn status_of(o: &Outcome, limits: &Limits, objectives: &[Objective]) -> String {
     if let Some(f) = &o.failure {
         return format!("failed: {f}");
     }
     let names = limits.names();
+    let undefined: Vec<String> = objectives
+        .iter()
+        .filter(|ob| o.figures[ob.figure].is_nan())
+        .map(|ob| {
+            format!(
+                "{} undefined (no fitting motor with electrical data)",
+                ob.name()
+            )
+        })
+        .collect();
     let broken: Vec<&str> = limits
-        .violations(&o.figures, o.unfit_joints)
+        .violations(&o.figures, o.unfit_kinds)
         .iter()
         .zip(&names)
         .filter(|(v, _)| **v > 0.0)
         .map(|(_, n)| n.as_str())
+        .chain(undefined.iter().map(String::as_str))
         .collect();
     if broken.is_empty() {
         "ok".into()
@@ -293,7 +314,7 @@ pub fn explore(
                     island,
                     stage: Stage::Design,
                     values,
-                    status: status_of(&o, &limits),
+                    status: status_of(&o, &limits, &objectives),
                     violation: evals.last().map_or(0.0, |e| e.violation),
                     outcome: o,
                 });
@@ -313,7 +334,7 @@ pub fn explore(
                     island,
                     stage: Stage::Generation(g),
                     values,
-                    status: status_of(&o, &limits),
+                    status: status_of(&o, &limits, &objectives),
                     violation: evals.last().map_or(0.0, |e| e.violation),
                     outcome: o,
                 });
@@ -402,7 +423,7 @@ pub fn explore(
             let not_walked = space.front.require_walked && o.not_walked.is_some();
             let violation =
                 judge(&o, &objectives, &limits).violation + if not_walked { 1.0 } else { 0.0 };
-            let mut status = status_of(&o, &limits);
+            let mut status = status_of(&o, &limits, &objectives);
             if o.failure.is_none() {
                 let est = &records[screened_of].outcome.figures;
                 let off: Vec<String> = objectives
@@ -493,7 +514,7 @@ fn nothing_feasible(records: &[Record], limits: &Limits, require_walked: bool) -
         }
         for (c, v) in counts
             .iter_mut()
-            .zip(limits.violations(&r.outcome.figures, r.outcome.unfit_joints))
+            .zip(limits.violations(&r.outcome.figures, r.outcome.unfit_kinds))
         {
             if v > 0.0 {
                 *c += 1;

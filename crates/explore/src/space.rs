@@ -11,7 +11,7 @@ use crate::ExploreError;
 /// The figures a candidate walk is judged by, in the order of `front.csv`'s columns. Per joint
 /// kind they are the larger of the two legs' figures over the steady steps (as
 /// `walkspec specs` reports them).
-pub const FIGURES: [&str; 14] = [
+pub const FIGURES: [&str; 16] = [
     // [m] The planned ZMP stability margin under the walk's rule over the steady steps (the
     // objective of the (x_sd, x_ed) search; `margin_steady` of sweep.csv).
     "margin",
@@ -31,10 +31,17 @@ pub const FIGURES: [&str; 14] = [
     "rms_torque_hip",
     "rms_torque_knee",
     "rms_torque_ankle",
-    // [J/m] Mechanical energy per metre walked of the six joints, steady steps: the sum
-    // over joints of (positive work + |negative work|) per step over the step length D_s,
-    // what drives that cannot regenerate supply.
+    // [J/m] Mechanical energy per metre walked, steady steps: the six joints' positive work
+    // per metre the hip advances (what drives that cannot regenerate supply at least;
+    // `walkspec_pipeline::walk_energy`, as `walkspec specs` prints it).
     "energy_per_m",
+    // [-] The mechanical cost of transport: energy_per_m / (m g).
+    "cost_of_transport",
+    // [J/m] Electrical energy per metre with, at each joint kind, the fitting catalogue motor
+    // of least energy (copper losses and gear losses included, no regeneration;
+    // `walkspec_pipeline::least_electrical_energy_per_m`). Needs the motor catalogue; NaN
+    // when a kind has no fitting motor with electrical data.
+    "electrical_energy_per_m",
 ];
 
 /// Number of figures.
@@ -109,9 +116,10 @@ pub struct Constraints {
     pub min: BTreeMap<String, Bound>,
     /// Upper limits by figure name, e.g. `{"peak_torque_hip": OfBase(0.6)}`.
     pub max: BTreeMap<String, Bound>,
-    /// Every one of the six joints must fit a motor of the catalogue (some reduction ratio
-    /// within its range meets the torque-speed envelope, the RMS torque and the gearbox's
-    /// limits over the steady steps; `walkspec_actuator::gear_range`).
+    /// Every joint kind (hip, knee, ankle) must fit a motor of the catalogue, the same motor
+    /// and ratio in both legs (some ratio within its range meets the torque-speed envelope,
+    /// the RMS torque and the gearbox's limits over the steady steps;
+    /// `walkspec_pipeline::fits`, what `walkspec fit` prints).
     pub fits_motors: bool,
 }
 
@@ -222,6 +230,16 @@ pub struct Space {
 }
 
 impl Space {
+    /// Whether the exploration needs the motor catalogue: `fits_motors`, or the electrical
+    /// energy among the objectives or the constraints.
+    pub fn needs_motors(&self) -> bool {
+        let e = "electrical_energy_per_m";
+        self.constraints.fits_motors
+            || self.objectives.iter().any(|o| o.trim().ends_with(e))
+            || self.constraints.min.contains_key(e)
+            || self.constraints.max.contains_key(e)
+    }
+
     /// Parses and validates a space file ([`Space::validate`]).
     pub fn from_ron_str(text: &str) -> Result<Space, ExploreError> {
         let space: Space = ron::from_str(text).map_err(|e| ExploreError::Parse {
@@ -512,9 +530,9 @@ impl Limits {
 
     /// Per constraint (order of [`Limits::names`]) the violation of `figures` (0 when met):
     /// the relative shortfall `(limit - value) / |limit|` or excess `(value - limit) / |limit|`
-    /// (absolute when the limit is 0), and for `fits_motors` the number of joints without a
-    /// fitting motor.
-    pub fn violations(&self, figures: &[f64; N_FIGURES], unfit_joints: usize) -> Vec<f64> {
+    /// (absolute when the limit is 0), and for `fits_motors` the number of joint kinds without a
+    /// fitting motor. A NaN figure under a limit violates it by 1.
+    pub fn violations(&self, figures: &[f64; N_FIGURES], unfit_kinds: usize) -> Vec<f64> {
         let scale = |l: f64| if l == 0.0 { 1.0 } else { l.abs() };
         let mut out = Vec::with_capacity(self.min.len() + self.max.len() + 1);
         out.extend(
@@ -528,7 +546,7 @@ impl Limits {
                 .map(|&(i, l)| ((figures[i] - l) / scale(l)).max(0.0)),
         );
         if self.fits_motors {
-            out.push(unfit_joints as f64);
+            out.push(unfit_kinds as f64);
         }
         out
     }

@@ -88,3 +88,50 @@ fn a_stopped_run_resumes_to_the_same_files() {
     assert_eq!(stops, 3);
     assert_eq!(resumed, whole);
 }
+
+#[test]
+fn motor_fit_and_electrical_energy_use_the_catalogue() {
+    let motors = walkspec_actuator::load_motors_ron(
+        &std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../fixtures/motors/catalogue.ron"
+        ))
+        .unwrap(),
+    )
+    .unwrap();
+    let space = Space::from_ron_str(
+        r#"(
+        name: "motors",
+        seed: 3,
+        parameters: {"T_c": (0.85, 1.0), "H_hmax": (0.76, 0.80)},
+        objectives: ["max margin", "min electrical_energy_per_m"],
+        constraints: (fits_motors: true),
+        screen: (initial: 8, population: 4, generations: 1),
+        front: (simulate: 2, require_walked: false),
+    )"#,
+    )
+    .unwrap();
+    assert!(space.needs_motors());
+    let ex = explore(
+        &space,
+        &Inputs::huang1999(),
+        &motors,
+        &mut NoJournal,
+        &Options::default(),
+        &|_, _| {},
+    )
+    .unwrap();
+    assert!(!ex.front.is_empty());
+    for &i in &ex.front {
+        let r = &ex.records[i];
+        assert_eq!(r.outcome.unfit_kinds, 0, "{}", r.status);
+        let e =
+            r.outcome.figures[walkspec_explore::figure_index("electrical_energy_per_m").unwrap()];
+        let m = r.outcome.figures[walkspec_explore::figure_index("energy_per_m").unwrap()];
+        // Copper and gear losses: the electrical energy exceeds the mechanical positive work.
+        assert!(
+            e.is_finite() && e > m,
+            "electrical {e} J/m vs mechanical {m} J/m"
+        );
+    }
+}

@@ -138,7 +138,7 @@ pub(crate) fn run(args: &ExploreArgs, stdout: &mut dyn Write) -> CliResult<()> {
     let robot = super::robot(args.robot.as_deref())?;
     let ground = super::ground(args.ground.as_deref())?;
     let sim = super::sim_params(args.sim.as_deref())?;
-    let motors = if space.constraints.fits_motors {
+    let motors = if space.needs_motors() {
         super::motors(args.motors.as_deref())?
     } else {
         Vec::new()
