@@ -111,6 +111,10 @@ fn check_finite(m: &Motion2, names: &[&'static str; 9]) -> Result<(), ModelError
         m.acc.z,
         m.acc.pitch,
     ];
+    // Branch-free test first (the common case); the first non-finite one is named after.
+    if vals.iter().fold(true, |ok, v| ok & v.is_finite()) {
+        return Ok(());
+    }
     for (v, name) in vals.iter().zip(names.iter()) {
         if !v.is_finite() {
             return Err(ModelError::NonFinite { what: name });
@@ -153,14 +157,64 @@ pub fn leg_ik(biped: &Biped, hip: &Motion2, ankle: &Motion2) -> Result<LegJoints
     solve(biped, hip, ankle, "leg")
 }
 
-/// The closed form, inputs already known finite.
+/// The absolute pitches of one leg's thigh and shin from its inverse kinematics, as sines
+/// and cosines with their rates: everything [`leg_ik`] computes before its two `atan2`, so a
+/// caller that needs link positions and accelerations (the ZMP of a gait search's candidate)
+/// gets them without trigonometry.
+///
+/// Pitches are absolute (world), about +y; `th1` is the thigh's, `th2 = th1 + knee` the
+/// shin's, with `R(th) = [[cos th, sin th], [-sin th, cos th]]` as in the kinematics.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LegChain {
+    /// [1] `(sin knee, cos knee)`, knee in `[0, pi]`.
+    pub knee: (f64, f64),
+    /// [1] `(sin th1, cos th1)` of the thigh.
+    pub thigh: (f64, f64),
+    /// [1] `(sin th2, cos th2)` of the shin.
+    pub shin: (f64, f64),
+    /// [rad/s] Absolute rates `[th1', th2']`.
+    pub rate: [f64; 2],
+    /// [rad/s^2] Absolute accelerations `[th1'', th2'']`.
+    pub accel: [f64; 2],
+}
+
+impl LegChain {
+    /// [rad] The knee angle in `[0, pi]` (the one `atan2` of [`leg_ik`]'s knee).
+    #[inline]
+    pub fn knee_angle(&self) -> f64 {
+        self.knee.0.atan2(self.knee.1)
+    }
+
+    /// [rad/s^2] Joint accelerations `[hip, knee, ankle]` for the trunk's pitch acceleration
+    /// `trunk_acc` and the foot's `foot_acc` [rad/s^2]: what [`leg_ik`] returns as `accel`,
+    /// bit for bit.
+    #[inline]
+    pub fn joint_accel(&self, trunk_acc: f64, foot_acc: f64) -> [f64; 3] {
+        let [th1dd, th2dd] = self.accel;
+        [th1dd - trunk_acc, th2dd - th1dd, foot_acc - th2dd]
+    }
+}
+
+/// One leg's chain ([`LegChain`]) by the closed form of [`leg_ik`], without its `atan2`
+/// (no trigonometry at all: one square root).
+///
+/// Errors as [`leg_ik`]: [`ModelError::NonFinite`], [`ModelError::Unreachable`] (side
+/// `"leg"`), [`ModelError::Singular`].
 #[inline]
-fn solve(
+pub fn leg_chain(biped: &Biped, hip: &Motion2, ankle: &Motion2) -> Result<LegChain, ModelError> {
+    check_finite(hip, &LEG_NAMES[0])?;
+    check_finite(ankle, &LEG_NAMES[1])?;
+    chain(biped, hip, ankle, "leg")
+}
+
+/// The chain, inputs already known finite.
+#[inline(always)]
+fn chain(
     biped: &Biped,
     hip: &Motion2,
     ankle: &Motion2,
     side: &'static str,
-) -> Result<LegJoints, ModelError> {
+) -> Result<LegChain, ModelError> {
     let l1 = biped.thigh.length;
     let l2 = biped.shin.length;
     let max_reach = l1 + l2;
@@ -196,7 +250,6 @@ fn solve(
     let one_plus_c = (d - min_reach) * (d + min_reach) / two_l1l2;
     let sin_k = (one_minus_c * one_plus_c).sqrt();
     let cos_k = 0.5 * (one_plus_c - one_minus_c);
-    let knee = sin_k.atan2(cos_k);
 
     // Without further trigonometry: write the hip->ankle vector as -d (sin psi, cos psi)
     // (world). The thigh's absolute pitch is th1 = psi - beta with
@@ -208,11 +261,6 @@ fn solve(
     let c1 = cp * cb + sp * sb;
     let s2 = s1 * cos_k + c1 * sin_k;
     let c2 = c1 * cos_k - s1 * sin_k;
-    // Hip angle = th1 - phi_b, taken in (-pi, pi].
-    let phi = hip.pos.pitch;
-    let (s0, c0) = phi.sin_cos();
-    let hip_angle = (s1 * c0 - c1 * s0).atan2(c1 * c0 + s1 * s0);
-    let angle = [hip_angle, knee, ankle.pos.pitch - (phi + hip_angle + knee)];
 
     // The ankle relative to the hip is p = -(l1 u(th1) + l2 u(th2)), u(th) = (sin, cos).
     // pd = J [th1d, th2d] with J = [[-l1 c1, -l2 c2], [l1 s1, l2 s2]], det J = -l1 l2 sin k;
@@ -236,15 +284,36 @@ fn solve(
     let rz = ankle.acc.z - hip.acc.z - (l1 * c1 * w1 + l2 * c2 * w2);
     let th1dd = inv * l2 * (s2 * rx + c2 * rz);
     let th2dd = -inv * l1 * (s1 * rx + c1 * rz);
+    Ok(LegChain {
+        knee: (sin_k, cos_k),
+        thigh: (s1, c1),
+        shin: (s2, c2),
+        rate: [th1d, th2d],
+        accel: [th1dd, th2dd],
+    })
+}
 
+/// The closed form, inputs already known finite: the chain, then the joint angles.
+#[inline]
+fn solve(
+    biped: &Biped,
+    hip: &Motion2,
+    ankle: &Motion2,
+    side: &'static str,
+) -> Result<LegJoints, ModelError> {
+    let ch = chain(biped, hip, ankle, side)?;
+    let knee = ch.knee_angle();
+    let (s1, c1) = ch.thigh;
+    // Hip angle = th1 - phi_b, taken in (-pi, pi].
+    let phi = hip.pos.pitch;
+    let (s0, c0) = phi.sin_cos();
+    let hip_angle = (s1 * c0 - c1 * s0).atan2(c1 * c0 + s1 * s0);
+    let angle = [hip_angle, knee, ankle.pos.pitch - (phi + hip_angle + knee)];
+    let [th1d, th2d] = ch.rate;
     Ok(LegJoints {
         angle,
         speed: [th1d - hip.vel.pitch, th2d - th1d, ankle.vel.pitch - th2d],
-        accel: [
-            th1dd - hip.acc.pitch,
-            th2dd - th1dd,
-            ankle.acc.pitch - th2dd,
-        ],
+        accel: ch.joint_accel(hip.acc.pitch, ankle.acc.pitch),
     })
 }
 

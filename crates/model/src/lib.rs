@@ -43,7 +43,7 @@ mod urdf_xml;
 
 pub use biped::{Biped, Foot, Link};
 pub use error::ModelError;
-pub use ik::{LegJoints, Motion2, Pose2, leg_ik, whole_body_ik, within_reach};
+pub use ik::{LegChain, LegJoints, Motion2, Pose2, leg_chain, leg_ik, whole_body_ik, within_reach};
 pub use joints::{JointKind, JointName};
 pub use kinematics::{
     FootPoint, LinkState, NLINKS, PointState, Side, ankle_motion, center_of_mass,

@@ -4,8 +4,8 @@
 
 use proptest::prelude::*;
 use walkspec_model::{
-    Biped, LegJoints, ModelError, Motion2, NQ, Pose2, Side, ankle_motion, hip_motion, leg_ik,
-    whole_body_ik,
+    Biped, LegJoints, ModelError, Motion2, NQ, Pose2, Side, ankle_motion, hip_motion, leg_chain,
+    leg_ik, link_states, whole_body_ik,
 };
 
 /// Round trips FK(IK(x)) and IK(FK(q)): a few dozen flops of O(1) numbers, each within an
@@ -307,8 +307,104 @@ fn arr9(lo: [f64; NQ], hi: [f64; NQ]) -> impl Strategy<Value = [f64; NQ]> {
     })
 }
 
+/// `leg_chain` is `leg_ik` without its two `atan2`: the same errors for the same inputs, its
+/// knee angle and joint accelerations bit for bit, and link pitches whose sines and cosines
+/// are those of the absolute angles `leg_ik` gives, with the absolute rates `leg_ik`'s speeds
+/// summed.
+fn check_chain_against_ik(hip: &Motion2, ankle: &Motion2) -> Result<(), TestCaseError> {
+    // The absolute angles summed from `leg_ik`'s (trunk pitch up to 3 rad, hip angle and knee
+    // up to pi: sums up to ~7 rad, half an ulp 4.4e-16 each of two additions) plus the ulp of
+    // `atan2`, `sin` and the chain's own products: 4e-15.
+    const TOL_SC: f64 = 4e-15;
+    let b = robot();
+    match (leg_ik(&b, hip, ankle), leg_chain(&b, hip, ankle)) {
+        (Ok(j), Ok(ch)) => {
+            prop_assert_eq!(ch.knee_angle().to_bits(), j.angle[1].to_bits());
+            let acc = ch.joint_accel(hip.acc.pitch, ankle.acc.pitch);
+            for k in 0..3 {
+                prop_assert_eq!(acc[k].to_bits(), j.accel[k].to_bits(), "accel {}", k);
+            }
+            let th1 = hip.pos.pitch + j.angle[0];
+            let th2 = th1 + j.angle[1];
+            for (what, (s, c), th) in [("thigh", ch.thigh, th1), ("shin", ch.shin, th2)] {
+                prop_assert!(
+                    (s - th.sin()).abs() <= TOL_SC,
+                    "{} sin {} vs {}",
+                    what,
+                    s,
+                    th.sin()
+                );
+                prop_assert!(
+                    (c - th.cos()).abs() <= TOL_SC,
+                    "{} cos {} vs {}",
+                    what,
+                    c,
+                    th.cos()
+                );
+            }
+            let w1 = hip.vel.pitch + j.speed[0];
+            let w2 = w1 + j.speed[1];
+            prop_assert!((ch.rate[0] - w1).abs() <= 1e-12 * (1.0 + w1.abs()));
+            prop_assert!((ch.rate[1] - w2).abs() <= 1e-12 * (1.0 + w2.abs()));
+            // The link states the chain gives (thigh and shin of a right leg) are the
+            // kinematics' to rounding.
+            let mut q = [0.0; NQ];
+            let mut v = [0.0; NQ];
+            let mut a = [0.0; NQ];
+            for (dst, src) in [(&mut q, &hip.pos), (&mut v, &hip.vel), (&mut a, &hip.acc)] {
+                dst[..3].copy_from_slice(&[src.x, src.z, src.pitch]);
+            }
+            q[3..6].copy_from_slice(&j.angle);
+            v[3..6].copy_from_slice(&j.speed);
+            a[3..6].copy_from_slice(&j.accel);
+            let st = link_states(&b, &q, &v, &a);
+            prop_assert!((st[1].pitch_acc - ch.accel[0]).abs() <= 1e-9 * (1.0 + ch.accel[0].abs()));
+            prop_assert!((st[2].pitch_acc - ch.accel[1]).abs() <= 1e-9 * (1.0 + ch.accel[1].abs()));
+        }
+        (Err(e1), Err(e2)) => prop_assert_eq!(format!("{e1:?}"), format!("{e2:?}")),
+        (r1, r2) => prop_assert!(false, "leg_ik {:?} but leg_chain {:?}", r1, r2),
+    }
+    Ok(())
+}
+
+#[test]
+fn leg_chain_errors_are_leg_iks() {
+    let b = robot();
+    let hip = pose(0.0, 0.8, 0.0);
+    // Out of reach, stretched, folded, non-finite.
+    for ankle in [
+        pose(0.0, -0.5, 0.0),
+        pose(0.0, 0.8 - b.leg_length(), 0.0),
+        pose(0.0, 0.8, 0.0),
+        pose(f64::NAN, 0.3, 0.0),
+    ] {
+        check_chain_against_ik(&hip, &ankle).unwrap();
+        assert!(leg_chain(&b, &hip, &ankle).is_err());
+    }
+    let mut bad_hip = hip;
+    bad_hip.acc.z = f64::INFINITY;
+    let e = leg_chain(&b, &bad_hip, &pose(0.1, 0.4, 0.0)).unwrap_err();
+    assert_eq!(e, ModelError::NonFinite { what: "hip.acc.z" });
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    /// `leg_chain` against `leg_ik` for random hip and ankle motions, reachable or not.
+    #[test]
+    fn leg_chain_is_leg_ik_without_atan2(
+        hx in -1.0..1.0f64, hz in 0.0..1.5f64, phi in -3.0..3.0f64,
+        dist in 0.0..0.85f64, dir in -3.1..3.1f64, pitch in -1.0..1.0f64,
+        vel in arr9([-2.0; NQ], [2.0; NQ]), acc in arr9([-5.0; NQ], [5.0; NQ]),
+    ) {
+        let mut hip = pose(hx, hz, phi);
+        let mut ankle = pose(hx + dist * dir.sin(), hz - dist * dir.cos(), pitch);
+        hip.vel = Pose2 { x: vel[0], z: vel[1], pitch: vel[2] };
+        hip.acc = Pose2 { x: acc[0], z: acc[1], pitch: acc[2] };
+        ankle.vel = Pose2 { x: vel[3], z: vel[4], pitch: vel[5] };
+        ankle.acc = Pose2 { x: acc[3], z: acc[4], pitch: acc[5] };
+        check_chain_against_ik(&hip, &ankle)?;
+    }
 
     /// IK(FK(q)) = q and FK(IK(x)) = x for random poses with knees bent 0.05..2.8 rad,
     /// including speeds and accelerations.
