@@ -48,9 +48,9 @@ pub(crate) fn solve_qp<const N: usize>(
         dlam,
     } = qp;
     let m = cons.len();
-    let dot = |a: &[f64; N], y: &SVector<f64, N>| (0..N).map(|k| a[k] * y[k]).sum::<f64>();
     s.clear();
-    s.extend(cons.iter().map(|c| c.1 + dot(&c.0, &y)));
+    let y_a: [f64; N] = std::array::from_fn(|k| y[k]);
+    s.extend(cons.iter().map(|c| c.1 + dot(&c.0, &y_a)));
     if s.iter().any(|&x| x.is_nan() || x <= 0.0) {
         return None;
     }
@@ -79,33 +79,28 @@ pub(crate) fn solve_qp<const N: usize>(
         // Minimise f = y^T Q y / 2 - lin . y: dual residual r_d = Q y - lin - A^T lambda.
         let mut rd = q * y - lin;
         let mut n = *q;
-        for (i, c) in cons.iter().enumerate() {
-            let a = SVector::<f64, N>::from_row_slice(&c.0);
-            rd -= lam[i] * a;
-            n += (lam[i] / s[i]) * a * a.transpose();
+        for ((c, &l), &si) in cons.iter().zip(lam.iter()).zip(s.iter()) {
+            for k in 0..N {
+                rd[k] -= l * c.0[k];
+            }
+            add_outer_lower(&mut n, l / si, &c.0);
         }
         let mu = s.iter().zip(lam.iter()).map(|(a, b)| a * b).sum::<f64>() / m as f64;
         if mu < QP_TOL && rd.amax() < QP_TOL {
             break;
         }
         let chol = n.cholesky()?;
-        // The Newton direction for complementarity targets `s_i lambda_i + r_c(i)`: dy from
-        // the normal equations, then ds = A dy and dlambda = (r_c - lambda ds) / s.
-        let direction = |rc: &dyn Fn(usize) -> f64, ds: &mut [f64], dlam: &mut [f64]| {
-            let mut r = -rd;
-            for (i, c) in cons.iter().enumerate() {
-                let a = SVector::<f64, N>::from_row_slice(&c.0);
-                r += (rc(i) / s[i]) * a;
-            }
-            let dy = chol.solve(&r);
-            for (i, c) in cons.iter().enumerate() {
-                ds[i] = dot(&c.0, &dy);
-                dlam[i] = (rc(i) - lam[i] * ds[i]) / s[i];
-            }
-            dy
-        };
         // Predictor (affine scaling): drive every s_i lambda_i to zero.
-        direction(&|i| -s[i] * lam[i], ds_aff, dlam_aff);
+        direction(
+            cons,
+            s,
+            lam,
+            &rd,
+            &chol,
+            |i| -s[i] * lam[i],
+            ds_aff,
+            dlam_aff,
+        );
         let alpha_aff = max_step(s, lam, ds_aff, dlam_aff, 1.0);
         let mu_aff = (0..m)
             .map(|i| (s[i] + alpha_aff * ds_aff[i]) * (lam[i] + alpha_aff * dlam_aff[i]))
@@ -114,7 +109,12 @@ pub(crate) fn solve_qp<const N: usize>(
         let sigma = (mu_aff / mu).powi(3).min(1.0);
         // Corrector: centre on sigma mu and cancel the predictor's second-order term.
         let dy = direction(
-            &|i| sigma * mu - s[i] * lam[i] - ds_aff[i] * dlam_aff[i],
+            cons,
+            s,
+            lam,
+            &rd,
+            &chol,
+            |i| sigma * mu - s[i] * lam[i] - ds_aff[i] * dlam_aff[i],
             ds,
             dlam,
         );
@@ -128,9 +128,97 @@ pub(crate) fn solve_qp<const N: usize>(
     Some(y)
 }
 
+/// The Newton direction of [`solve_qp`] for complementarity targets `s_i lambda_i + rc(i)`:
+/// `dy` from the normal equations (`chol`, dual residual `rd`), then `ds = A dy` and
+/// `dlambda = (rc - lambda ds) / s` into `ds`, `dlam`. Generic in `rc` so that it inlines.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn direction<const N: usize>(
+    cons: &[([f64; N], f64)],
+    s: &[f64],
+    lam: &[f64],
+    rd: &SVector<f64, N>,
+    chol: &nalgebra::Cholesky<f64, nalgebra::Const<N>>,
+    rc: impl Fn(usize) -> f64,
+    ds: &mut [f64],
+    dlam: &mut [f64],
+) -> SVector<f64, N> {
+    let mut r = -rd;
+    for (i, (c, &si)) in cons.iter().zip(s.iter()).enumerate() {
+        let w = rc(i) / si;
+        for k in 0..N {
+            r[k] += w * c.0[k];
+        }
+    }
+    let dy = chol.solve(&r);
+    let dy_a: [f64; N] = std::array::from_fn(|k| dy[k]);
+    let rows = cons.iter().zip(s.iter().zip(lam.iter()));
+    for (i, ((c, (&si, &li)), (dsi, dli))) in
+        rows.zip(ds.iter_mut().zip(dlam.iter_mut())).enumerate()
+    {
+        *dsi = dot(&c.0, &dy_a);
+        *dli = (rc(i) - li * *dsi) / si;
+    }
+    dy
+}
+
+/// `a . y`, summed in index order.
+#[inline(always)]
+fn dot<const N: usize>(a: &[f64; N], y: &[f64; N]) -> f64 {
+    (0..N).map(|k| a[k] * y[k]).sum::<f64>()
+}
+
+/// `n += w a a^T` on the lower triangle and the diagonal only (the Cholesky factorisation
+/// reads nothing else), each element as `(w a_j) a_k`: the same bits as the full outer
+/// product `w * a * a^T` there, at 28 instead of 49 products for N = 7.
+#[inline(always)]
+fn add_outer_lower<const N: usize>(n: &mut SMatrix<f64, N, N>, w: f64, a: &[f64; N]) {
+    for j in 0..N {
+        let wa = w * a[j];
+        for k in 0..=j {
+            n[(j, k)] += wa * a[k];
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The lower-triangle update equals nalgebra's full outer product there, bit for bit, and
+    /// so does the Cholesky solve of the result.
+    #[test]
+    fn lower_outer_product_is_bit_identical() {
+        let mut seed: u64 = 7;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut full = SMatrix::<f64, 7, 7>::identity();
+        let mut lower = full;
+        for _ in 0..500 {
+            let a: [f64; 7] = std::array::from_fn(|_| next());
+            let w = (next() + 0.5) * 1e3;
+            let v = SVector::<f64, 7>::from_row_slice(&a);
+            full += w * v * v.transpose();
+            add_outer_lower(&mut lower, w, &a);
+        }
+        for j in 0..7 {
+            for k in 0..=j {
+                assert_eq!(
+                    full[(j, k)].to_bits(),
+                    lower[(j, k)].to_bits(),
+                    "({j}, {k})"
+                );
+            }
+        }
+        let b = SVector::<f64, 7>::from_fn(|i, _| i as f64 - 3.0);
+        let x_full = full.cholesky().expect("positive definite").solve(&b);
+        let x_lower = lower.cholesky().expect("positive definite").solve(&b);
+        assert_eq!(x_full, x_lower);
+    }
 
     const NV: usize = 6;
     const NY: usize = NV + 1;
