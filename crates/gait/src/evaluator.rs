@@ -34,7 +34,7 @@ pub(crate) struct Evaluator<'a> {
     /// steps); `+inf` for the steady search.
     cap: f64,
     /// [rad] Smallest knee bend allowed.
-    min_knee_bend: f64,
+    pub(crate) knee: KneeBound,
     /// Frames to try first: the best candidate's smallest margins...
     first_margin: Vec<usize>,
     /// ... and its most stretched knees.
@@ -115,7 +115,7 @@ impl<'a> Evaluator<'a> {
             support,
             window: all,
             cap: f64::INFINITY,
-            min_knee_bend: params.search.min_knee_bend,
+            knee: KneeBound::new(params.search.min_knee_bend),
             first_margin: Vec::new(),
             first_stretch: Vec::new(),
         }
@@ -137,7 +137,7 @@ impl<'a> Evaluator<'a> {
         let b = &self.plan.biped;
         let one = |i: usize| -> Result<f64, (f64, String)> {
             let f = &self.frames[i];
-            let (_, x) = frame_state(b, f, c, self.min_knee_bend).map_err(|r| (f.t, r))?;
+            let (_, _, x) = quick_state(b, f, c, &self.knee).map_err(|r| (f.t, r))?;
             Ok(signed_margin(x, self.support[i]).min(self.cap))
         };
         let mut crit = Critical::new();
@@ -287,12 +287,79 @@ pub(crate) fn frame_state(
 fn knee_check(k: &crate::plan::Kin, min: f64) -> Result<(), String> {
     for (side, knee) in [("right", k.q[4]), ("left", k.q[7])] {
         if knee < min {
-            return Err(format!(
-                "the {side} knee is bent {knee:.4} rad, less than search.min_knee_bend = {min} rad"
-            ));
+            return Err(knee_reason(side, knee, min));
         }
     }
     Ok(())
+}
+
+fn knee_reason(side: &str, knee: f64, min: f64) -> String {
+    format!("the {side} knee is bent {knee:.4} rad, less than search.min_knee_bend = {min} rad")
+}
+
+/// The smallest knee bend of the search, with its cosine for a check without `atan2`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct KneeBound {
+    /// [rad] `search.min_knee_bend`.
+    min: f64,
+    /// [1] `cos(min) - KNEE_COS_BAND`: a knee whose cosine is below this is bent more than
+    /// `min` whatever the rounding of `atan2` and `cos`.
+    cos_sure: f64,
+}
+
+/// [1] Band of the knee's cosine within which [`KneeBound`] decides by the knee's `atan2`
+/// exactly as [`frame_state`] does (both are within a few ulp of the true values, 1e-16).
+const KNEE_COS_BAND: f64 = 1e-9;
+
+impl KneeBound {
+    pub(crate) fn new(min: f64) -> Self {
+        KneeBound {
+            min,
+            cos_sure: min.cos() - KNEE_COS_BAND,
+        }
+    }
+
+    /// The decision of [`knee_check`] for the chains' knees: both bent at least `min`.
+    #[inline]
+    fn check(&self, legs: &[walkspec_model::LegChain; 2]) -> Result<(), String> {
+        for (side, ch) in [("right", &legs[0]), ("left", &legs[1])] {
+            if ch.knee.1 >= self.cos_sure {
+                let knee = ch.knee_angle();
+                if knee < self.min {
+                    return Err(knee_reason(side, knee, self.min));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// [`frame_state`] for the searches' inner loops ([`Frame::chains`], [`Frame::chain_zmp`]: no
+/// trigonometry): the ZMP x [m] to rounding and the same decisions and reasons, with the
+/// candidate's hip and leg chains.
+#[inline]
+pub(crate) fn quick_state(
+    b: &walkspec_model::Biped,
+    f: &Frame,
+    c: &HipCoefficients,
+    knee: &KneeBound,
+) -> Result<(walkspec_model::Motion2, [walkspec_model::LegChain; 2], f64), String> {
+    let (hip, legs) = f.chains(b, c).map_err(|(side, e)| leg_failure(side, &e))?;
+    knee.check(&legs)?;
+    let x = f
+        .chain_zmp(b, &hip, &legs)
+        .map_err(|e| zmp_reason(zmp_error(e)))?;
+    Ok((hip, legs, x))
+}
+
+/// The error [`zmp_of`] gives for a ZMP failure.
+fn zmp_error(e: walkspec_zmp::ZmpError) -> GaitError {
+    GaitError::Infeasible {
+        x_sd: f64::NAN,
+        x_ed: f64::NAN,
+        time: f64::NAN,
+        reason: e.to_string(),
+    }
 }
 
 fn zmp_reason(e: GaitError) -> String {

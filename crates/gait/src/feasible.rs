@@ -18,8 +18,8 @@ pub(crate) fn check_clearance(plan: &WalkPlan, p: &WalkParams) -> Result<(), Gai
     let b = &plan.biped;
     let (heel, toe) = (b.heel_point(), b.toe_point());
     for t in sample_times(&plan.timeline, p.sample_rate) {
-        let f = plan.frame(t);
-        for (side, m) in [("right", &f.right), ("left", &f.left)] {
+        let [right, left] = plan.feet(t);
+        for (side, m) in [("right", &right), ("left", &left)] {
             let (s, c) = m.pos.pitch.sin_cos();
             for (name, pt) in [("heel", heel), ("toe", toe)] {
                 let z = m.pos.z - pt[0] * s + pt[1] * c;
@@ -52,9 +52,9 @@ pub(crate) fn check_reach(biped: &Biped, p: &WalkParams) -> Result<(), GaitError
     let leg = biped.leg_length();
     let mut worst: Option<(f64, f64, f64, &'static str)> = None;
     for t in sample_times(&plan.timeline, p.sample_rate) {
-        let f = plan.frame(t);
-        let z = f.nominal_hip_z(p.hip_height_min);
-        let (dist, side) = min_max_distance(z, &f.right, &f.left);
+        let [right, left] = plan.feet(t);
+        let z = plan.nominal_hip_z(t, p.hip_height_min);
+        let (dist, side) = min_max_distance(z, &right, &left);
         if dist > leg && worst.is_none_or(|w| dist > w.1) {
             worst = Some((t, dist, z, side));
         }

@@ -3,8 +3,8 @@
 //! by the search, [`crate::Pattern::eval`] and [`crate::Pattern::sample`].
 
 use walkspec_model::{
-    Biped, LinkState, ModelError, Motion2, NLINKS, NQ, Pose2, Side, leg_ik, link_states,
-    within_reach,
+    Biped, LegChain, LinkState, ModelError, Motion2, NLINKS, NQ, Pose2, Side, leg_chain, leg_ik,
+    link_states, within_reach,
 };
 use walkspec_zmp::{FootContact, SupportRule, support_interval_from_points, zmp_x_from_states};
 
@@ -146,6 +146,9 @@ pub(crate) struct Frame {
     pub(crate) phase: Phase,
     /// Heel and toe x [m], `[heel_R, toe_R, heel_L, toe_L]`.
     pub(crate) points_x: [f64; 4],
+    /// [1] `(sin, cos)` of the right and the left foot's pitch (candidates do not move the
+    /// feet, so the search's link states need no trigonometry: [`Frame::quick`]).
+    pub(crate) foot_sc: [(f64, f64); 2],
 }
 
 /// The joint kinematics of a hip motion and two ankle motions (each leg's inverse
@@ -360,6 +363,21 @@ impl WalkPlan {
         }
     }
 
+    /// Both ankles' motions `[right, left]` at `t` [s]: [`Frame::right`] and [`Frame::left`]
+    /// of [`WalkPlan::frame`] without the hip's basis (what the walk's checks need).
+    #[inline]
+    pub(crate) fn feet(&self, t: f64) -> [Motion2; 2] {
+        [self.ankle(Side::Right, t), self.ankle(Side::Left, t)]
+    }
+
+    /// [m] Hip height at `t` [s] of the walk's own knots (standing at `H_hmin` [m]), what the
+    /// reach check uses.
+    #[inline]
+    pub(crate) fn nominal_hip_z(&self, t: f64, h_hmin: f64) -> f64 {
+        let at = |j: usize| self.hip_curve_at(&self.hip_z[j], t).0;
+        at(0) + h_hmin * (at(1) + at(2))
+    }
+
     /// As [`WalkPlan::frame`] but without the heel and toe points (`points_x` NaN).
     #[inline]
     pub(crate) fn frame_without_points(&self, t: f64) -> Frame {
@@ -377,6 +395,7 @@ impl WalkPlan {
             contacts,
             phase,
             points_x: [f64::NAN; 4],
+            foot_sc: [right.pos.pitch.sin_cos(), left.pos.pitch.sin_cos()],
         }
     }
 }
@@ -397,8 +416,8 @@ impl Frame {
     }
 
     /// [m] Hip height of the walk's own knots (standing at `H_hmin`), what the reach check
-    /// uses.
-    #[inline]
+    /// uses ([`WalkPlan::nominal_hip_z`] without the frame).
+    #[cfg(test)]
     pub(crate) fn nominal_hip_z(&self, h_hmin: f64) -> f64 {
         self.hip_z[0].0 + h_hmin * (self.hip_z[1].0 + self.hip_z[2].0)
     }
@@ -413,10 +432,160 @@ impl Frame {
         kin_of(biped, &self.hip(c), &self.right, &self.left)
     }
 
+    /// The search's view of candidate `c` at this frame, first half: its hip and both legs'
+    /// chains ([`walkspec_model::leg_chain`]: no trigonometry), or the failing leg.
+    #[inline]
+    pub(crate) fn chains(
+        &self,
+        biped: &Biped,
+        c: &HipCoefficients,
+    ) -> Result<(Motion2, [LegChain; 2]), (Side, ModelError)> {
+        let hip = self.hip(c);
+        let r = leg_chain(biped, &hip, &self.right).map_err(|e| (Side::Right, e))?;
+        let l = leg_chain(biped, &hip, &self.left).map_err(|e| (Side::Left, e))?;
+        Ok((hip, [r, l]))
+    }
+
+    /// Second half: the ZMP x [m] (ground at z = 0) of the hip and chains of
+    /// [`Frame::chains`], with no trigonometry but the trunk pitch's `sin_cos` (the feet's are
+    /// the frame's). Equal to [`zmp_of`] of [`Frame::kin`] to rounding (a few ulp): the link
+    /// pitches' sines and cosines come from the legs' geometry instead of `sin_cos` of the
+    /// IK's `atan2` angles.
+    #[inline]
+    pub(crate) fn chain_zmp(
+        &self,
+        biped: &Biped,
+        hip: &Motion2,
+        legs: &[LegChain; 2],
+    ) -> Result<f64, walkspec_zmp::ZmpError> {
+        chain_zmp(
+            biped,
+            hip,
+            [(&legs[0], &self.right), (&legs[1], &self.left)],
+            self.foot_sc,
+        )
+    }
+
     /// Support interval [m] under `rule`.
     #[inline]
     pub(crate) fn support(&self, rule: SupportRule) -> Option<(f64, f64)> {
         support_interval_from_points(&self.points_x, self.contacts, rule)
+    }
+}
+
+/// A moving link frame for [`chain_zmp`]: origin state, pitch rate and acceleration, and
+/// the pitch's sine and cosine (the arithmetic of `walkspec_model`'s link frames).
+struct ChainFrame {
+    o: walkspec_model::PointState,
+    w: f64,
+    al: f64,
+    s: f64,
+    c: f64,
+}
+
+impl ChainFrame {
+    #[inline(always)]
+    fn point(&self, local: [f64; 2]) -> walkspec_model::PointState {
+        let rx = self.c * local[0] + self.s * local[1];
+        let rz = -self.s * local[0] + self.c * local[1];
+        let w2 = self.w * self.w;
+        walkspec_model::PointState {
+            pos: [self.o.pos[0] + rx, self.o.pos[1] + rz],
+            vel: [self.o.vel[0] + self.w * rz, self.o.vel[1] - self.w * rx],
+            acc: [
+                self.o.acc[0] + self.al * rz - w2 * rx,
+                self.o.acc[1] - self.al * rx - w2 * rz,
+            ],
+        }
+    }
+
+    /// The ZMP sums of this link: `(m (zdd + g) x - m xdd z - I w', m (zdd + g))`, as
+    /// `walkspec_zmp::zmp_x_from_states` adds them (ground at z = 0), of the link of mass
+    /// `m` [kg], pitch inertia `i` [kg m^2] and centre of mass `com` (link frame) [m].
+    #[inline(always)]
+    fn zmp_terms(&self, com: [f64; 2], m: f64, i: f64, g: f64) -> (f64, f64) {
+        let p = self.point(com);
+        let fz = m * (p.acc[1] + g);
+        (
+            fz * p.pos[0] - m * p.acc[0] * (p.pos[1] - 0.0) - i * self.al,
+            fz,
+        )
+    }
+}
+
+/// [m] The ZMP x (ground at z = 0) from the hip motion, each leg's chain and ankle motion,
+/// and the feet's `(sin, cos)` of pitch: `walkspec_zmp::zmp_x_from_states` of the seven link
+/// states, summed in the same link order, without building them (no trigonometry but the
+/// trunk's `sin_cos`). Errors as that function.
+#[inline]
+fn chain_zmp(
+    b: &Biped,
+    hip: &Motion2,
+    legs: [(&LegChain, &Motion2); 2],
+    foot_sc: [(f64, f64); 2],
+) -> Result<f64, walkspec_zmp::ZmpError> {
+    use walkspec_zmp::ZmpError;
+    let g = b.gravity;
+    let o = walkspec_model::PointState {
+        pos: [hip.pos.x, hip.pos.z],
+        vel: [hip.vel.x, hip.vel.z],
+        acc: [hip.acc.x, hip.acc.z],
+    };
+    let (s0, c0) = hip.pos.pitch.sin_cos();
+    let trunk = ChainFrame {
+        o,
+        w: hip.vel.pitch,
+        al: hip.acc.pitch,
+        s: s0,
+        c: c0,
+    };
+    let (mut num, mut den) = (0.0, 0.0);
+    let mut add = |(n, d): (f64, f64)| {
+        den += d;
+        num += n;
+    };
+    add(trunk.zmp_terms(b.trunk.com, b.trunk.mass, b.trunk.inertia, g));
+    for ((ch, ankle), (sf, cf)) in legs.into_iter().zip(foot_sc) {
+        let thigh = ChainFrame {
+            o,
+            w: ch.rate[0],
+            al: ch.accel[0],
+            s: ch.thigh.0,
+            c: ch.thigh.1,
+        };
+        let shin = ChainFrame {
+            o: thigh.point([0.0, -b.thigh.length]),
+            w: ch.rate[1],
+            al: ch.accel[1],
+            s: ch.shin.0,
+            c: ch.shin.1,
+        };
+        let foot = ChainFrame {
+            o: shin.point([0.0, -b.shin.length]),
+            w: ankle.vel.pitch,
+            al: ankle.acc.pitch,
+            s: sf,
+            c: cf,
+        };
+        add(thigh.zmp_terms(b.thigh.com, b.thigh.mass, b.thigh.inertia, g));
+        add(shin.zmp_terms(b.shin.com, b.shin.mass, b.shin.inertia, g));
+        add(foot.zmp_terms(b.foot.com, b.foot.mass, b.foot.inertia, g));
+    }
+    if den.is_nan() {
+        return Err(ZmpError::NonFinite {
+            what: "vertical ground reaction",
+        });
+    }
+    if den <= 0.0 {
+        return Err(ZmpError::NoVerticalLoad {
+            vertical_force: den,
+        });
+    }
+    let x = num / den;
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(ZmpError::NonFinite { what: "zmp_x" })
     }
 }
 

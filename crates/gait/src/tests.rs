@@ -523,3 +523,98 @@ fn singular_conditions_are_an_error() {
     let u = solve_checked(a, b).unwrap();
     assert!((u[0] - 0.2).abs() < 1e-15 && (u[1] - 0.6).abs() < 1e-15);
 }
+
+/// The searches' trig-free candidate evaluation (`quick_state`: leg chains, the ZMP from them)
+/// against the exact one (`frame_state`: leg IK, `link_states`, `zmp_x_from_states`) at every
+/// frame of the walk for a grid of `(x_sd, x_ed)` reaching well outside the feasible box:
+/// the same feasibility and the same reason when infeasible, the same joint accelerations bit
+/// for bit, and the ZMP to rounding. The link pitches' sines and cosines differ by a few ulp
+/// (sin/cos of the `atan2` angles against the legs' geometry); the ZMP sums seven links' terms
+/// of ~600 N m over a vertical load of ~600 N: 1e-12 m is a thousand times the rounding,
+/// relative to |ZMP| where a vanishing load (candidates far outside the box) sends it to
+/// tens of metres.
+#[test]
+fn quick_state_is_frame_state_to_rounding() {
+    use crate::evaluator::{Evaluator, KneeBound, frame_state, quick_state};
+    const TOL_ZMP: f64 = 1e-12;
+    let (b, p, plan) = setup();
+    let ev = Evaluator::new(&plan, &p);
+    let min = p.search.min_knee_bend;
+    let knee = KneeBound::new(min);
+    let (mut feasible, mut infeasible) = (0, 0);
+    for i in 0..=10 {
+        for j in 0..=10 {
+            let c = hc(-0.1 + 0.05 * i as f64, -0.1 + 0.05 * j as f64);
+            for f in &ev.frames {
+                match (frame_state(&b, f, &c, min), quick_state(&b, f, &c, &knee)) {
+                    (Ok((k, x)), Ok((hip, legs, xq))) => {
+                        feasible += 1;
+                        let tol = TOL_ZMP * x.abs().max(1.0);
+                        assert!((x - xq).abs() <= tol, "t = {}: zmp {x} vs {xq}", f.t);
+                        let r = legs[0].joint_accel(hip.acc.pitch, f.right.acc.pitch);
+                        let l = legs[1].joint_accel(hip.acc.pitch, f.left.acc.pitch);
+                        for (got, want) in r.iter().chain(&l).zip(&k.a[3..]) {
+                            assert_eq!(got.to_bits(), want.to_bits(), "t = {}", f.t);
+                        }
+                        assert_eq!(legs[0].knee_angle().to_bits(), k.q[4].to_bits());
+                        assert_eq!(legs[1].knee_angle().to_bits(), k.q[7].to_bits());
+                    }
+                    (Err(a), Err(q)) => {
+                        infeasible += 1;
+                        same_reason(&a, &q, f.t);
+                    }
+                    (a, q) => panic!(
+                        "t = {}: frame_state {:?} but quick_state {:?}",
+                        f.t,
+                        a.map(|r| r.1),
+                        q.map(|r| r.2)
+                    ),
+                }
+            }
+        }
+    }
+    assert!(
+        feasible > 1000 && infeasible > 1000,
+        "{feasible} / {infeasible}"
+    );
+}
+
+/// Two reasons equal word for word, their numbers (the vertical load of a ZMP failure) to
+/// 1e-12 relative.
+fn same_reason(a: &str, b: &str, t: f64) {
+    let (wa, wb): (Vec<&str>, Vec<&str>) = (a.split(' ').collect(), b.split(' ').collect());
+    assert_eq!(wa.len(), wb.len(), "t = {t}: {a} vs {b}");
+    for (x, y) in wa.iter().zip(&wb) {
+        match (x.parse::<f64>(), y.parse::<f64>()) {
+            (Ok(u), Ok(v)) => assert!(
+                (u - v).abs() <= 1e-12 * u.abs().max(1.0),
+                "t = {t}: {a} vs {b}"
+            ),
+            _ => assert_eq!(x, y, "t = {t}: {a} vs {b}"),
+        }
+    }
+}
+
+/// The knee check without `atan2` decides as the exact one at its boundary: with the smallest
+/// knee bend set to a candidate's knee angle exactly, one ulp above and one below.
+#[test]
+fn knee_bound_decides_as_the_angle_at_the_boundary() {
+    use crate::evaluator::{Evaluator, KneeBound, frame_state, quick_state};
+    let (b, p, plan) = setup();
+    let ev = Evaluator::new(&plan, &p);
+    let c = hc(0.18, 0.13);
+    let mut checked = 0;
+    for f in ev.frames.iter().step_by(37) {
+        let (_, legs) = f.chains(&b, &c).expect("the default candidate is feasible");
+        let knee = legs[0].knee_angle().min(legs[1].knee_angle());
+        for min in [knee.next_down(), knee, knee.next_up()] {
+            let exact = frame_state(&b, f, &c, min).map(|r| r.1);
+            let quick = quick_state(&b, f, &c, &KneeBound::new(min)).map(|r| r.2);
+            assert_eq!(exact.is_ok(), quick.is_ok(), "t = {}, min = {min}", f.t);
+            assert_eq!(exact.err(), quick.err());
+            checked += 1;
+        }
+        assert!(frame_state(&b, f, &c, knee.next_up()).is_err());
+    }
+    assert!(checked > 30);
+}
