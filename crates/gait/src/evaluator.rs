@@ -35,6 +35,8 @@ pub(crate) struct Evaluator<'a> {
     cap: f64,
     /// [rad] Smallest knee bend allowed.
     pub(crate) knee: KneeBound,
+    /// [N] Least vertical load at which a quick ZMP is trusted ([`LOAD_FLOOR`] of the weight).
+    load_floor: f64,
     /// Frames to try first: the best candidate's smallest margins...
     first_margin: Vec<usize>,
     /// ... and its most stretched knees.
@@ -91,6 +93,69 @@ impl Critical {
 /// How many critical samples are tried first.
 const CRITICAL: usize = 24;
 
+/// [m per m of |ZMP x|, at least 1 m] Bound on the difference between the quick ZMP
+/// ([`Frame::chain_zmp`]) and the exact one ([`frame_state`]): their link sines and cosines
+/// differ by a few ulp, and the ZMP sums seven terms of ~600 N m over a load of ~600 N, so the
+/// two differ by ~1e-15 of |x| (tested to 1e-12 in `quick_state_is_frame_state_to_rounding`);
+/// 1e-11 leaves a factor of ten over the test.
+const QUICK_EPS: f64 = 1e-11;
+
+/// [-] A quick ZMP is trusted only where the vertical load is at least this fraction of the
+/// robot's weight: near a vanishing load the sign of the load (feasibility) and the ZMP's
+/// magnitude are left to the exact evaluation.
+const LOAD_FLOOR: f64 = 1e-3;
+
+/// Most samples kept as candidates for the smallest exact margin; more (exact ties) and the
+/// whole window is evaluated exactly.
+const NEAR: usize = 8;
+
+/// The samples whose exact margin may be the smallest: indices and lower bounds [m].
+struct Near {
+    idx: [usize; NEAR],
+    lower: [f64; NEAR],
+    len: usize,
+    overflow: bool,
+}
+
+impl Near {
+    fn new() -> Self {
+        Near {
+            idx: [0; NEAR],
+            lower: [0.0; NEAR],
+            len: 0,
+            overflow: false,
+        }
+    }
+
+    /// Drops the samples whose lower bound exceeds `upper` [m].
+    #[inline]
+    fn retain_below(&mut self, upper: f64) {
+        let mut k = 0;
+        for j in 0..self.len {
+            if self.lower[j] <= upper {
+                self.idx[k] = self.idx[j];
+                self.lower[k] = self.lower[j];
+                k += 1;
+            }
+        }
+        self.len = k;
+    }
+
+    #[inline]
+    fn push(&mut self, i: usize, lower: f64) {
+        if self.idx[..self.len].contains(&i) {
+            return;
+        }
+        if self.len == NEAR {
+            self.overflow = true;
+            return;
+        }
+        self.idx[self.len] = i;
+        self.lower[self.len] = lower;
+        self.len += 1;
+    }
+}
+
 impl<'a> Evaluator<'a> {
     pub(crate) fn new(plan: &'a WalkPlan, params: &WalkParams) -> Self {
         let rule = params.search.rule;
@@ -116,6 +181,9 @@ impl<'a> Evaluator<'a> {
             window: all,
             cap: f64::INFINITY,
             knee: KneeBound::new(params.search.min_knee_bend),
+            load_floor: LOAD_FLOOR
+                * plan.biped.link_masses().iter().sum::<f64>()
+                * plan.biped.gravity,
             first_margin: Vec::new(),
             first_stretch: Vec::new(),
         }
@@ -133,32 +201,82 @@ impl<'a> Evaluator<'a> {
 
     /// Margin of the hip-x coefficients `c` over the window, abandoned below `threshold`
     /// [m], with its critical samples when evaluated in full.
+    ///
+    /// The same outcome, bit for bit, as evaluating every sample exactly ([`frame_state`]) in
+    /// the same order, at a fraction of the cost: each sample is first evaluated without
+    /// trigonometry ([`Frame::chains`], [`Frame::chain_zmp`]), which decides feasibility
+    /// exactly as [`frame_state`] (the same chain arithmetic, the same knee angle) and gives
+    /// the margin to within [`QUICK_EPS`]. A sample is evaluated exactly only where that bound
+    /// leaves the outcome open: its margin within the bound of `threshold`, a ZMP failure or
+    /// a nearly vanishing vertical load, and, for a candidate evaluated in full, the samples
+    /// that may hold the smallest exact margin (usually one). The critical samples are ranked
+    /// by the quick margins: they only order later evaluations.
     pub(crate) fn eval(&self, c: &HipCoefficients, threshold: f64) -> (Outcome, Critical) {
         let b = &self.plan.biped;
-        let one = |i: usize| -> Result<f64, (f64, String)> {
+        let exact = |i: usize| -> Result<f64, (f64, String)> {
             let f = &self.frames[i];
-            let (_, _, x) = quick_state(b, f, c, &self.knee).map_err(|r| (f.t, r))?;
+            let (_, x) = frame_state(b, f, c, self.knee.min).map_err(|r| (f.t, r))?;
             Ok(signed_margin(x, self.support[i]).min(self.cap))
         };
         let mut crit = Critical::new();
-        let mut min = f64::INFINITY;
+        // The samples that may hold the smallest exact margin: (index, lower bound [m]) with
+        // every lower bound at most `upper`, the least upper bound of the exact minimum.
+        let mut near = Near::new();
+        let mut upper = f64::INFINITY;
         let head = self
             .first_margin
             .iter()
             .chain(self.first_stretch.iter())
             .copied();
         for i in head.chain(self.window.clone()) {
-            match one(i) {
-                Ok(m) => {
-                    if m < threshold {
-                        return (Outcome::Below, crit);
-                    }
-                    min = min.min(m);
-                    crit.insert(i, m);
+            let f = &self.frames[i];
+            let (hip, legs) = match f.chains(b, c) {
+                Ok(k) => k,
+                Err((side, e)) => return (Outcome::Infeasible(f.t, leg_failure(side, &e)), crit),
+            };
+            if let Err(r) = self.knee.check(&legs) {
+                return (Outcome::Infeasible(f.t, r), crit);
+            }
+            let quick = match f.chain_zmp(b, &hip, &legs) {
+                Ok((x, load)) if load >= self.load_floor => {
+                    let m = signed_margin(x, self.support[i]).min(self.cap);
+                    Some((m, QUICK_EPS * x.abs().max(1.0)))
                 }
-                Err((t, r)) => return (Outcome::Infeasible(t, r), crit),
+                _ => None,
+            };
+            let (m, eps) = match quick {
+                Some((m, eps)) if m - eps >= threshold => (m, eps),
+                Some((m, eps)) if m + eps < threshold => return (Outcome::Below, crit),
+                // Undecided by the bound, or a ZMP the quick sums cannot vouch for: exactly.
+                _ => match exact(i) {
+                    Ok(m) if m < threshold => return (Outcome::Below, crit),
+                    Ok(m) => (m, 0.0),
+                    Err((t, r)) => return (Outcome::Infeasible(t, r), crit),
+                },
+            };
+            crit.insert(i, m);
+            if m + eps < upper {
+                upper = m + eps;
+                near.retain_below(upper);
+            }
+            if m - eps <= upper {
+                near.push(i, m - eps);
             }
         }
+        // Every sample is feasible and at or above the threshold: the smallest exact margin
+        // is among the near ones (all of them when too many tied).
+        let min = if near.overflow {
+            let mut min = f64::INFINITY;
+            for i in self.window.clone() {
+                min = min.min(exact(i).expect("decided feasible above"));
+            }
+            min
+        } else {
+            near.idx[..near.len]
+                .iter()
+                .map(|&i| exact(i).expect("decided feasible above"))
+                .fold(f64::INFINITY, f64::min)
+        };
         (Outcome::Margin(min), crit)
     }
 
@@ -301,7 +419,7 @@ fn knee_reason(side: &str, knee: f64, min: f64) -> String {
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct KneeBound {
     /// [rad] `search.min_knee_bend`.
-    min: f64,
+    pub(crate) min: f64,
     /// [1] `cos(min) - KNEE_COS_BAND`: a knee whose cosine is below this is bent more than
     /// `min` whatever the rounding of `atan2` and `cos`.
     cos_sure: f64,
@@ -336,8 +454,8 @@ impl KneeBound {
 
 /// [`frame_state`] for the searches' inner loops ([`Frame::chains`], [`Frame::chain_zmp`]: no
 /// trigonometry): the ZMP x [m] to rounding and the same decisions and reasons, with the
-/// candidate's hip and leg chains.
-#[inline]
+/// candidate's hip and leg chains. ([`Evaluator::eval`] inlines it with its fallbacks.)
+#[cfg(test)]
 pub(crate) fn quick_state(
     b: &walkspec_model::Biped,
     f: &Frame,
@@ -346,13 +464,14 @@ pub(crate) fn quick_state(
 ) -> Result<(walkspec_model::Motion2, [walkspec_model::LegChain; 2], f64), String> {
     let (hip, legs) = f.chains(b, c).map_err(|(side, e)| leg_failure(side, &e))?;
     knee.check(&legs)?;
-    let x = f
+    let (x, _) = f
         .chain_zmp(b, &hip, &legs)
         .map_err(|e| zmp_reason(zmp_error(e)))?;
     Ok((hip, legs, x))
 }
 
 /// The error [`zmp_of`] gives for a ZMP failure.
+#[cfg(test)]
 fn zmp_error(e: walkspec_zmp::ZmpError) -> GaitError {
     GaitError::Infeasible {
         x_sd: f64::NAN,

@@ -451,13 +451,14 @@ impl Frame {
     /// the frame's). Equal to [`zmp_of`] of [`Frame::kin`] to rounding (a few ulp): the link
     /// pitches' sines and cosines come from the legs' geometry instead of `sin_cos` of the
     /// IK's `atan2` angles.
+    /// Returns the ZMP x [m] and the vertical load `sum m_i (zdd_i + g)` [N] it divides by.
     #[inline]
     pub(crate) fn chain_zmp(
         &self,
         biped: &Biped,
         hip: &Motion2,
         legs: &[LegChain; 2],
-    ) -> Result<f64, walkspec_zmp::ZmpError> {
+    ) -> Result<(f64, f64), walkspec_zmp::ZmpError> {
         chain_zmp(
             biped,
             hip,
@@ -513,17 +514,17 @@ impl ChainFrame {
     }
 }
 
-/// [m] The ZMP x (ground at z = 0) from the hip motion, each leg's chain and ankle motion,
-/// and the feet's `(sin, cos)` of pitch: `walkspec_zmp::zmp_x_from_states` of the seven link
-/// states, summed in the same link order, without building them (no trigonometry but the
-/// trunk's `sin_cos`). Errors as that function.
+/// The ZMP x [m] (ground at z = 0) and the vertical load [N] from the hip motion, each leg's
+/// chain and ankle motion, and the feet's `(sin, cos)` of pitch: `walkspec_zmp::
+/// zmp_x_from_states` of the seven link states, summed in the same link order, without
+/// building them (no trigonometry but the trunk's `sin_cos`). Errors as that function.
 #[inline]
 fn chain_zmp(
     b: &Biped,
     hip: &Motion2,
     legs: [(&LegChain, &Motion2); 2],
     foot_sc: [(f64, f64); 2],
-) -> Result<f64, walkspec_zmp::ZmpError> {
+) -> Result<(f64, f64), walkspec_zmp::ZmpError> {
     use walkspec_zmp::ZmpError;
     let g = b.gravity;
     let o = walkspec_model::PointState {
@@ -583,7 +584,7 @@ fn chain_zmp(
     }
     let x = num / den;
     if x.is_finite() {
-        Ok(x)
+        Ok((x, den))
     } else {
         Err(ZmpError::NonFinite { what: "zmp_x" })
     }

@@ -618,3 +618,60 @@ fn knee_bound_decides_as_the_angle_at_the_boundary() {
     }
     assert!(checked > 30);
 }
+
+/// `Evaluator::eval` (quick samples, exact ones only where the bound leaves the outcome open)
+/// gives the outcome of evaluating every sample exactly in the same order, bit for bit: the
+/// margin, `Below` or the same infeasibility and reason, for a grid of candidates inside and
+/// outside the feasible box, against thresholds from none to just around each candidate's
+/// own margin (where the exact fallback decides).
+#[test]
+fn eval_is_the_exact_evaluation_bit_for_bit() {
+    use crate::evaluator::{Evaluator, Outcome, frame_state};
+    use walkspec_zmp::signed_margin;
+    let (b, p, plan) = setup();
+    let mut ev = Evaluator::new(&plan, &p);
+    let (ws, _) = plan.timeline.steady_window();
+    ev.set_window(ws, ws + 2.0 * plan.timeline.tc);
+    let min = p.search.min_knee_bend;
+    let exact = |ev: &Evaluator<'_>, c: &crate::plan::HipCoefficients, threshold: f64| {
+        let mut lo = f64::INFINITY;
+        for i in ev.window.clone() {
+            let f = &ev.frames[i];
+            match frame_state(&b, f, c, min) {
+                Ok((_, x)) => {
+                    let m = signed_margin(x, ev.support[i]);
+                    if m < threshold {
+                        return Outcome::Below;
+                    }
+                    lo = lo.min(m);
+                }
+                Err(r) => return Outcome::Infeasible(f.t, r),
+            }
+        }
+        Outcome::Margin(lo)
+    };
+    let (mut margins, mut below, mut infeasible) = (0, 0, 0);
+    for i in 0..=12 {
+        for j in 0..=12 {
+            let c = hc(-0.1 + 0.04 * i as f64, -0.1 + 0.04 * j as f64);
+            let full = exact(&ev, &c, f64::NEG_INFINITY);
+            assert_eq!(ev.eval(&c, f64::NEG_INFINITY).0, full, "({i}, {j})");
+            let Outcome::Margin(m) = full else {
+                infeasible += 1;
+                continue;
+            };
+            margins += 1;
+            for t in [m - 1e-3, m - 1e-13, m, m + 1e-13, m + 1e-3] {
+                let want = exact(&ev, &c, t);
+                if want == Outcome::Below {
+                    below += 1;
+                }
+                assert_eq!(ev.eval(&c, t).0, want, "({i}, {j}) threshold {t}");
+            }
+        }
+    }
+    assert!(
+        margins > 20 && below > 20 && infeasible > 20,
+        "{margins} {below} {infeasible}"
+    );
+}

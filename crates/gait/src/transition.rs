@@ -25,7 +25,7 @@ use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
 use walkspec_zmp::signed_margin;
 
-use crate::evaluator::{Evaluator, quick_state};
+use crate::evaluator::{Evaluator, frame_state};
 use crate::plan::{HipCoefficients, HipParams, TRANSITION_KNOTS, Transition, ramp_knots};
 use crate::qp::{QpWork, solve_qp};
 
@@ -172,19 +172,19 @@ impl Problem<'_, '_> {
         let d_max = (l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * bend.cos()).sqrt();
         for i in ev.window.clone().step_by(STRIDE) {
             let f = &ev.frames[i];
-            let (hip, legs, x) = quick_state(b, f, &c, &ev.knee).map_err(|r| (f.t, r))?;
+            let (k, x) = frame_state(b, f, &c, self.min_knee_bend).map_err(|r| (f.t, r))?;
             let (lo, hi) = ev.support[i];
             debug_assert!(signed_margin(x, (lo, hi)) == (x - lo).min(hi - x));
+            let hip = f.hip(&c);
             let dist =
                 |a: &walkspec_model::Motion2| (hip.pos.x - a.pos.x).hypot(hip.pos.z - a.pos.z);
             out.lo.push(x - lo);
             out.hi.push(hi - x);
             out.reach
                 .push([d_max - dist(&f.right), d_max - dist(&f.left)]);
-            // The joint accelerations of `Frame::kin`, bit for bit (`LegChain::joint_accel`).
-            let [rh, rk, ra] = legs[0].joint_accel(hip.acc.pitch, f.right.acc.pitch);
-            let [lh, lk, la] = legs[1].joint_accel(hip.acc.pitch, f.left.acc.pitch);
-            out.acc.push([hip.acc.x, hip.acc.z, rh, rk, ra, lh, lk, la]);
+            out.acc.push([
+                k.a[0], k.a[1], k.a[3], k.a[4], k.a[5], k.a[6], k.a[7], k.a[8],
+            ]);
         }
         Ok(())
     }
