@@ -3,16 +3,25 @@
 //! `cargo xtask reproduce-figures` (Figs. 7-9, both gait sets: 80 points) on the default
 //! thread pool.
 //!
-//! Run: `cargo bench -p walkspec-pipeline -- --warm-up-time 1 --measurement-time 2`.
+//! The throughput targets of issue 14 live in the `throughput` group, each on one thread (a
+//! rate on 2 cores is twice the 1-thread rate at most):
+//! - `plan_default_1_thread`: plan with its search, default walk (target <= 2 ms);
+//! - `screen_default_1_thread`: plan + inverse-dynamics estimate, what design-space
+//!   exploration screens with (target >= 500 walks/s on 2 cores: <= 4 ms);
+//! - `full_6_steps_1_thread`: plan, simulation, specs of a 6-step walk (target <= 25 ms);
+//! - `sweep_point_fixed_1_thread` and `sweep_point_highest_1_thread`: one point of Fig. 9's
+//!   sweep each way (the 40 points of the three default sweeps at >= 60 walks/s on 2 cores);
+//! - `screen_{4,8,16}_steps_1_thread`: growth with the walk's length.
 //!
-//! Timing notes (2-core machine shared with other builds, 2026-12-13, default walk of
-//! walkspec-gait at that date): full default (4 steps) 163 ms, estimate 2.3 ms, plan 34 ms,
-//! full 6 steps 199 ms (target < 250 ms on one core).
+//! Run: `cargo bench -p walkspec-pipeline -- --warm-up-time 1 --measurement-time 3 throughput`.
+//! Measured values: docs/performance.md.
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use walkspec_pipeline::{Inputs, SweepSpec, Workspace, estimate, expand, run_sweep, run_with};
+use walkspec_pipeline::{
+    HipMode, Inputs, SweepSpec, Workspace, estimate, expand, run_point, run_sweep, run_with,
+};
 
 fn inputs_with_steps(steps: usize) -> Inputs {
     let mut inputs = Inputs::huang1999();
@@ -45,6 +54,8 @@ fn bench(c: &mut Criterion) {
     });
     group.finish();
 
+    throughput(c, &default);
+
     // The reproduction's sweeps: every point of Figs. 7-9, default gait and paper timing.
     let mut points = Vec::new();
     for fig in ["fig7", "fig8", "fig9"] {
@@ -71,6 +82,61 @@ fn bench(c: &mut Criterion) {
         format!("figures_7_to_9_both_gait_sets_{}_points", points.len()),
         |b| b.iter(|| run_sweep(black_box(&points), &default, None, &|_| {})),
     );
+    group.finish();
+}
+
+/// The issue-14 targets, each on one thread (see the module docs).
+fn throughput(c: &mut Criterion, default: &Inputs) {
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a one-thread pool");
+    let mut group = c.benchmark_group("throughput");
+    group.sample_size(10);
+    let mut ws = Workspace::new(default);
+    group.bench_function("plan_default_1_thread", |b| {
+        b.iter(|| {
+            one.install(|| walkspec_gait::plan(black_box(&default.robot), black_box(&default.walk)))
+                .expect("default walk plans")
+        })
+    });
+    let screen = |ws: &mut Workspace, inputs: &Inputs| {
+        one.install(|| {
+            let pattern = walkspec_gait::plan(&inputs.robot, &inputs.walk).expect("plans");
+            estimate(ws, inputs, &pattern).expect("estimates")
+        })
+    };
+    group.bench_function("screen_default_1_thread", |b| {
+        b.iter(|| screen(&mut ws, black_box(default)))
+    });
+    for steps in [4, 8, 16] {
+        let inputs = inputs_with_steps(steps);
+        group.bench_function(format!("screen_{steps}_steps_1_thread"), |b| {
+            b.iter(|| screen(&mut ws, black_box(&inputs)))
+        });
+    }
+    let six = inputs_with_steps(6);
+    group.bench_function("full_6_steps_1_thread", |b| {
+        b.iter(|| one.install(|| run_with(&mut ws, black_box(&six)).expect("6-step walk runs")))
+    });
+    let path = format!(
+        "{}/../../fixtures/sweeps/fig9.ron",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(&path).expect("sweep fixture");
+    let spec = SweepSpec::from_ron_str(&text).expect("sweep parses");
+    let points = expand(&spec, false).expect("sweep expands");
+    for (name, want) in [("fixed", false), ("highest", true)] {
+        let point = points
+            .iter()
+            .find(|p| matches!(p.hip, HipMode::Highest { .. }) == want)
+            .expect("fig9 has both kinds of points");
+        group.bench_function(format!("sweep_point_{name}_1_thread"), |b| {
+            b.iter(|| {
+                one.install(|| run_point(&mut ws, default, black_box(point)).expect("point runs"))
+            })
+        });
+    }
     group.finish();
 }
 
