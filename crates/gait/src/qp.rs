@@ -49,8 +49,7 @@ pub(crate) fn solve_qp<const N: usize>(
     } = qp;
     let m = cons.len();
     s.clear();
-    let y_a: [f64; N] = std::array::from_fn(|k| y[k]);
-    s.extend(cons.iter().map(|c| c.1 + dot(&c.0, &y_a)));
+    s.extend(cons.iter().map(|c| c.1 + dot(&c.0, &y)));
     if s.iter().any(|&x| x.is_nan() || x <= 0.0) {
         return None;
     }
@@ -79,11 +78,10 @@ pub(crate) fn solve_qp<const N: usize>(
         // Minimise f = y^T Q y / 2 - lin . y: dual residual r_d = Q y - lin - A^T lambda.
         let mut rd = q * y - lin;
         let mut n = *q;
-        for ((c, &l), &si) in cons.iter().zip(lam.iter()).zip(s.iter()) {
-            for k in 0..N {
-                rd[k] -= l * c.0[k];
-            }
-            add_outer_lower(&mut n, l / si, &c.0);
+        for (i, c) in cons.iter().enumerate() {
+            let a = SVector::<f64, N>::from_row_slice(&c.0);
+            rd -= lam[i] * a;
+            add_outer_lower(&mut n, lam[i] / s[i], &c.0);
         }
         let mu = s.iter().zip(lam.iter()).map(|(a, b)| a * b).sum::<f64>() / m as f64;
         if mu < QP_TOL && rd.amax() < QP_TOL {
@@ -144,27 +142,21 @@ fn direction<const N: usize>(
     dlam: &mut [f64],
 ) -> SVector<f64, N> {
     let mut r = -rd;
-    for (i, (c, &si)) in cons.iter().zip(s.iter()).enumerate() {
-        let w = rc(i) / si;
-        for k in 0..N {
-            r[k] += w * c.0[k];
-        }
+    for (i, c) in cons.iter().enumerate() {
+        let a = SVector::<f64, N>::from_row_slice(&c.0);
+        r += (rc(i) / s[i]) * a;
     }
     let dy = chol.solve(&r);
-    let dy_a: [f64; N] = std::array::from_fn(|k| dy[k]);
-    let rows = cons.iter().zip(s.iter().zip(lam.iter()));
-    for (i, ((c, (&si, &li)), (dsi, dli))) in
-        rows.zip(ds.iter_mut().zip(dlam.iter_mut())).enumerate()
-    {
-        *dsi = dot(&c.0, &dy_a);
-        *dli = (rc(i) - li * *dsi) / si;
+    for (i, c) in cons.iter().enumerate() {
+        ds[i] = dot(&c.0, &dy);
+        dlam[i] = (rc(i) - lam[i] * ds[i]) / s[i];
     }
     dy
 }
 
 /// `a . y`, summed in index order.
 #[inline(always)]
-fn dot<const N: usize>(a: &[f64; N], y: &[f64; N]) -> f64 {
+fn dot<const N: usize>(a: &[f64; N], y: &SVector<f64, N>) -> f64 {
     (0..N).map(|k| a[k] * y[k]).sum::<f64>()
 }
 
