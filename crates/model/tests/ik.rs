@@ -321,8 +321,8 @@ fn check_chain_against_ik(hip: &Motion2, ankle: &Motion2) -> Result<(), TestCase
         (Ok(j), Ok(ch)) => {
             prop_assert_eq!(ch.knee_angle().to_bits(), j.angle[1].to_bits());
             let acc = ch.joint_accel(hip.acc.pitch, ankle.acc.pitch);
-            for k in 0..3 {
-                prop_assert_eq!(acc[k].to_bits(), j.accel[k].to_bits(), "accel {}", k);
+            for (k, (got, want)) in acc.iter().zip(&j.accel).enumerate() {
+                prop_assert_eq!(got.to_bits(), want.to_bits(), "accel {}", k);
             }
             let th1 = hip.pos.pitch + j.angle[0];
             let th2 = th1 + j.angle[1];
