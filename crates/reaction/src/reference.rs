@@ -324,9 +324,16 @@ impl GroundReference {
         if let Some(c) = &self.corrections {
             let tt = t.clamp(0.0, self.pattern.duration());
             let rest = t != tt;
+            // The six fits share one knot grid: their basis once (the same bits as six
+            // `eval`s).
+            let all: Option<&[UniformBSpline; 6]> = c.as_slice().try_into().ok();
+            let six = all.map(|s| UniformBSpline::eval_many(s, tt));
             for (foot, m) in out.iter_mut().enumerate() {
                 let e = |j: usize| {
-                    let (x, v, a) = c[3 * foot + j].eval(tt);
+                    let (x, v, a) = match &six {
+                        Some(v) => v[3 * foot + j],
+                        None => c[3 * foot + j].eval(tt),
+                    };
                     if rest { (x, 0.0, 0.0) } else { (x, v, a) }
                 };
                 let (dx, dz, dp) = (e(0), e(1), e(2));

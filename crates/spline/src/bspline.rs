@@ -20,6 +20,17 @@ pub struct UniformBSpline {
     coef: Vec<f64>,
 }
 
+/// The basis of a uniform cubic B-spline at one time: the interval `i`, whether the time is
+/// outside the span (`rest`: end value, zero derivatives), and the four basis functions with
+/// their first and second derivatives in the knot coordinate (unitless).
+struct Basis {
+    i: usize,
+    rest: bool,
+    b: [f64; 4],
+    b1: [f64; 4],
+    b2: [f64; 4],
+}
+
 /// The cardinal cubic B-spline and its first two derivatives at `u`.
 #[inline]
 fn beta(u: f64) -> (f64, f64, f64) {
@@ -164,10 +175,42 @@ impl UniformBSpline {
 
     /// `(s, s', s'')` at `t` [t]; outside the span the end value with zero derivatives.
     pub fn eval(&self, t: f64) -> (f64, f64, f64) {
+        match self.basis(t) {
+            Some(basis) => self.combine(&basis),
+            None => (f64::NAN, f64::NAN, f64::NAN),
+        }
+    }
+
+    /// [`UniformBSpline::eval`] of `K` splines at one `t` [t]: where they share the knot grid
+    /// (`t0`, `h`, `n`; as fits to samples at the same times do), the basis functions are
+    /// computed once for all of them, with the same bits as `K` calls of `eval`.
+    pub fn eval_many<const K: usize>(
+        splines: &[UniformBSpline; K],
+        t: f64,
+    ) -> [(f64, f64, f64); K] {
+        let Some(first) = splines.first() else {
+            return [(0.0, 0.0, 0.0); K];
+        };
+        if !splines
+            .iter()
+            .all(|s| s.t0 == first.t0 && s.h == first.h && s.n == first.n)
+        {
+            return std::array::from_fn(|k| splines[k].eval(t));
+        }
+        match first.basis(t) {
+            Some(basis) => std::array::from_fn(|k| splines[k].combine(&basis)),
+            None => [(f64::NAN, f64::NAN, f64::NAN); K],
+        }
+    }
+
+    /// The interval and the four basis functions (and their first two derivatives in `u`) at
+    /// `t` [t], whether `t` lies outside the span; `None` for a non-finite `t`.
+    #[inline]
+    fn basis(&self, t: f64) -> Option<Basis> {
         let span = self.n as f64;
         let u = (t - self.t0) / self.h;
         if !u.is_finite() {
-            return (f64::NAN, f64::NAN, f64::NAN);
+            return None;
         }
         let (uc, rest) = if u < 0.0 {
             (0.0, true)
@@ -176,33 +219,43 @@ impl UniformBSpline {
         } else {
             (u, false)
         };
-        let i = (uc.floor() as usize).min(self.n - 1);
+        // `uc >= 0`: truncation is its floor (without a libm call on baseline x86-64).
+        let i = (uc as usize).min(self.n - 1);
         // The four basis functions on the interval, at f = u - i in [0, 1] (beta at
         // f + 1, f, f - 1, f - 2), expanded: no branches.
         let f = uc - i as f64;
         let g = 1.0 - f;
         let (f2, f3) = (f * f, f * f * f);
-        let b = [
-            g * g * g / 6.0,
-            (3.0 * f3 - 6.0 * f2 + 4.0) / 6.0,
-            (-3.0 * f3 + 3.0 * f2 + 3.0 * f + 1.0) / 6.0,
-            f3 / 6.0,
-        ];
-        let b1 = [
-            -0.5 * g * g,
-            1.5 * f2 - 2.0 * f,
-            -1.5 * f2 + f + 0.5,
-            0.5 * f2,
-        ];
-        let b2 = [g, 3.0 * f - 2.0, 1.0 - 3.0 * f, f];
-        let c = &self.coef[i..i + 4];
+        Some(Basis {
+            i,
+            rest,
+            b: [
+                g * g * g / 6.0,
+                (3.0 * f3 - 6.0 * f2 + 4.0) / 6.0,
+                (-3.0 * f3 + 3.0 * f2 + 3.0 * f + 1.0) / 6.0,
+                f3 / 6.0,
+            ],
+            b1: [
+                -0.5 * g * g,
+                1.5 * f2 - 2.0 * f,
+                -1.5 * f2 + f + 0.5,
+                0.5 * f2,
+            ],
+            b2: [g, 3.0 * f - 2.0, 1.0 - 3.0 * f, f],
+        })
+    }
+
+    /// `(s, s', s'')` from the basis at some `t` (see [`UniformBSpline::basis`]).
+    #[inline]
+    fn combine(&self, basis: &Basis) -> (f64, f64, f64) {
+        let c = &self.coef[basis.i..basis.i + 4];
         let (mut s, mut d, mut dd) = (0.0, 0.0, 0.0);
         for k in 0..4 {
-            s += c[k] * b[k];
-            d += c[k] * b1[k];
-            dd += c[k] * b2[k];
+            s += c[k] * basis.b[k];
+            d += c[k] * basis.b1[k];
+            dd += c[k] * basis.b2[k];
         }
-        if rest {
+        if basis.rest {
             (s, 0.0, 0.0)
         } else {
             (s, d / self.h, dd / (self.h * self.h))
@@ -218,6 +271,31 @@ impl UniformBSpline {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `eval_many` is `eval` of each spline bit for bit: on a shared grid (inside, at the
+    /// knots, outside the span, non-finite times) and on differing grids (the fallback).
+    #[test]
+    fn eval_many_is_eval_bit_for_bit() {
+        let t: Vec<f64> = (0..200).map(|k| k as f64 * 0.01).collect();
+        let fit = |t0: f64, h: f64, n: usize, w: f64| {
+            let y: Vec<f64> = t.iter().map(|&x| (w * x).sin() + 0.1 * x * x).collect();
+            UniformBSpline::fit(t0, h, n, &t, &y).expect("fits")
+        };
+        let same = [fit(0.0, 0.1, 20, 1.0), fit(0.0, 0.1, 20, 3.0), fit(0.0, 0.1, 20, 7.0)];
+        let mixed = [fit(0.0, 0.1, 20, 1.0), fit(-0.05, 0.125, 17, 3.0), fit(0.0, 0.2, 10, 7.0)];
+        let times = (-30..260)
+            .map(|k| k as f64 * 0.0083)
+            .chain([0.0, 0.1, 1.0, 2.0, f64::NAN, f64::INFINITY, -1e300]);
+        let bits = |v: (f64, f64, f64)| (v.0.to_bits(), v.1.to_bits(), v.2.to_bits());
+        for x in times {
+            for set in [&same, &mixed] {
+                let many = UniformBSpline::eval_many(set, x);
+                for (s, m) in set.iter().zip(many) {
+                    assert_eq!(bits(s.eval(x)), bits(m), "t = {x}");
+                }
+            }
+        }
+    }
 
     /// Cubic B-splines reproduce cubic polynomials: a least-squares fit to exact samples of
     /// one is the polynomial itself, to the rounding of the banded solve and its 1e-12
