@@ -246,6 +246,8 @@ impl UniformBSpline {
     }
 
     /// `(s, s', s'')` from the basis at some `t` (see [`UniformBSpline::basis`]).
+    // Four index-parallel arrays summed in index order (the order `eval` always had).
+    #[allow(clippy::needless_range_loop)]
     #[inline]
     fn combine(&self, basis: &Basis) -> (f64, f64, f64) {
         let c = &self.coef[basis.i..basis.i + 4];
