@@ -126,7 +126,9 @@ impl Simulator {
         (plant, &mut self.motion, &mut self.torque)
     }
 
-    /// Motion-driven simulation (as DADS): the joints follow `joints(t, target)`, the base
+    /// Motion-driven simulation (as DADS): the joints follow `joints(t, target)` (a function
+    /// of `t` alone: it is called once per distinct time, a repeated time reusing the last
+    /// target it wrote), the base
     /// coordinates `(x_b, z_b, phi_b)` are integrated under gravity and contact from
     /// `base_q` [m, m, rad] and `base_v` [m/s, m/s, rad/s] at `t0` [s] to `t_end` [s].
     ///

@@ -99,6 +99,10 @@ pub(super) struct MotionDriven<'a, J> {
     plant: Plant<'a>,
     joints: &'a mut J,
     target: JointTarget,
+    /// [s] The time `target` holds (NaN before the first call): the integrator asks for the
+    /// same time repeatedly (Dormand-Prince's last two stages, the guard after a step, the
+    /// output sample), and the reference is a function of time alone.
+    target_t: f64,
 }
 
 impl<'a, J: FnMut(f64, &mut JointTarget)> MotionDriven<'a, J> {
@@ -107,12 +111,17 @@ impl<'a, J: FnMut(f64, &mut JointTarget)> MotionDriven<'a, J> {
             plant,
             joints,
             target: JointTarget::default(),
+            target_t: f64::NAN,
         }
     }
 
     /// The full state `(q, v)` at `t` [s]: the base from `x`, the joints from the reference.
     fn full_state(&mut self, t: f64, x: &[f64; NX_MOTION]) -> ([f64; NQ], [f64; NV]) {
-        (self.joints)(t, &mut self.target);
+        // The same time as the last call (bit for bit): its target again.
+        if t.to_bits() != self.target_t.to_bits() {
+            (self.joints)(t, &mut self.target);
+            self.target_t = t;
+        }
         let mut q = [0.0; NQ];
         let mut v = [0.0; NV];
         q[..3].copy_from_slice(&x[..3]);
