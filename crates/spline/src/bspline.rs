@@ -283,11 +283,25 @@ mod tests {
             let y: Vec<f64> = t.iter().map(|&x| (w * x).sin() + 0.1 * x * x).collect();
             UniformBSpline::fit(t0, h, n, &t, &y).expect("fits")
         };
-        let same = [fit(0.0, 0.1, 20, 1.0), fit(0.0, 0.1, 20, 3.0), fit(0.0, 0.1, 20, 7.0)];
-        let mixed = [fit(0.0, 0.1, 20, 1.0), fit(-0.05, 0.125, 17, 3.0), fit(0.0, 0.2, 10, 7.0)];
-        let times = (-30..260)
-            .map(|k| k as f64 * 0.0083)
-            .chain([0.0, 0.1, 1.0, 2.0, f64::NAN, f64::INFINITY, -1e300]);
+        let same = [
+            fit(0.0, 0.1, 20, 1.0),
+            fit(0.0, 0.1, 20, 3.0),
+            fit(0.0, 0.1, 20, 7.0),
+        ];
+        let mixed = [
+            fit(0.0, 0.1, 20, 1.0),
+            fit(-0.05, 0.125, 17, 3.0),
+            fit(0.0, 0.2, 10, 7.0),
+        ];
+        let times = (-30..260).map(|k| k as f64 * 0.0083).chain([
+            0.0,
+            0.1,
+            1.0,
+            2.0,
+            f64::NAN,
+            f64::INFINITY,
+            -1e300,
+        ]);
         let bits = |v: (f64, f64, f64)| (v.0.to_bits(), v.1.to_bits(), v.2.to_bits());
         for x in times {
             for set in [&same, &mixed] {
