@@ -5,9 +5,9 @@ use walkspec_actuator::{JointSpec, Motor, Regeneration};
 use walkspec_gait::{Pattern, WalkParams};
 use walkspec_model::{Biped, JointKind};
 use walkspec_pipeline::{
-    FALL_PITCH, Inputs, KindFit, PipelineError, SpecWindow, Specs, WALKED, Workspace, estimate,
-    fits_of_estimate, fits_of_results, least_electrical_energy_per_m, run_with, walk_energy,
-    walked_values,
+    FALL_PITCH, Inputs, KindFit, PipelineError, SpecWindow, Specs, WALKED, Workspace,
+    estimate_window, fits_of_estimate, fits_of_results, least_electrical_energy_per_m, run_with,
+    walk_energy, walked_values,
 };
 
 use crate::space::N_FIGURES;
@@ -15,7 +15,8 @@ use crate::space::N_FIGURES;
 /// How a candidate was evaluated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Fidelity {
-    /// Plan + inverse-dynamics estimate (no simulation): a few milliseconds.
+    /// The steady steps' plan (`walkspec_gait::plan_for_screening`: the start and stop not
+    /// searched) + inverse-dynamics estimate (no simulation): a few milliseconds.
     Screen,
     /// Plan + simulation + specs (`walkspec specs`): about ten times longer.
     Simulate,
@@ -103,11 +104,13 @@ pub fn evaluate(
     };
     match fidelity {
         Fidelity::Screen => {
-            let pattern = match walkspec_gait::plan(&inputs.robot, walk) {
+            // The steady steps' plan only (the start and stop not searched): the figures are
+            // the steady steps', the same as the full plan's to rounding (a test checks).
+            let pattern = match walkspec_gait::plan_for_screening(&inputs.robot, walk) {
                 Ok(p) => p,
                 Err(e) => return Outcome::failed(format!("plan: {e}")),
             };
-            let est = match estimate(ws, &inputs, &pattern) {
+            let est = match estimate_window(ws, &inputs, &pattern, pattern.steady_window()) {
                 Ok(e) => e,
                 Err(e) => return Outcome::failed(e.to_string()),
             };

@@ -135,3 +135,37 @@ fn motor_fit_and_electrical_energy_use_the_catalogue() {
         );
     }
 }
+
+/// Screening plans the steady steps only: its figures equal those of the full plan's
+/// estimate to 1e-9 relative (upright, leaning and high-hip walks).
+#[test]
+fn screened_figures_equal_the_full_plans_estimate() {
+    use walkspec_explore::{Fidelity, evaluate, figures};
+    let inputs = Inputs::huang1999();
+    let mut ws = walkspec_pipeline::Workspace::new(&inputs);
+    for (pitch, hmax, tc) in [(0.0, 0.78, 0.9), (0.1, 0.78, 0.85), (-0.05, 0.76, 1.05)] {
+        let mut walk = inputs.walk.clone();
+        walk.trunk_pitch = pitch;
+        walk.hip_height_max = hmax;
+        walk.step_period = tc;
+        let got = evaluate(&mut ws, &inputs, &walk, Fidelity::Screen, &[]);
+        let full_inputs = walkspec_pipeline::Inputs {
+            walk: walk.clone(),
+            ..inputs.clone()
+        };
+        let pattern = walkspec_gait::plan(&inputs.robot, &walk).unwrap();
+        let est = walkspec_pipeline::estimate(&mut ws, &full_inputs, &pattern).unwrap();
+        let want = figures(&pattern, &est.specs, &inputs.robot).unwrap();
+        for (i, (a, b)) in got.figures.iter().zip(&want).enumerate() {
+            if b.is_nan() {
+                assert!(a.is_nan());
+                continue;
+            }
+            assert!(
+                (a - b).abs() <= 1e-9 * b.abs(),
+                "{}: screened {a} vs full {b}",
+                walkspec_explore::FIGURES[i]
+            );
+        }
+    }
+}

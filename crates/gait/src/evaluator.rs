@@ -313,6 +313,18 @@ impl<'a> Evaluator<'a> {
         hip: HipParams,
         params: &WalkParams,
     ) -> Result<SearchReport, GaitError> {
+        self.report_with(hip, params, false)
+    }
+
+    /// [`Evaluator::report`]; with `lenient`, samples outside the steady window where a leg
+    /// cannot follow are skipped instead of failing (the screening plan's unsearched start
+    /// and stop).
+    pub(crate) fn report_with(
+        &self,
+        hip: HipParams,
+        params: &WalkParams,
+        lenient: bool,
+    ) -> Result<SearchReport, GaitError> {
         let b = &self.plan.biped;
         let c = hip.coefficients();
         let tl = &self.plan.timeline;
@@ -340,7 +352,11 @@ impl<'a> Evaluator<'a> {
                 time: t,
                 reason,
             };
-            let (_, x) = frame_state(b, f, &c, params.search.min_knee_bend).map_err(infeasible)?;
+            let x = match frame_state(b, f, &c, params.search.min_knee_bend) {
+                Ok((_, x)) => x,
+                Err(_) if lenient && !(t >= ws && t < we) => continue,
+                Err(r) => return Err(infeasible(r)),
+            };
             let m = signed_margin(x, self.support[j]);
             let msh = signed_margin(x, f.support(SupportRule::SoleHull));
             let mpa = signed_margin(x, f.support(SupportRule::PivotAware));

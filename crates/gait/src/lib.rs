@@ -34,7 +34,8 @@ pub use error::GaitError;
 pub use highest::{HIGHEST_HIP_MARGIN, highest_hip, highest_hip_pattern};
 pub use params::{HeelToe, SearchSettings, WalkParams};
 pub use pattern::{
-    BodyMotion, Pattern, PatternState, Trajectory, TrajectorySample, plan, plan_with, steady_margin,
+    BodyMotion, Pattern, PatternState, Trajectory, TrajectorySample, plan, plan_for_screening,
+    plan_with, steady_margin,
 };
 pub use plan::{HipParams, TRANSITION_KNOTS, Transition};
 pub use search::SearchReport;

@@ -96,6 +96,22 @@ pub fn plan(biped: &Biped, params: &WalkParams) -> Result<Pattern, GaitError> {
     Pattern::assemble(plan, params, report)
 }
 
+/// The screening plan: [`plan`]'s steady steps (the same `(x_sd, x_ed)` search, so the same
+/// hip, joint motion and margin over [`Pattern::steady_window`], to rounding: the start's and
+/// stop's basis curves vanish there to ~1e-14 m) with the start and the stop left at centred
+/// knots instead of searched, which is about 60 % of a plan's time. For figures of the steady
+/// steps only (design-space screening, `walkspec_explore`); the start, the stop and the
+/// whole-walk margins are those of the unsearched knots (samples where a leg cannot follow
+/// them are left out of those margins), so do not simulate or report this pattern as a walk.
+///
+/// Errors: as [`plan`]'s steady search (validation, no feasible `(x_sd, x_ed)`).
+pub fn plan_for_screening(biped: &Biped, params: &WalkParams) -> Result<Pattern, GaitError> {
+    params.validate(biped)?;
+    let plan = WalkPlan::new(biped, params)?;
+    let report = crate::search::search_steady_only(&plan, params)?;
+    Pattern::assemble(plan, params, report)
+}
+
 /// Validates `params` and builds the pattern with the given steady-step `x_sd`, `x_ed` [m]
 /// (no search of them; the start's and the stop's knots are still searched).
 ///

@@ -427,6 +427,26 @@ pub(crate) fn search(plan: &WalkPlan, params: &WalkParams) -> Result<SearchRepor
     Ok(report)
 }
 
+/// The steady steps' search of [`search`] alone, the start and the stop left at their centred
+/// knots (not searched): the screening plan ([`crate::plan_for_screening`]). Samples outside
+/// the steady window where a leg cannot follow those unsearched knots are left out of the
+/// whole-walk, start and stop reports instead of failing.
+pub(crate) fn search_steady_only(
+    plan: &WalkPlan,
+    params: &WalkParams,
+) -> Result<SearchReport, GaitError> {
+    let mut ev = Evaluator::new(plan, params);
+    let steady = search_steady_with(&mut ev, plan, params)?;
+    let [x_sd, x_ed] = steady.best;
+    let hip = HipParams::centred(x_sd, x_ed, params.step_length, params.hip_height_min);
+    let mut report = ev.report_with(hip, params, true)?;
+    report.candidates = steady.tried;
+    report.grid_candidates = steady.grid;
+    report.infeasible = steady.infeasible;
+    debug_assert!((report.steady.overall - steady.margin).abs() < 1e-9);
+    Ok(report)
+}
+
 /// Margin reports of a given `(x_sd, x_ed)` with the start and stop knots searched.
 pub(crate) fn evaluate(
     plan: &WalkPlan,

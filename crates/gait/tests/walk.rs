@@ -492,3 +492,34 @@ fn set_rejects_unknown_names_non_finite_values_and_fractional_steps() {
     w.set("steps", 6.0).unwrap();
     assert_eq!(w.steps, 6);
 }
+
+/// The screening plan has `plan`'s steady steps: the same `(x_sd, x_ed)` and, over the steady
+/// window, the same joint motion and margins to rounding, for upright and leaning walks.
+#[test]
+fn the_screening_plan_has_the_plans_steady_steps() {
+    let robot = walkspec_model::Biped::huang1999();
+    for (pitch, hmax) in [(0.0, 0.78), (0.1, 0.78), (-0.05, 0.76), (0.0, 0.80)] {
+        let mut walk = walkspec_gait::WalkParams::huang1999();
+        walk.trunk_pitch = pitch;
+        walk.hip_height_max = hmax;
+        let full = walkspec_gait::plan(&robot, &walk).unwrap();
+        let quick = walkspec_gait::plan_for_screening(&robot, &walk).unwrap();
+        assert_eq!(full.search().x_sd, quick.search().x_sd);
+        assert_eq!(full.search().x_ed, quick.search().x_ed);
+        assert!((full.search().steady.overall - quick.search().steady.overall).abs() < 1e-12);
+        assert!(quick.search().candidates < full.search().candidates);
+        let (t0, t1) = full.steady_window();
+        let n = ((t1 - t0) * walk.sample_rate).round() as usize;
+        for k in 0..=n {
+            let t = t0 + k as f64 / walk.sample_rate;
+            let (a, b) = (full.eval(t), quick.eval(t));
+            for i in 0..9 {
+                // Positions to 1e-12 (m, rad), rates and accelerations to 1e-9 (their scale is
+                // 1-100 /s, /s^2).
+                assert!((a.q[i] - b.q[i]).abs() < 1e-12, "q[{i}] at {t}");
+                assert!((a.v[i] - b.v[i]).abs() < 1e-9, "v[{i}] at {t}");
+                assert!((a.a[i] - b.a[i]).abs() < 1e-9, "a[{i}] at {t}");
+            }
+        }
+    }
+}

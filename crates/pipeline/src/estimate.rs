@@ -80,10 +80,40 @@ pub fn estimate(
     estimate_into(ws, inputs, &reference)
 }
 
+/// [`estimate`] over the samples inside `window` [s] only (`k / sample_rate` in `window`):
+/// the same values at those samples, and `specs.whole` over `window` (so equal to
+/// `specs.steady` when `window` is the steady window). For screening many walks by their
+/// steady steps at a fraction of the cost.
+pub fn estimate_window(
+    ws: &mut Workspace,
+    inputs: &Inputs,
+    pattern: &Pattern,
+    window: (f64, f64),
+) -> Result<Estimate, PipelineError> {
+    ws.ensure(inputs);
+    let settings = ReferenceSettings {
+        compensate: false,
+        ..inputs.reference
+    };
+    let reference =
+        GroundReference::new(&ws.model, &mut ws.data, &inputs.ground, pattern, &settings)
+            .map_err(PipelineError::reaction(Stage::Estimate))?;
+    estimate_over(ws, inputs, &reference, Some(window))
+}
+
 pub(crate) fn estimate_into(
     ws: &mut Workspace,
     inputs: &Inputs,
     reference: &GroundReference,
+) -> Result<Estimate, PipelineError> {
+    estimate_over(ws, inputs, reference, None)
+}
+
+fn estimate_over(
+    ws: &mut Workspace,
+    inputs: &Inputs,
+    reference: &GroundReference,
+    window: Option<(f64, f64)>,
 ) -> Result<Estimate, PipelineError> {
     let pattern = reference.pattern();
     let duration = pattern.duration();
@@ -102,7 +132,16 @@ pub(crate) fn estimate_into(
     let mut forces_out = Vec::with_capacity(n);
     let mut residual_out = Vec::with_capacity(n);
     ws.clear_rows();
-    for k in 0..n {
+    // The samples inside the window (edges widened by a relative 1e-9, as the specs' windows).
+    let (first, last) = match window {
+        None => (0, n - 1),
+        Some((a, b)) => {
+            let a = ((a - 1e-9 * a.abs()) * rate).ceil().max(0.0) as usize;
+            let b = (((b + 1e-9 * b.abs()) * rate).floor() as usize).min(n - 1);
+            (a.min(n - 1), b)
+        }
+    };
+    for k in first..=last {
         let t = (k as f64 / rate).min(duration);
         let s = pattern.eval(t);
         let r = reference.reaction(&ws.model, &mut ws.data, t);
@@ -120,7 +159,7 @@ pub(crate) fn estimate_into(
     }
     let specs = ws.specs(
         pattern.steady_window(),
-        (0.0, duration),
+        window.unwrap_or((0.0, duration)),
         inputs.walk.step_period,
         Stage::Estimate,
     )?;

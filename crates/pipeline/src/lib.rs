@@ -48,7 +48,7 @@ pub use energy::{
     fits_of_estimate, fits_of_results, least_electrical_energy_per_m, walk_energy, walked_distance,
 };
 pub use error::{PipelineError, Stage};
-pub use estimate::{Estimate, StateEstimate, estimate, estimate_state};
+pub use estimate::{Estimate, StateEstimate, estimate, estimate_state, estimate_window};
 pub use run::{Results, run, run_pattern, run_with};
 pub use specs::{
     KindPeaks, MaxOverLegs, SpecWindow, Specs, max_over_legs, simulated_joint_columns,
