@@ -316,14 +316,14 @@ impl<'a> Evaluator<'a> {
         self.report_with(hip, params, false)
     }
 
-    /// [`Evaluator::report`]; with `lenient`, samples outside the steady window where a leg
-    /// cannot follow are skipped instead of failing (the screening plan's unsearched start
-    /// and stop).
+    /// [`Evaluator::report`]; with `steady_only`, only the steady window's samples are
+    /// evaluated (the screening plan's: its start and stop are not searched, so their margins
+    /// would describe nothing): the whole-walk, start and stop reports are then empty.
     pub(crate) fn report_with(
         &self,
         hip: HipParams,
         params: &WalkParams,
-        lenient: bool,
+        steady_only: bool,
     ) -> Result<SearchReport, GaitError> {
         let b = &self.plan.biped;
         let c = hip.coefficients();
@@ -352,18 +352,18 @@ impl<'a> Evaluator<'a> {
                 time: t,
                 reason,
             };
-            let x = match frame_state(b, f, &c, params.search.min_knee_bend) {
-                Ok((_, x)) => x,
-                Err(_) if lenient && !(t >= ws && t < we) => continue,
-                Err(r) => return Err(infeasible(r)),
-            };
+            let in_steady = t >= ws && t < we;
+            if steady_only && !in_steady {
+                continue;
+            }
+            let (_, x) = frame_state(b, f, &c, params.search.min_knee_bend).map_err(infeasible)?;
             let m = signed_margin(x, self.support[j]);
             let msh = signed_margin(x, f.support(SupportRule::SoleHull));
             let mpa = signed_margin(x, f.support(SupportRule::PivotAware));
             whole.add(t, m, f.contacts);
             sh.add(t, msh, f.contacts);
             pa.add(t, mpa, f.contacts);
-            if t >= ws && t < we {
+            if in_steady {
                 steady.add(t, m, f.contacts);
                 sh_steady.add(t, msh, f.contacts);
                 pa_steady.add(t, mpa, f.contacts);

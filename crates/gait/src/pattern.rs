@@ -100,9 +100,9 @@ pub fn plan(biped: &Biped, params: &WalkParams) -> Result<Pattern, GaitError> {
 /// hip, joint motion and margin over [`Pattern::steady_window`], to rounding: the start's and
 /// stop's basis curves vanish there to ~1e-14 m) with the start and the stop left at centred
 /// knots instead of searched, which is about 60 % of a plan's time. For figures of the steady
-/// steps only (design-space screening, `walkspec_explore`); the start, the stop and the
-/// whole-walk margins are those of the unsearched knots (samples where a leg cannot follow
-/// them are left out of those margins), so do not simulate or report this pattern as a walk.
+/// steps only (design-space screening, `walkspec_explore`): its search report holds the
+/// steady window's margins only (the whole-walk, start and stop reports are empty, with no
+/// samples), and the pattern is not a walk to simulate or report.
 ///
 /// Errors: as [`plan`]'s steady search (validation, no feasible `(x_sd, x_ed)`).
 pub fn plan_for_screening(biped: &Biped, params: &WalkParams) -> Result<Pattern, GaitError> {

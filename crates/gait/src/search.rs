@@ -428,9 +428,8 @@ pub(crate) fn search(plan: &WalkPlan, params: &WalkParams) -> Result<SearchRepor
 }
 
 /// The steady steps' search of [`search`] alone, the start and the stop left at their centred
-/// knots (not searched): the screening plan ([`crate::plan_for_screening`]). Samples outside
-/// the steady window where a leg cannot follow those unsearched knots are left out of the
-/// whole-walk, start and stop reports instead of failing.
+/// knots (not searched): the screening plan ([`crate::plan_for_screening`]). Its report holds
+/// the steady window's margins only (the whole-walk, start and stop reports are empty).
 pub(crate) fn search_steady_only(
     plan: &WalkPlan,
     params: &WalkParams,
