@@ -176,7 +176,7 @@ impl<'a> Evaluator<'a> {
         for i in self.window.clone() {
             let f = &self.frames[i];
             let Ok(k) = f.kin(b, c) else { return };
-            let Ok(x) = zmp_of(b, &k) else { return };
+            let Ok(x) = zmp_of(b, f.line, &k) else { return };
             margins.push((signed_margin(x, self.support[i]), i));
             // Smallest knee bend first.
             stretch.push((k.q[4].min(k.q[7]), i));
@@ -279,7 +279,7 @@ pub(crate) fn frame_state(
 ) -> Result<(crate::plan::Kin, f64), String> {
     let k = f.kin(b, c).map_err(|(side, e)| leg_failure(side, &e))?;
     knee_check(&k, min_knee_bend)?;
-    let x = zmp_of(b, &k).map_err(zmp_reason)?;
+    let x = zmp_of(b, f.line, &k).map_err(zmp_reason)?;
     Ok((k, x))
 }
 

@@ -27,10 +27,12 @@ mod pattern;
 mod plan;
 mod qp;
 mod search;
+mod terrain;
 mod timeline;
 mod transition;
 
 pub use error::GaitError;
+pub use feasible::SwingClearance;
 pub use highest::{HIGHEST_HIP_MARGIN, highest_hip, highest_hip_pattern};
 pub use params::{HeelToe, SearchSettings, WalkParams};
 pub use pattern::{

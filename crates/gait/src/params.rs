@@ -1,7 +1,7 @@
 //! Walking parameters (the paper's symbols), their RON form and their validation.
 
 use serde::{Deserialize, Serialize};
-use walkspec_model::Biped;
+use walkspec_model::{Biped, Terrain};
 use walkspec_zmp::SupportRule;
 
 use crate::GaitError;
@@ -187,8 +187,10 @@ pub struct WalkParams {
     #[serde(rename = "H_hmax")]
     pub hip_height_max: f64,
     /// [rad] Ground slopes `(q_s(k), q_e(k))` under the foot at the start and the end of
-    /// swing k (eq. 1). Empty (the default) means level ground. Only level ground is
-    /// implemented: a non-empty list must have one entry per step, each `(0.0, 0.0)`.
+    /// swing k (eq. 1), as the foot's pitch flat on the ground (positive toe-down: minus the
+    /// terrain's grade). Empty (the default): taken from `terrain`. A non-empty list must
+    /// have one entry per step, each `(0.0, 0.0)` on level ground, or equal to the
+    /// terrain's under places k and k + 2 (a check of the terrain).
     #[serde(default)]
     pub ground_slopes: Vec<(f64, f64)>,
     /// Heel-toe timing in double support. `None` (the default when omitted):
@@ -206,6 +208,17 @@ pub struct WalkParams {
     /// rest; a simulation settles on the ground during it), in `[0, 100]`. Default 0.5 s.
     #[serde(default = "default_stand")]
     pub stand: f64,
+    // --- Terrain (slopes and stairs) ---
+    /// The ground under the walk: piecewise planes along x (`walkspec_model::Terrain`, RON
+    /// `[(from: x, height: z, slope: a), ...]`: level at z = 0 before the first piece; each
+    /// piece from its `from` [m] with height `height` [m] there and slope `slope` [rad], a
+    /// grade positive rising forward; a change of height at a `from` is a vertical riser).
+    /// Empty (the default, not written): level ground, the paper's walk. On terrain each
+    /// foot place `j D_s` is the foot flat on the plane under it, the hip heights are above
+    /// the local ground and `H_ao` above the highest ground under each swing
+    /// (`docs/method/terrain.md`).
+    #[serde(default, skip_serializing_if = "Terrain::is_level")]
+    pub terrain: Terrain,
 }
 
 /// The f64 fields of [`WalkParams`] by their walk-file names: one list for `get` and `set`.
@@ -266,6 +279,7 @@ impl WalkParams {
             search: SearchSettings::default(),
             sample_rate: 200.0,
             stand: 0.5,
+            terrain: Terrain::default(),
         }
     }
 
@@ -459,13 +473,16 @@ impl WalkParams {
                 detail: format!("{} entries for steps = {}", p.ground_slopes.len(), p.steps),
             });
         }
+        if !p.terrain.is_level() {
+            crate::terrain::validate(biped, p)?;
+        }
         for (k, &(qs, qe)) in p.ground_slopes.iter().enumerate() {
             for (which, v) in [(0, qs), (1, qe)] {
-                if v != 0.0 {
+                if v != 0.0 && p.terrain.is_level() {
                     return Err(GaitError::invalid(
                         format!("ground_slopes[{k}].{which}"),
                         v,
-                        "0 rad (only level ground is implemented)",
+                        "0 rad on level ground (slopes come with a `terrain`)",
                     ));
                 }
             }

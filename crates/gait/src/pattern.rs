@@ -7,7 +7,7 @@ use crate::plan::{BakedHip, HipParams, WalkPlan, kin_of, sample_times, zmp_of};
 use crate::search::{SearchReport, evaluate, search, steady_report};
 use crate::timeline::ContactEvent;
 use crate::timeline::Phase;
-use crate::{GaitError, HeelToe, WalkParams};
+use crate::{GaitError, HeelToe, SwingClearance, WalkParams};
 
 /// The pattern's state at one time.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -257,6 +257,15 @@ impl Pattern {
         self.plan.timeline.events()
     }
 
+    /// Each swing's clearance over the walk's ground (the terrain, or level ground): the
+    /// smallest vertical gap between the sole and the ground in the air, and between the
+    /// sole and the ground's edges it passes over (stair noses, ramp kinks). The plan
+    /// rejects a walk whose sole dips below the ground at a sample time; this scan is finer
+    /// (every 0.5 ms of each airborne phase).
+    pub fn swing_clearance(&self) -> Vec<SwingClearance> {
+        crate::feasible::swing_clearances(&self.plan, &self.params.terrain)
+    }
+
     /// Samples at the walk's sample rate with the ZMP of `biped` (normally the planning
     /// robot, [`Pattern::biped`]), the support interval under the walk's rule
     /// (`search.rule`) and the signed margins under both rules.
@@ -270,7 +279,7 @@ impl Pattern {
                     Ok(k) => k,
                     Err(_) => self.plan.kin_within_reach(&f.hip(&c), &f.right, &f.left),
                 };
-                let zmp = zmp_of(biped, &k).unwrap_or(f64::NAN);
+                let zmp = zmp_of(biped, f.line, &k).unwrap_or(f64::NAN);
                 let support = f.support(rule).expect("a foot always touches");
                 let sole = f
                     .support(SupportRule::SoleHull)

@@ -6,10 +6,15 @@ use walkspec_model::{
     Biped, LinkState, ModelError, Motion2, NLINKS, NQ, Pose2, Side, leg_ik, link_states,
     within_reach,
 };
-use walkspec_zmp::{FootContact, SupportRule, support_interval_from_points, zmp_x_from_states};
+use walkspec_spline::CubicSpline;
+use walkspec_zmp::{
+    FootContact, SupportRule, support_interval_from_points, zmp_on_line_from_states,
+    zmp_x_from_states,
+};
 
 use crate::foot::{SwingShape, still};
 use crate::hip::{HipCurve, Ramp, StepKnots};
+use crate::terrain::{Foothold, footholds, hip_ground, support_line, swing_ends};
 use crate::timeline::{FootPhase, Phase, Timeline};
 use crate::{GaitError, WalkParams};
 
@@ -25,6 +30,19 @@ pub(crate) struct WalkPlan {
     /// x_h(t) = sum_j c_j B_j(t) with `c = HipParams::coefficients()`, eq. (5) and the start
     /// and stop, at rest at both ends.
     pub(crate) hip_x: [HipCurve; HIP_BASIS],
+    /// The walk on terrain (`None`: level ground at z = 0, the paper's walk).
+    pub(crate) ground: Option<GroundPlan>,
+}
+
+/// What terrain adds to a walk's plan (see `crate::terrain`).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct GroundPlan {
+    /// Every foot place `0..=steps + 1`.
+    pub(crate) holds: Vec<Foothold>,
+    /// Each step's own swing.
+    pub(crate) swings: Vec<SwingShape>,
+    /// [m] The ground height the hip heights are measured from, a function of time [s].
+    pub(crate) hip_ground: CubicSpline,
 }
 
 /// Inner hip-x knots of each transition (the start's ramp and the stop's).
@@ -146,6 +164,9 @@ pub(crate) struct Frame {
     pub(crate) phase: Phase,
     /// Heel and toe x [m], `[heel_R, toe_R, heel_L, toe_L]`.
     pub(crate) points_x: [f64; 4],
+    /// The support line `(point, unit direction)` [m, -] the ZMP is taken on, on terrain
+    /// only (`None`: level ground at z = 0).
+    pub(crate) line: Option<([f64; 2], [f64; 2])>,
 }
 
 /// The joint kinematics of a hip motion and two ankle motions (each leg's inverse
@@ -314,18 +335,72 @@ impl WalkPlan {
             hip_x.push(xcurve(j)?);
         }
         let hip_x: [HipCurve; HIP_BASIS] = hip_x.try_into().expect("HIP_BASIS curves");
+        let ground = if p.terrain.is_level() {
+            None
+        } else {
+            let holds = footholds(biped, p);
+            let swings = (0..n)
+                .map(|k| SwingShape::between(biped, p, &swing_ends(p, &holds, k)))
+                .collect::<Result<Vec<_>, _>>()?;
+            let hip_ground = hip_ground(&tl, &holds)?;
+            Some(GroundPlan {
+                holds,
+                swings,
+                hip_ground,
+            })
+        };
         Ok(WalkPlan {
             biped: *biped,
             timeline: tl,
             swing,
             hip_z,
             hip_x,
+            ground,
         })
+    }
+
+    /// [m] The ground height under the hip at `t` [s] (`hip_ground`; at rest outside
+    /// `[t_a, t_b]`), `(value, rate, acceleration)`; zero on level ground.
+    #[inline]
+    fn hip_ground_at(&self, t: f64) -> Option<(f64, f64, f64)> {
+        let g = self.ground.as_ref()?;
+        let tl = &self.timeline;
+        let (p, v, a) = g.hip_ground.eval(t.clamp(tl.t_a, tl.t_b));
+        Some(if t <= tl.t_a || t >= tl.t_b {
+            (p, 0.0, 0.0)
+        } else {
+            (p, v, a)
+        })
+    }
+
+    /// The support line at `t` [s] on terrain (see `crate::terrain::support_line`).
+    #[inline]
+    fn line_at(&self, t: f64) -> Option<([f64; 2], [f64; 2])> {
+        let g = self.ground.as_ref()?;
+        let tl = &self.timeline;
+        Some(support_line(
+            &g.holds,
+            [tl.place(Side::Right, t), tl.place(Side::Left, t)],
+        ))
     }
 
     /// One foot's ankle motion (world) at time `t` [s].
     #[inline]
     fn ankle(&self, side: Side, t: f64) -> Motion2 {
+        if let Some(g) = &self.ground {
+            let idx = |x: f64| (x / self.timeline.ds).round() as usize;
+            return match self.timeline.foot(side, t) {
+                FootPhase::Still(x) => {
+                    let a = g.holds[idx(x)].ankle;
+                    still(a.x, a.z, a.pitch)
+                }
+                FootPhase::Swing { tau, x0 } => {
+                    let mut m = g.swings[idx(x0)].ankle(tau);
+                    m.pos.x += x0;
+                    m
+                }
+            };
+        }
         match self.timeline.foot(side, t) {
             FootPhase::Still(x) => still(x, self.biped.foot.ankle_height, 0.0),
             FootPhase::Swing { tau, x0 } => {
@@ -368,15 +443,20 @@ impl WalkPlan {
         let right = self.ankle(Side::Right, t);
         let left = self.ankle(Side::Left, t);
         let (contacts, phase) = tl.contacts(t);
+        let mut hip_z: [(f64, f64, f64); HIP_Z_BASIS] = std::array::from_fn(|j| at(&self.hip_z[j]));
+        if let Some(g) = self.hip_ground_at(t) {
+            hip_z[0] = (hip_z[0].0 + g.0, hip_z[0].1 + g.1, hip_z[0].2 + g.2);
+        }
         Frame {
             t,
-            hip_z: std::array::from_fn(|j| at(&self.hip_z[j])),
+            hip_z,
             hip_x: std::array::from_fn(|j| at(&self.hip_x[j])),
             right,
             left,
             contacts,
             phase,
             points_x: [f64::NAN; 4],
+            line: self.line_at(t),
         }
     }
 }
@@ -420,11 +500,20 @@ impl Frame {
     }
 }
 
-/// ZMP x [m] of a candidate's kinematics (ground at z = 0).
+/// ZMP x [m] of a candidate's kinematics: on level ground at z = 0 (`line` `None`), else
+/// the world x of the ZMP on the support line `(point, unit direction)` [m, -].
 #[inline]
-pub(crate) fn zmp_of(biped: &Biped, k: &Kin) -> Result<f64, GaitError> {
+pub(crate) fn zmp_of(
+    biped: &Biped,
+    line: Option<([f64; 2], [f64; 2])>,
+    k: &Kin,
+) -> Result<f64, GaitError> {
     let states: [LinkState; NLINKS] = link_states(biped, &k.q, &k.v, &k.a);
-    zmp_x_from_states(biped, &states, 0.0).map_err(|e| GaitError::Infeasible {
+    let zmp = match line {
+        None => zmp_x_from_states(biped, &states, 0.0),
+        Some((p, u)) => zmp_on_line_from_states(biped, &states, p, u).map(|c| c[0]),
+    };
+    zmp.map_err(|e| GaitError::Infeasible {
         x_sd: f64::NAN,
         x_ed: f64::NAN,
         time: f64::NAN,
@@ -466,8 +555,12 @@ impl WalkPlan {
     #[inline]
     pub(crate) fn body(&self, hip: &BakedHip, t: f64) -> Body {
         let (contacts, phase) = self.timeline.contacts(t);
+        let mut z = self.hip_curve_at(&hip.z, t);
+        if let Some(g) = self.hip_ground_at(t) {
+            z = (z.0 + g.0, z.1 + g.1, z.2 + g.2);
+        }
         Body {
-            hip: hip_motion(self.hip_curve_at(&hip.x, t), self.hip_curve_at(&hip.z, t)),
+            hip: hip_motion(self.hip_curve_at(&hip.x, t), z),
             right: self.ankle(Side::Right, t),
             left: self.ankle(Side::Left, t),
             contacts,

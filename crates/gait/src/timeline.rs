@@ -165,6 +165,26 @@ impl Timeline {
         }
     }
 
+    /// The foot place (`0..=steps + 1`: the right foot starts on 0, the left on 1, step k
+    /// swings from place k to place k + 2) that `side`'s foot touches at time `t` [s], with
+    /// the same snapping as [`Timeline::contacts`]; `None` in the air.
+    pub(crate) fn place(&self, side: Side, t: f64) -> Option<usize> {
+        let t = t + SNAP;
+        let idx = |x: f64| (x / self.ds).round() as usize;
+        match self.foot(side, t) {
+            FootPhase::Still(x) => Some(idx(x)),
+            FootPhase::Swing { tau, x0 } => {
+                if !self.swing_contact(tau).touches() {
+                    None
+                } else if tau < self.td {
+                    Some(idx(x0))
+                } else {
+                    Some(idx(x0) + 2)
+                }
+            }
+        }
+    }
+
     /// Contacts `[right, left]` and the phase at time `t` [s]. The time is advanced by
     /// `SNAP` so that a sample computed as `i / rate` and an event computed as
     /// `t0 + k T_c + T_d` that agree to rounding fall in the same (the later) phase.

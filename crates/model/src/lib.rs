@@ -38,6 +38,7 @@ mod error;
 mod ik;
 mod joints;
 mod kinematics;
+mod terrain;
 mod urdf;
 mod urdf_xml;
 
@@ -49,6 +50,7 @@ pub use kinematics::{
     FootPoint, LinkState, NLINKS, PointState, Side, ankle_motion, center_of_mass,
     center_of_mass_state, foot_point, hip_motion, link_poses, link_states,
 };
+pub use terrain::{GroundPiece, GroundPlane, Terrain};
 pub use urdf::{JointLimit, PLANAR_TOLERANCE, URDF_GRAVITY, UrdfRobot, biped_from_urdf_str};
 
 /// Number of generalized coordinates (and velocities):

@@ -165,6 +165,15 @@ pub(crate) fn build_reference(
     inputs: &Inputs,
     pattern: &Pattern,
 ) -> Result<GroundReference, PipelineError> {
+    let terrain = &pattern.params().terrain;
+    if !terrain.is_level() {
+        // The simulated ground (and the reference's compensation on it) is one plane.
+        return Err(PipelineError::invalid(
+            "walk.terrain",
+            terrain.pieces.len() as f64,
+            "empty (level ground) to simulate: the simulated ground is one plane, so a walk on terrain (this many pieces) is planned and estimated (inverse dynamics), not simulated",
+        ));
+    }
     GroundReference::new(
         &ws.model,
         &mut ws.data,

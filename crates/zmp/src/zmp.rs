@@ -92,3 +92,141 @@ pub fn zmp_x_from_states(
         Err(ZmpError::NonFinite { what: "zmp_x" })
     }
 }
+
+/// [m] World point `(x, z)` of the ZMP on an inclined support line: where the line of
+/// action of the ground reaction the motion needs crosses the line through `point` [m] with
+/// unit direction `direction` [-] (forward along the ground, `(cos a, sin a)` for a slope
+/// `a` rising forward).
+///
+/// The reaction is `F = sum m_i (a_i - g)` [N] and its moment about `P = point` is
+/// `M_P = sum [(r_i - P) x m_i (a_i - g)]_y + sum I_i w_i` [N m]; the reaction applied at
+/// `C = P + s u` has no moment there when `s (u x F)_y = M_P`, i.e.
+/// `s = -M_P / (F . n)` with the normal `n = (-u_z, u_x)`. On level ground (`u = (1, 0)`,
+/// `P = (0, h)`) this is [`zmp_x_from_states`]'s formula. No allocation.
+///
+/// Errors: [`ZmpError::NoVerticalLoad`] (with the normal force `F . n`) when the reaction
+/// does not press into the line (`F . n <= 0` N); [`ZmpError::NonFinite`] for a non-finite
+/// input or result.
+pub fn zmp_on_line_from_states(
+    biped: &Biped,
+    states: &[LinkState; NLINKS],
+    point: [f64; 2],
+    direction: [f64; 2],
+) -> Result<[f64; 2], ZmpError> {
+    if !(point.iter().chain(direction.iter()).all(|v| v.is_finite())) {
+        return Err(ZmpError::NonFinite {
+            what: "support line",
+        });
+    }
+    let masses = link_masses(biped);
+    let inertias = link_inertias(biped);
+    let g = biped.gravity;
+    let (mut fx, mut fz, mut moment) = (0.0, 0.0, 0.0);
+    for i in 0..NLINKS {
+        let s = &states[i];
+        let m = masses[i];
+        let (gx, gz) = (m * s.com_acc[0], m * (s.com_acc[1] + g));
+        fx += gx;
+        fz += gz;
+        let (rx, rz) = (s.com[0] - point[0], s.com[1] - point[1]);
+        moment += rz * gx - rx * gz + inertias[i] * s.pitch_acc;
+    }
+    let normal_force = -direction[1] * fx + direction[0] * fz;
+    if normal_force.is_nan() {
+        return Err(ZmpError::NonFinite {
+            what: "normal ground reaction",
+        });
+    }
+    if normal_force <= 0.0 {
+        return Err(ZmpError::NoVerticalLoad {
+            vertical_force: normal_force,
+        });
+    }
+    let s = -moment / normal_force;
+    let c = [point[0] + s * direction[0], point[1] + s * direction[1]];
+    if c[0].is_finite() && c[1].is_finite() {
+        Ok(c)
+    } else {
+        Err(ZmpError::NonFinite { what: "zmp" })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use walkspec_model::center_of_mass;
+
+    /// A walking-like pose with made-up rates and accelerations.
+    fn moving() -> ([f64; NQ], [f64; NQ], [f64; NQ]) {
+        let q = [0.1, 0.82, 0.05, -0.3, 0.5, -0.2, 0.2, 0.3, -0.4];
+        let v = [0.6, 0.05, 0.1, 1.0, -2.0, 0.5, -1.0, 1.5, 0.3];
+        let a = [1.5, -0.8, 0.4, 3.0, -6.0, 2.0, -4.0, 5.0, 1.0];
+        (q, v, a)
+    }
+
+    #[test]
+    fn on_a_level_line_it_is_the_level_zmp() {
+        let b = Biped::huang1999();
+        let (q, v, a) = moving();
+        let states = link_states(&b, &q, &v, &a);
+        for h in [0.0, 0.07, -0.2] {
+            let x = zmp_x_from_states(&b, &states, h).unwrap();
+            // Any point of the line, either direction along it.
+            for (p, u) in [
+                ([0.0, h], [1.0, 0.0]),
+                ([0.7, h], [1.0, 0.0]),
+                ([-0.3, h], [1.0, 0.0]),
+            ] {
+                let c = zmp_on_line_from_states(&b, &states, p, u).unwrap();
+                assert!((c[0] - x).abs() < 1e-12, "{} vs {x}", c[0]);
+                assert!((c[1] - h).abs() < 1e-15);
+            }
+        }
+    }
+
+    #[test]
+    fn at_rest_on_a_slope_it_is_under_the_centre_of_mass() {
+        let b = Biped::huang1999();
+        let q = [0.2, 0.85, 0.0, 0.1, 0.2, -0.3, -0.1, 0.3, -0.2];
+        let zero = [0.0; NQ];
+        let states = link_states(&b, &q, &zero, &zero);
+        let com = center_of_mass(&b, &q);
+        let a = 10f64.to_radians();
+        let u = [a.cos(), a.sin()];
+        let c = zmp_on_line_from_states(&b, &states, [0.0, 0.0], u).unwrap();
+        assert!((c[0] - com[0]).abs() < 1e-12);
+        assert!((c[1] - com[0] * a.tan()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_reaction_is_balanced_at_the_zmp_on_a_slope() {
+        // The moment of the needed reaction about the returned point is zero, and the point
+        // is on the line.
+        let b = Biped::huang1999();
+        let (q, v, a) = moving();
+        let states = link_states(&b, &q, &v, &a);
+        let ang = -0.2_f64;
+        let (p, u) = ([0.3, 0.05], [ang.cos(), ang.sin()]);
+        let c = zmp_on_line_from_states(&b, &states, p, u).unwrap();
+        let cross = (c[0] - p[0]) * u[1] - (c[1] - p[1]) * u[0];
+        assert!(cross.abs() < 1e-14);
+        let masses = link_masses(&b);
+        let inertias = link_inertias(&b);
+        let mut m = 0.0;
+        for i in 0..NLINKS {
+            let s = &states[i];
+            let (gx, gz) = (
+                masses[i] * s.com_acc[0],
+                masses[i] * (s.com_acc[1] + b.gravity),
+            );
+            m += (s.com[1] - c[1]) * gx - (s.com[0] - c[0]) * gz + inertias[i] * s.pitch_acc;
+        }
+        assert!(m.abs() < 1e-10, "moment {m} N m");
+        // A reaction pulling away from a line gives no ZMP.
+        let up = [0.0, 1.0];
+        assert!(matches!(
+            zmp_on_line_from_states(&b, &states, p, up),
+            Err(ZmpError::NoVerticalLoad { .. })
+        ));
+    }
+}

@@ -146,6 +146,40 @@ pub(crate) fn print_plan(out: &mut dyn Write, pattern: &Pattern) {
     for line in table.lines() {
         let _ = writeln!(out, "  {line}");
     }
+    if !pattern.params().terrain.is_level() {
+        print_clearance(out, pattern);
+    }
+}
+
+/// On terrain: each swing's clearance over the ground and over the edges it passes (stair
+/// noses), in mm.
+fn print_clearance(out: &mut dyn Write, pattern: &Pattern) {
+    let _ = writeln!(
+        out,
+        "swing clearance (smallest vertical gap of the sole over the ground's edges, scanned every 0.5 ms in the air):"
+    );
+    let cells: Vec<Vec<String>> = pattern
+        .swing_clearance()
+        .iter()
+        .map(|c| {
+            let side = match c.side {
+                walkspec_model::Side::Right => "right",
+                walkspec_model::Side::Left => "left",
+            };
+            vec![
+                c.step.to_string(),
+                side.to_string(),
+                c.edge_gap.map_or("-".into(), |g| {
+                    format!("{:.1} (x = {:.3} m)", 1e3 * g, c.edge_x)
+                }),
+            ]
+        })
+        .collect();
+    let table =
+        crate::tables::aligned_table(&["step", "foot", "over the edges [mm]"], &cells, &[0]);
+    for line in table.lines() {
+        let _ = writeln!(out, "  {line}");
+    }
 }
 
 /// The rule's name in tables.
