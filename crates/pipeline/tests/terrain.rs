@@ -99,3 +99,108 @@ fn the_simulation_refuses_a_terrain_naming_it() {
     assert!(err.contains("`walk.terrain` = 4"), "{err}");
     assert!(err.contains("not simulated"), "{err}");
 }
+
+/// The foot place `(x, z)` [m] of a touching foot with ankle x `ax` [m]: `j D_s` on the
+/// ground, `j` the nearest place (a pivoting ankle is within 0.1 m of its place's x).
+fn place(terrain: &Terrain, ds: f64, ax: f64) -> [f64; 2] {
+    let x = (ax / ds).round() * ds;
+    [x, terrain.height(x)]
+}
+
+#[test]
+fn the_zmp_on_the_support_plane_is_where_the_planned_reaction_crosses_it() {
+    // The planned reaction (walkspec_reaction::distribute: forces parallel to the wrench
+    // the motion needs, shared over the touching points, applied through rnea) acts along
+    // a line through the share-weighted centroid of the points; where that line crosses the
+    // support line (the stance foot's plane, the common plane, or the line through both
+    // foot places on different planes) must be the planned ZMP, at every sample where the
+    // distribution supplies the whole wrench (no residual moment).
+    for name in ["stairs_up", "ramp_10deg"] {
+        let inputs = Inputs {
+            walk: fixture(name),
+            ..Inputs::huang1999()
+        };
+        let b = inputs.robot;
+        let terrain = &inputs.walk.terrain;
+        let pattern = walkspec_gait::plan(&b, &inputs.walk).unwrap();
+        let mut ws = Workspace::new(&inputs);
+        let e = estimate(&mut ws, &inputs, &pattern).unwrap();
+        let traj = pattern.sample(&b);
+        let (mut checked, mut on_virtual, mut worst) = (0, 0, 0.0_f64);
+        for (k, s) in traj.samples.iter().enumerate() {
+            assert!((e.t[k] - s.t).abs() < 1e-12);
+            let f = e.forces[k];
+            let total: f64 = f.iter().map(|p| p[1]).sum();
+            if e.residual[k][2].abs() > 1e-6 || total < 100.0 || s.t <= 0.0 {
+                continue;
+            }
+            let body = pattern.body(s.t);
+            let pts: Vec<[f64; 2]> = body
+                .ankles
+                .iter()
+                .flat_map(|a| {
+                    let (sn, cs) = a.pos.pitch.sin_cos();
+                    [b.heel_point(), b.toe_point()].map(|p| {
+                        [
+                            a.pos.x + p[0] * cs + p[1] * sn,
+                            a.pos.z - p[0] * sn + p[1] * cs,
+                        ]
+                    })
+                })
+                .collect();
+            let c = [
+                (0..4).map(|i| f[i][1] * pts[i][0]).sum::<f64>() / total,
+                (0..4).map(|i| f[i][1] * pts[i][1]).sum::<f64>() / total,
+            ];
+            let fsum = [f.iter().map(|p| p[0]).sum::<f64>(), total];
+            // The support line, by the plan's rule.
+            let touching: Vec<[f64; 2]> = (0..2)
+                .filter(|&i| s.contacts[i].touches())
+                .map(|i| place(terrain, inputs.walk.step_length, body.ankles[i].pos.x))
+                .collect();
+            let plane = |p: [f64; 2]| {
+                let g = terrain.plane_at(p[0]);
+                (p, g.direction(), g)
+            };
+            let (p0, u) = match touching.as_slice() {
+                [p] => {
+                    let (p, u, _) = plane(*p);
+                    (p, u)
+                }
+                [a, bb] => {
+                    let (pa, ua, ga) = plane(*a);
+                    let (_, _, gb) = plane(*bb);
+                    if ga.same_as(&gb, 1e-12) {
+                        (pa, ua)
+                    } else {
+                        on_virtual += 1;
+                        let (r, q) = if a[0] <= bb[0] { (a, bb) } else { (bb, a) };
+                        let d = [q[0] - r[0], q[1] - r[1]];
+                        let l = d[0].hypot(d[1]);
+                        (*r, [d[0] / l, d[1] / l])
+                    }
+                }
+                _ => continue,
+            };
+            // C + lambda F = p0 + mu u.
+            let det = fsum[0] * (-u[1]) - (-u[0]) * fsum[1];
+            let rhs = [p0[0] - c[0], p0[1] - c[1]];
+            let lambda = (rhs[0] * (-u[1]) - (-u[0]) * rhs[1]) / det;
+            let x = c[0] + lambda * fsum[0];
+            worst = worst.max((x - s.zmp_x).abs());
+            assert!(
+                (x - s.zmp_x).abs() < 1e-12,
+                "{name} t = {}: crossing {x} vs ZMP {} residual {:?}",
+                s.t,
+                s.zmp_x,
+                e.residual[k]
+            );
+            checked += 1;
+        }
+        eprintln!(
+            "{name}: {checked} samples checked, {on_virtual} on a virtual plane, worst {worst:e} m"
+        );
+        assert!(checked > 1000, "{name}: {checked}");
+        assert!(on_virtual > 40, "{name}: {on_virtual}");
+    }
+}
