@@ -3,8 +3,55 @@
 //! [`Ground`] configuration (height, slope, laws) read from `fixtures/ground/*.ron`.
 
 use serde::{Deserialize, Serialize};
+use walkspec_model::Terrain;
 
 use crate::error::DynamicsError;
+
+/// Most pieces a simulated terrain holds ([`GroundTerrain`]).
+pub const MAX_TERRAIN_PIECES: usize = 64;
+
+/// The ground's shape when it is not one line: piecewise planes from a walk's terrain
+/// (`walkspec_model::Terrain`: level at z = 0 before the first piece, each piece from its
+/// `from` [m] with height `height` [m] there and slope `slope` [rad], rising forward), in a
+/// fixed-size copyable form. Each contact point meets the plane under its x: depth along
+/// that plane's normal, friction along it (a riser's vertical face is not a contact surface:
+/// a point that reached under an upper tread would meet that tread from below).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GroundTerrain {
+    from: [f64; MAX_TERRAIN_PIECES],
+    height: [f64; MAX_TERRAIN_PIECES],
+    slope: [f64; MAX_TERRAIN_PIECES],
+    len: usize,
+}
+
+impl Default for GroundTerrain {
+    fn default() -> Self {
+        GroundTerrain {
+            from: [0.0; MAX_TERRAIN_PIECES],
+            height: [0.0; MAX_TERRAIN_PIECES],
+            slope: [0.0; MAX_TERRAIN_PIECES],
+            len: 0,
+        }
+    }
+}
+
+impl GroundTerrain {
+    /// Whether there are no pieces (the ground is the [`Ground`]'s line).
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The plane under world x `x` [m]: a point `(x0, z0)` [m] on it and its slope [rad]
+    /// (the level ground at z = 0 before the first piece).
+    #[inline]
+    pub fn plane(&self, x: f64) -> ([f64; 2], f64) {
+        let n = self.from[..self.len].partition_point(|&f| f <= x);
+        match n.checked_sub(1) {
+            None => ([0.0, 0.0], 0.0),
+            Some(i) => ([self.from[i], self.height[i]], self.slope[i]),
+        }
+    }
+}
 
 /// Hertz factor of eq. 7: `(4/3) / (2 (1 - nu^2))` for two like materials with Poisson
 /// ratio `nu = 0.3`, rounded as the paper prints it.
@@ -222,6 +269,10 @@ pub struct Ground {
     pub normal: NormalLawConfig,
     /// The friction law.
     pub friction: Friction,
+    /// The ground's shape when it is a walk's terrain (not in ground files: set by
+    /// [`Ground::with_terrain`]); empty: the line above.
+    #[serde(skip)]
+    pub terrain: GroundTerrain,
 }
 
 impl Ground {
@@ -245,6 +296,7 @@ impl Ground {
                 mu: 0.9,
                 transition_velocity: 0.02,
             },
+            terrain: GroundTerrain::default(),
         }
     }
 
@@ -322,6 +374,86 @@ impl Ground {
         Ok(())
     }
 
+    /// This ground with the shape of `terrain` (its laws unchanged). A level terrain gives
+    /// the ground back unchanged. Errors: a terrain on a ground whose own `height` or
+    /// `slope` is not 0 (the terrain replaces the line); more than [`MAX_TERRAIN_PIECES`]
+    /// pieces; a non-finite piece.
+    pub fn with_terrain(&self, terrain: &Terrain) -> Result<Ground, DynamicsError> {
+        if terrain.is_level() {
+            return Ok(*self);
+        }
+        for (name, v) in [("height", self.height), ("slope", self.slope)] {
+            if v != 0.0 {
+                return Err(DynamicsError::invalid(
+                    name,
+                    v,
+                    "0 with a walk's terrain (the terrain gives the ground's shape)",
+                ));
+            }
+        }
+        let n = terrain.pieces.len();
+        if n > MAX_TERRAIN_PIECES {
+            return Err(DynamicsError::invalid(
+                "terrain (pieces)",
+                n as f64,
+                format!("at most {MAX_TERRAIN_PIECES}"),
+            ));
+        }
+        let mut t = GroundTerrain::default();
+        for (i, p) in terrain.pieces.iter().enumerate() {
+            for (name, v) in [("from", p.from), ("height", p.height), ("slope", p.slope)] {
+                if !v.is_finite() {
+                    return Err(DynamicsError::invalid(
+                        format!("terrain[{i}].{name}"),
+                        v,
+                        "finite",
+                    ));
+                }
+            }
+            t.from[i] = p.from;
+            t.height[i] = p.height;
+            t.slope[i] = p.slope;
+        }
+        t.len = n;
+        Ok(Ground {
+            terrain: t,
+            ..*self
+        })
+    }
+
+    /// The ground line under world x `x` [m]: a point `(x0, z0)` [m] on it and its slope
+    /// [rad] (`((0, height), slope)` without a terrain).
+    #[inline]
+    pub fn plane_at(&self, x: f64) -> ([f64; 2], f64) {
+        if self.terrain.is_empty() {
+            ([0.0, self.height], self.slope)
+        } else {
+            self.terrain.plane(x)
+        }
+    }
+
+    /// [m] Ground height at world x `x` [m].
+    #[inline]
+    pub fn height_at(&self, x: f64) -> f64 {
+        if self.terrain.is_empty() {
+            self.height + x * self.slope.tan()
+        } else {
+            let (p, s) = self.terrain.plane(x);
+            p[1] + (x - p[0]) * s.tan()
+        }
+    }
+
+    /// [-] Unit outward normal of the ground under world x `x` [m].
+    #[inline]
+    pub fn normal_at(&self, x: f64) -> [f64; 2] {
+        if self.terrain.is_empty() {
+            self.normal_direction()
+        } else {
+            let (_, s) = self.terrain.plane(x);
+            [-s.sin(), s.cos()]
+        }
+    }
+
     /// [-] Unit tangent `(cos slope, sin slope)` of the ground line, world frame.
     #[inline]
     pub fn tangent(&self) -> [f64; 2] {
@@ -337,6 +469,11 @@ impl Ground {
     /// [m] Penetration depth of the world point `pos` [m] (positive below the line).
     #[inline]
     pub fn depth(&self, pos: [f64; 2]) -> f64 {
+        if !self.terrain.is_empty() {
+            let (p, s) = self.terrain.plane(pos[0]);
+            let (sn, c) = s.sin_cos();
+            return -(-sn * (pos[0] - p[0]) + c * (pos[1] - p[1]));
+        }
         let n = self.normal_direction();
         -(pos[0] * n[0] + (pos[1] - self.height) * n[1])
     }
@@ -344,10 +481,15 @@ impl Ground {
     /// Contact state and force of a point at world position `pos` [m] moving at `vel` [m/s].
     #[inline]
     pub fn contact(&self, pos: [f64; 2], vel: [f64; 2]) -> PointContact {
-        let (s, c) = self.slope.sin_cos();
+        let (origin, slope) = if self.terrain.is_empty() {
+            ([0.0, self.height], self.slope)
+        } else {
+            self.terrain.plane(pos[0])
+        };
+        let (s, c) = slope.sin_cos();
         let n = [-s, c];
         let t = [c, s];
-        let depth = -(pos[0] * n[0] + (pos[1] - self.height) * n[1]);
+        let depth = -((pos[0] - origin[0]) * n[0] + (pos[1] - origin[1]) * n[1]);
         let depth_rate = -(vel[0] * n[0] + vel[1] * n[1]);
         let slip = vel[0] * t[0] + vel[1] * t[1];
         if depth <= 0.0 {

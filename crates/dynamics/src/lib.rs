@@ -94,7 +94,8 @@ pub use data::{ContactPointState, Data};
 pub use model::Model;
 // Ground and contact laws, eqs. (6)-(8).
 pub use contact::{
-    Friction, Ground, HERTZ_FACTOR, Hertz, NormalLaw, NormalLawConfig, PointContact, SpringDamper,
+    Friction, Ground, GroundTerrain, HERTZ_FACTOR, Hertz, MAX_TERRAIN_PIECES, NormalLaw,
+    NormalLawConfig, PointContact, SpringDamper,
 };
 // Integrators.
 pub use integrate::{AdaptiveControl, Integrator, IntegratorKind, IntegratorStats, OdeSystem};

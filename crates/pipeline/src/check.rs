@@ -187,7 +187,8 @@ pub fn check_actuators_with(
     let mut fall_time = None;
     let mut fall_reason = None;
     // Scan for the first fallen sample.
-    let ground_z = |x: f64| inputs.ground.height + x * inputs.ground.slope.tan();
+    let ground = ws.ground;
+    let ground_z = |x: f64| ground.height_at(x);
     let mut last_ok = out.len();
     for (k, q) in out.q.iter().enumerate() {
         let height = q[1] - ground_z(q[0]);

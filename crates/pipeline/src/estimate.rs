@@ -74,9 +74,8 @@ pub fn estimate(
         compensate: false,
         ..inputs.reference
     };
-    let reference =
-        GroundReference::new(&ws.model, &mut ws.data, &inputs.ground, pattern, &settings)
-            .map_err(PipelineError::reaction(Stage::Estimate))?;
+    let reference = GroundReference::new(&ws.model, &mut ws.data, &ws.ground, pattern, &settings)
+        .map_err(PipelineError::reaction(Stage::Estimate))?;
     estimate_into(ws, inputs, &reference)
 }
 

@@ -4,9 +4,9 @@
 
 use walkspec_dynamics::{SimOutput, rnea_with_contacts};
 use walkspec_gait::{ContactEvent, Pattern, Phase};
-use walkspec_model::Side;
+use walkspec_model::{Side, link_states};
 use walkspec_reaction::GroundReference;
-use walkspec_zmp::zmp_x;
+use walkspec_zmp::{zmp_on_line_from_states, zmp_x};
 
 use crate::workspace::{Inputs, Workspace};
 
@@ -297,8 +297,10 @@ impl Tracking {
         let pattern = reference.pattern();
         let biped = &inputs.robot;
         let threshold = CONTACT_THRESHOLD * biped.total_mass() * biped.gravity;
-        let n = inputs.ground.normal_direction();
-        let normal = |k: usize, i: usize| {
+        let ground = ws.ground;
+        let ds = inputs.walk.step_length;
+        // The normal force of point i at sample k, on the ground's normal `n`.
+        let normal = |k: usize, i: usize, n: [f64; 2]| {
             let f = sim.contact_force[k][i];
             f[0] * n[0] + f[1] * n[1]
         };
@@ -311,6 +313,10 @@ impl Tracking {
                     Side::Left => 2,
                 } + if event.kind.is_heel() { 0 } else { 1 };
                 let starts = event.kind.starts_contact();
+                // The ground under the foot's place: where the swing starts (lift-off) or
+                // ends (touch-down).
+                let place = event.step + if starts { 2 } else { 0 };
+                let n = ground.normal_at(place as f64 * ds);
                 let mut seen: Option<f64> = None;
                 for k in 1..sim.len() {
                     let t = sim.t[k];
@@ -318,8 +324,8 @@ impl Tracking {
                         continue;
                     }
                     let (was, is) = (
-                        normal(k - 1, point) > threshold,
-                        normal(k, point) > threshold,
+                        normal(k - 1, point, n) > threshold,
+                        normal(k, point, n) > threshold,
                     );
                     if was != is
                         && is == starts
@@ -347,7 +353,18 @@ impl Tracking {
             {
                 continue;
             }
-            let (Some(c), Ok(z)) = (sim.cop_x[k], zmp_x(biped, &s.q, &s.v, &s.a, h)) else {
+            let zmp = if ground.terrain.is_empty() {
+                zmp_x(biped, &s.q, &s.v, &s.a, h)
+            } else {
+                // On terrain: on the plane under the stance foot (the centre of pressure of
+                // normal forces on one plane is where their resultant crosses it).
+                let stance = usize::from(s.phase == Phase::SingleLeft);
+                let ax = pattern.body(t).ankles[stance].pos.x;
+                let (p, slope) = ground.plane_at(ax);
+                let states = link_states(biped, &s.q, &s.v, &s.a);
+                zmp_on_line_from_states(biped, &states, p, [slope.cos(), slope.sin()]).map(|c| c[0])
+            };
+            let (Some(c), Ok(z)) = (sim.cop_x[k], zmp) else {
                 continue;
             };
             let d = (c - z).abs();

@@ -28,6 +28,12 @@ pub struct Inputs {
 }
 
 impl Inputs {
+    /// The simulated ground: `ground`'s laws with the shape of the walk's terrain
+    /// (`walkspec_dynamics::Ground::with_terrain`; the ground itself on level ground).
+    pub fn sim_ground(&self) -> Result<Ground, walkspec_dynamics::DynamicsError> {
+        self.ground.with_terrain(&self.walk.terrain)
+    }
+
     /// The bundled defaults: `Biped::huang1999()`, `Ground::huang1999()`,
     /// `WalkParams::huang1999()`, `SimParams::default()` (Dormand-Prince, output every
     /// 1 ms), `ReferenceSettings::default()`.
@@ -64,16 +70,18 @@ pub struct Workspace {
 }
 
 impl Workspace {
-    /// A workspace for the robot, ground and simulation settings of `inputs` (its walk is
-    /// not used). Invalid ground or settings are reported by the first run.
+    /// A workspace for the robot, ground and simulation settings of `inputs` (of its walk
+    /// only the terrain, which shapes the simulated ground: [`Inputs::sim_ground`]). Invalid
+    /// ground or settings are reported by the first run.
     pub fn new(inputs: &Inputs) -> Workspace {
         let model = Model::new(&inputs.robot);
         let data = Data::new(&model);
+        let ground = inputs.sim_ground().unwrap_or(inputs.ground);
         Workspace {
             robot: inputs.robot,
-            ground: inputs.ground,
+            ground,
             sim_params: inputs.sim,
-            sim: Simulator::new(&inputs.robot, inputs.ground, inputs.sim).ok(),
+            sim: Simulator::new(&inputs.robot, ground, inputs.sim).ok(),
             check_sim: None,
             model,
             data,
@@ -98,7 +106,7 @@ impl Workspace {
     /// Rebuilds the workspace if `inputs` has another robot, ground or settings.
     pub(crate) fn ensure(&mut self, inputs: &Inputs) {
         if self.robot != inputs.robot
-            || self.ground != inputs.ground
+            || Ok(self.ground) != inputs.sim_ground()
             || self.sim_params != inputs.sim
         {
             *self = Workspace::new(inputs);
@@ -165,19 +173,13 @@ pub(crate) fn build_reference(
     inputs: &Inputs,
     pattern: &Pattern,
 ) -> Result<GroundReference, PipelineError> {
-    let terrain = &pattern.params().terrain;
-    if !terrain.is_level() {
-        // The simulated ground (and the reference's compensation on it) is one plane.
-        return Err(PipelineError::invalid(
-            "walk.terrain",
-            terrain.pieces.len() as f64,
-            "empty (level ground) to simulate: the simulated ground is one plane, so a walk on terrain (this many pieces) is planned and estimated (inverse dynamics), not simulated",
-        ));
-    }
+    inputs
+        .sim_ground()
+        .map_err(PipelineError::dynamics(Stage::Reference))?;
     GroundReference::new(
         &ws.model,
         &mut ws.data,
-        &inputs.ground,
+        &ws.ground,
         pattern,
         &inputs.reference,
     )

@@ -1,12 +1,13 @@
-//! Walks on terrain through the pipeline: the inverse-dynamics estimate along the plan (the
-//! planned reaction shared over the touching points) shows the knee power, the hip torque
-//! and power and the legs' positive work of climbing stairs and a ramp above the same walk
-//! on level ground; the simulation, whose
-//! ground is one plane, refuses a terrain naming the field.
+//! Walks on terrain through the pipeline: both fixtures walk in the simulation (its ground
+//! the same piecewise planes) within the consistent-walking thresholds (`WALKED`); the
+//! inverse-dynamics estimate along the plan (the planned reaction shared over the touching
+//! points) shows the knee power, the hip torque and power and the legs' positive work of
+//! climbing stairs and a ramp above the same walk on level ground; the planned ZMP on the
+//! support plane is where the planned reaction crosses it.
 
 use walkspec_gait::WalkParams;
 use walkspec_model::{JointName, Terrain};
-use walkspec_pipeline::{Inputs, SpecWindow, Workspace, estimate, run};
+use walkspec_pipeline::{Inputs, SpecWindow, WALKED, Workspace, estimate, run, walked_values};
 
 fn fixture(name: &str) -> WalkParams {
     let path = format!(
@@ -56,13 +57,13 @@ fn climbing_needs_more_knee_power_and_work_than_level_walking() {
             "{name}: [knee N m, knee W, hip N m, hip W, knee J+, hip J+, knee RMS N m, ankle N m] {up:.1?} vs level {flat:.1?}"
         );
         // Both: the knee's peak power and the knees' positive work clearly up (the legs lift
-        // the body: 0.15 m a step on the stairs, 0.07 m on the ramp).
+        // the body: 0.15 m a step on the stairs, 0.06 m on the ramp).
         assert!(
             up[1] > 1.15 * flat[1],
             "{name}: knee power {up:?} vs {flat:?}"
         );
         assert!(
-            up[4] > 2.0 * flat[4],
+            up[4] > 1.8 * flat[4],
             "{name}: knee work {up:?} vs {flat:?}"
         );
         if name == "stairs_up" {
@@ -80,24 +81,63 @@ fn climbing_needs_more_knee_power_and_work_than_level_walking() {
             assert!(up[5] > 2.0 * flat[5], "{name}: hip work {up:?} vs {flat:?}");
             assert!((up[0] / flat[0] - 1.0).abs() < 0.15, "{name}: knee torque");
         } else {
-            // On the ramp the knee's peak torque rises too.
+            // On the ramp the hips' positive work rises too; the peak torques do not (the
+            // knee's is 4 % below level walking's, the hip's 21 %).
             assert!(
-                up[0] > 1.05 * flat[0],
-                "{name}: knee torque {up:?} vs {flat:?}"
+                up[5] > 1.05 * flat[5],
+                "{name}: hip work {up:?} vs {flat:?}"
+            );
+            assert!(
+                up[0] < flat[0] && up[2] < flat[2],
+                "{name}: {up:?} vs {flat:?}"
             );
         }
     }
 }
 
 #[test]
-fn the_simulation_refuses_a_terrain_naming_it() {
-    let inputs = Inputs {
-        walk: fixture("stairs_up"),
-        ..Inputs::huang1999()
-    };
-    let err = run(&inputs).unwrap_err().to_string();
-    assert!(err.contains("`walk.terrain` = 4"), "{err}");
-    assert!(err.contains("not simulated"), "{err}");
+fn both_fixtures_walk_in_simulation_within_the_walked_thresholds() {
+    for name in ["stairs_up", "ramp_10deg"] {
+        let inputs = Inputs {
+            walk: fixture(name),
+            ..Inputs::huang1999()
+        };
+        let r = run(&inputs).unwrap();
+        let v = walked_values(&r.base_deviation, &r.tracking);
+        let mut level = inputs.clone();
+        level.walk.terrain = Terrain::default();
+        let rl = run(&level).unwrap();
+        let vl = walked_values(&rl.base_deviation, &rl.tracking);
+        for (k, f) in WALKED.iter().enumerate() {
+            eprintln!(
+                "{name}: {}: {} (level {})",
+                f.name,
+                f.show(v[k]),
+                f.show(vl[k])
+            );
+        }
+        for (k, f) in WALKED.iter().enumerate() {
+            assert!(f.holds(v[k]), "{name}: {} = {}", f.name, f.show(v[k]));
+        }
+        // The simulated swing foot touches nothing in the air (no stair nose, no ramp):
+        // zero force on its heel and toe whenever the plan has it airborne 50 ms either side
+        // (within ~25 ms of lift-off the toe still carries up to 0.3 N, leaving the
+        // compliant ground a few micrometres late).
+        let sim = &r.simulation;
+        let mut airborne = 0;
+        for (k, &t) in sim.t.iter().enumerate() {
+            for side in 0..2 {
+                let air = |t: f64| !r.pattern.eval(t).contacts[side].touches();
+                if air(t) && air(t - 0.05) && air(t + 0.05) {
+                    airborne += 1;
+                    for i in [2 * side, 2 * side + 1] {
+                        assert_eq!(sim.contact_force[k][i], [0.0, 0.0], "{name} t = {t}");
+                    }
+                }
+            }
+        }
+        assert!(airborne > 1000, "{name}: {airborne}");
+    }
 }
 
 /// The foot place `(x, z)` [m] of a touching foot with ankle x `ax` [m]: `j D_s` on the

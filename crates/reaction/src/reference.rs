@@ -211,16 +211,23 @@ impl GroundReference {
         let dt = duration / n as f64;
         let biped = pattern.biped();
         let (heel, toe) = (biped.heel_point(), biped.toe_point());
-        let normal = ground.normal_direction();
         let mut times = Vec::with_capacity(n + 1);
         let mut values: Vec<Vec<f64>> = (0..6).map(|_| Vec::with_capacity(n + 1)).collect();
         let mut deepest: f64 = 0.0;
         let mut depth = [0.0; POINTS];
+        // On terrain: per sample and foot, the tangent [-] and the slip speed [m/s] the
+        // friction law needs for the planned tangential load (NaN: unloaded).
+        let terrain = !ground.terrain.is_empty();
+        let mut slip: [Vec<(f64, [f64; 2])>; 2] = [Vec::new(), Vec::new()];
         for k in 0..=n {
             let t = if k == n { duration } else { k as f64 * dt };
             let r = reference.reaction(model, data, t);
+            let body = pattern.body(t);
+            // The ground's normal under each foot (one line: the same for both).
+            let normals = body.ankles.map(|a| ground.normal_at(a.pos.x));
             for (i, d) in depth.iter_mut().enumerate() {
                 let f = r.forces[i];
+                let normal = normals[i / 2];
                 let fn_ = f[0] * normal[0] + f[1] * normal[1];
                 *d = if fn_ <= 0.0 {
                     // Unloaded: lifted by the body's tilt (negative), smoothly through zero
@@ -237,20 +244,47 @@ impl GroundReference {
                 };
             }
             deepest = depth.iter().copied().fold(deepest, f64::max);
-            let body = pattern.body(t);
+            if terrain {
+                for (foot, out) in slip.iter_mut().enumerate() {
+                    let nn = normals[foot];
+                    let tan = [nn[1], -nn[0]];
+                    let (mut ft, mut fnn) = (0.0, 0.0);
+                    for f in &r.forces[2 * foot..2 * foot + 2] {
+                        ft += f[0] * tan[0] + f[1] * tan[1];
+                        fnn += f[0] * nn[0] + f[1] * nn[1];
+                    }
+                    let v = if fnn > SLIP_MIN_LOAD {
+                        let fr = &ground.friction;
+                        let ratio = (ft / (fr.mu * fnn)).clamp(-SLIP_MAX_RATIO, SLIP_MAX_RATIO);
+                        -fr.transition_velocity * ratio.atanh()
+                    } else {
+                        f64::NAN
+                    };
+                    out.push((v, tan));
+                }
+            }
             for foot in 0..2 {
                 let c = foot_correction(
                     &body.ankles[foot].pos,
                     heel,
                     toe,
                     [depth[2 * foot], depth[2 * foot + 1]],
-                    normal,
+                    normals[foot],
                 );
                 for j in 0..3 {
                     values[3 * foot + j].push(c[j]);
                 }
             }
             times.push(t);
+        }
+        if terrain {
+            for (foot, sl) in slip.iter().enumerate() {
+                let slide = slide(sl, dt);
+                for (k, (&d, &(_, tan))) in slide.iter().zip(sl).enumerate() {
+                    values[3 * foot][k] += d * tan[0];
+                    values[3 * foot + 1][k] += d * tan[1];
+                }
+            }
         }
         // Pad with the rest values beyond both ends (the walk starts and ends at rest) so
         // that the fit is flat there, then fit.
@@ -407,6 +441,44 @@ impl GroundReference {
     }
 }
 
+/// [N] A foot carrying less than this along its normal does not slip (its slide holds).
+const SLIP_MIN_LOAD: f64 = 1.0;
+
+/// [-] The largest tangential-to-friction-limit ratio the slip compensation follows.
+const SLIP_MAX_RATIO: f64 = 0.95;
+
+/// [m] A foot's slide along the ground over the samples (spacing `dt` [s]): the integral
+/// of its slip speeds while loaded (`slips[k].0` [m/s], NaN unloaded), and over each
+/// unloaded stretch (a swing) a straight line from the slide at lift-off back to zero at the
+/// next touch-down (the swing lands where planned; a stretch to the end of the walk holds).
+fn slide(slips: &[(f64, [f64; 2])], dt: f64) -> Vec<f64> {
+    let n = slips.len();
+    let mut out = vec![0.0; n];
+    let mut d = 0.0;
+    let mut k = 0;
+    while k < n {
+        if slips[k].0.is_nan() {
+            let start = k;
+            while k < n && slips[k].0.is_nan() {
+                k += 1;
+            }
+            let ends = k < n;
+            for (j, o) in out.iter_mut().enumerate().take(k).skip(start) {
+                let u = (j - start + 1) as f64 / (k - start + 1) as f64;
+                *o = if ends { d * (1.0 - u) } else { d };
+            }
+            if ends {
+                d = 0.0;
+            }
+            continue;
+        }
+        d += slips[k].0 * dt;
+        out[k] = d;
+        k += 1;
+    }
+    out
+}
+
 /// The contact schedule of `pattern` on `ground` with load-dependent ramps: each ramp
 /// lasts `max(ramp, delta / ramp_rate)` (at most `max_ramp`), `delta` the penetration of the
 /// point's load one shortest ramp inside its contact interval with every touching point fully
@@ -422,12 +494,12 @@ pub fn planned_schedule(
 ) -> Result<ContactSchedule, ReactionError> {
     settings.validate()?;
     let exponent = ground.normal.static_exponent();
-    let normal = ground.normal_direction();
     let mut load_depth = |i: usize, t: f64| {
         let s = pattern.eval(t);
         let w = touching(s.contacts);
         let r = distribute(model, data, &s.q, &s.v, &s.a, w, exponent);
         let f = r.forces[i];
+        let normal = ground.normal_at(pattern.body(t).ankles[i / 2].pos.x);
         ground
             .normal
             .static_depth(f[0] * normal[0] + f[1] * normal[1])
@@ -549,5 +621,24 @@ mod tests {
         }
         assert_eq!(depth_for(&law, 0.0, 1e-3, h), 0.0);
         assert_eq!(depth_for(&law, -5.0, 1e-3, h), 0.0);
+    }
+
+    #[test]
+    fn a_foot_slides_while_loaded_and_its_swing_takes_it_back() {
+        let nan = f64::NAN;
+        let t = [1.0, 0.0];
+        // Loaded at -2 mm/s for 4 samples (dt = 0.5 s), a swing of 3, loaded again, a final
+        // unloaded stretch (the walk's end) holds.
+        let v = [
+            -2e-3, -2e-3, -2e-3, -2e-3, nan, nan, nan, 1e-3, 1e-3, nan, nan,
+        ];
+        let slips: Vec<(f64, [f64; 2])> = v.iter().map(|&x| (x, t)).collect();
+        let d = slide(&slips, 0.5);
+        let want = [
+            -1e-3, -2e-3, -3e-3, -4e-3, -3e-3, -2e-3, -1e-3, 0.5e-3, 1e-3, 1e-3, 1e-3,
+        ];
+        for (a, b) in d.iter().zip(want) {
+            assert!((a - b).abs() < 1e-15, "{d:?}");
+        }
     }
 }
