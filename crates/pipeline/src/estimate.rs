@@ -70,6 +70,10 @@ pub fn estimate(
     pattern: &Pattern,
 ) -> Result<Estimate, PipelineError> {
     ws.ensure(inputs);
+    // The workspace's ground is the walk's terrain (a bad combination is reported here).
+    inputs
+        .sim_ground()
+        .map_err(PipelineError::dynamics(Stage::Estimate))?;
     let settings = ReferenceSettings {
         compensate: false,
         ..inputs.reference

@@ -244,3 +244,22 @@ fn the_zmp_on_the_support_plane_is_where_the_planned_reaction_crosses_it() {
         assert!(on_virtual > 40, "{name}: {on_virtual}");
     }
 }
+
+#[test]
+fn a_terrain_on_a_tilted_ground_file_is_refused() {
+    // The terrain gives the ground's shape: a ground file with its own slope is refused by
+    // the simulation and the estimate alike, naming the field.
+    let mut inputs = Inputs {
+        walk: fixture("stairs_up"),
+        ..Inputs::huang1999()
+    };
+    inputs.ground.slope = 0.05;
+    let e = run(&inputs).unwrap_err().to_string();
+    assert!(e.contains("`slope` = 0.05") && e.contains("terrain"), "{e}");
+    let pattern = walkspec_gait::plan(&inputs.robot, &inputs.walk).unwrap();
+    let mut ws = Workspace::new(&inputs);
+    let e = estimate(&mut ws, &inputs, &pattern)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("`slope` = 0.05"), "{e}");
+}
