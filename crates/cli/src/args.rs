@@ -47,6 +47,15 @@ pub(crate) enum Command {
     /// An empty range names the limit that fails (torque, speed, RMS torque...), where and by
     /// how much. Writes DIR/gears.csv.
     Gears(GearsArgs),
+    /// Which motors of the catalogue fit each joint, lightest first, and the electrical
+    /// energy they draw.
+    ///
+    /// Per joint kind (hip, knee, ankle: both legs, one motor each at one ratio, over the
+    /// steady steps of the simulation or, with --estimate, of the inverse-dynamics
+    /// estimate): the fitting motors with their ratio range, the coolest ratio and the
+    /// electrical energy per metre walked [J/m] there, then the others with the binding
+    /// limit. Writes DIR/fit.csv.
+    Fit(FitArgs),
     /// Run a parameter sweep (same file format as fixtures/sweeps/) in parallel.
     ///
     /// Writes DIR/sweep.csv, one row per point with a `status` and an `error` column. Points
@@ -77,6 +86,11 @@ pub(crate) enum Command {
     /// shard per task) and a merge job that depends on it.
     #[command(subcommand)]
     Slurm(SlurmCommand),
+    /// Design-space exploration: which walks in the space file's ranges the robot (and its
+    /// motors) can do, screened by plan + inverse-dynamics estimate, refined by NSGA-II,
+    /// the front simulated; writes front.csv, all.csv, walks/ and the front's pictures.
+    /// Stopped (Ctrl-C) and rerun, it continues where it stopped.
+    Explore(ExploreArgs),
 }
 
 /// A subset of a sweep's points: shard `K` of `N` (1-based) holds the points whose index `i`
@@ -133,6 +147,13 @@ pub(crate) enum SlurmCommand {
     /// submits both jobs and prints their ids; `bash DIR/submit.sh --missing` submits only the
     /// tasks whose shard file is absent, and a new merge job.
     Sweep(SlurmSweepArgs),
+    /// Job scripts for an exploration on a Slurm cluster: its islands sharded over a job
+    /// array (`explore --shard`), then a merge job that simulates the front.
+    ///
+    /// Writes DIR/submit.sh, DIR/task.sh, DIR/merge.sh and DIR/logs/. `bash DIR/submit.sh`
+    /// submits both jobs and prints their ids; `bash DIR/submit.sh --missing` submits only the
+    /// tasks that did not finish (their journalled batches are kept), and a new merge job.
+    Explore(SlurmExploreArgs),
 }
 
 /// Options of `slurm sweep`.
@@ -140,10 +161,39 @@ pub(crate) enum SlurmCommand {
 pub(crate) struct SlurmSweepArgs {
     #[command(flatten)]
     pub(crate) inputs: SweepInputs,
+    #[command(flatten)]
+    pub(crate) slurm: SlurmOptions,
+}
+
+/// Options of `slurm explore`.
+#[derive(Debug, Args)]
+pub(crate) struct SlurmExploreArgs {
+    /// Space file (RON), as for `explore`; its `screen.islands` must be at least --tasks.
+    #[arg(long, value_name = "SPACE.ron")]
+    pub(crate) space: PathBuf,
+    /// Robot (RON or URDF), as for `explore`.
+    #[arg(long, value_name = "ROBOT.ron|.urdf")]
+    pub(crate) robot: Option<PathBuf>,
+    /// Ground (RON), as for `explore`.
+    #[arg(long, value_name = "GROUND.ron")]
+    pub(crate) ground: Option<PathBuf>,
+    /// Simulation settings (RON), as for `explore`.
+    #[arg(long, value_name = "SIM.ron")]
+    pub(crate) sim: Option<PathBuf>,
+    /// Motor catalogue (RON), as for `explore`.
+    #[arg(long, value_name = "MOTORS.ron")]
+    pub(crate) motors: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) slurm: SlurmOptions,
+}
+
+/// The Slurm options shared by `slurm sweep` and `slurm explore`.
+#[derive(Debug, Args)]
+pub(crate) struct SlurmOptions {
     /// Number of array tasks (shards) [count, >= 1].
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub(crate) tasks: u32,
-    /// Output directory of the run (scripts, logs, shards and the merged sweep.csv); on a
+    /// Output directory of the run (scripts, logs, shards and the merged results); on a
     /// cluster, a shared file system every node sees.
     #[arg(long, value_name = "DIR")]
     pub(crate) out: PathBuf,
@@ -153,7 +203,8 @@ pub(crate) struct SlurmSweepArgs {
     /// Time limit of each task (`sbatch --time`, e.g. 00:30:00). Default: the partition's.
     #[arg(long, value_name = "TIME")]
     pub(crate) time: Option<String>,
-    /// CPUs of each task [count, >= 1]: the sweep's worker threads in that task.
+    /// CPUs of each task [count, >= 1]: its worker threads (for explore also the merge
+    /// job's, which simulates the front).
     #[arg(long, value_name = "C", default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..))]
     pub(crate) cpus_per_task: u16,
     /// Extra `#SBATCH` lines for both jobs, e.g. `--sbatch "--account=lab"` (repeatable).
@@ -224,6 +275,26 @@ pub(crate) struct GearsArgs {
     pub(crate) motors: Option<PathBuf>,
 }
 
+/// Options of `fit`.
+#[derive(Debug, Args)]
+pub(crate) struct FitArgs {
+    #[command(flatten)]
+    pub(crate) sim: SimulateArgs,
+    /// Motor catalogue (RON), as for `gears`; the electrical energy needs each motor's
+    /// torque_constant [N m/A] and winding_resistance [ohm], the order its mass [kg].
+    /// Default: the bundled catalogue.
+    #[arg(long, value_name = "MOTORS.ron")]
+    pub(crate) motors: Option<PathBuf>,
+    /// Use the inverse-dynamics estimate along the plan (no simulation; much faster)
+    /// instead of the simulated torques and motion.
+    #[arg(long)]
+    pub(crate) estimate: bool,
+    /// Let the drives recover the power the joints return, with this efficiency [-] in
+    /// [0, 1]. Default: no regeneration (returned power is lost).
+    #[arg(long, value_name = "EFFICIENCY")]
+    pub(crate) regeneration: Option<f64>,
+}
+
 /// What a sweep runs: the sweep file, the robot, ground and simulation settings of every
 /// point, and which variant (`sweep` and `slurm sweep` take the same).
 #[derive(Debug, Args)]
@@ -261,6 +332,36 @@ pub(crate) struct SweepArgs {
     /// Run only shard K of N (`K/N`, 1 <= K <= N: the points whose row index i has
     /// i mod N = K - 1) and write DIR/shards/sweep.K-of-N.csv; `walkspec merge DIR` then
     /// writes DIR/sweep.csv. A shard whose points failed still exits 0 (the rows say why).
+    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+    pub(crate) shard: Option<Shard>,
+}
+
+/// Options of `explore`.
+#[derive(Debug, Args)]
+pub(crate) struct ExploreArgs {
+    /// Space file (RON): explored parameter ranges, objectives, constraints, seed, sizes
+    /// (see docs/explore.md; `walkspec init` writes an example).
+    #[arg(long, value_name = "SPACE.ron")]
+    pub(crate) space: PathBuf,
+    /// Robot (RON or URDF, as for `plan`). Default: the bundled Huang 1999 robot.
+    #[arg(long, value_name = "ROBOT.ron|.urdf")]
+    pub(crate) robot: Option<PathBuf>,
+    /// Ground (RON, as for `simulate`). Default: the bundled Huang 1999 ground.
+    #[arg(long, value_name = "GROUND.ron")]
+    pub(crate) ground: Option<PathBuf>,
+    /// Simulation settings (RON, as for `simulate`). Default: all defaults.
+    #[arg(long, value_name = "SIM.ron")]
+    pub(crate) sim: Option<PathBuf>,
+    /// Motor catalogue (RON) for the `fits_motors` constraint. Default: the bundled one.
+    #[arg(long, value_name = "MOTORS.ron")]
+    pub(crate) motors: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) out: OutDir,
+    /// Worker threads [count, >= 1]. Default: one per CPU core. Results do not depend on it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub(crate) jobs: Option<u16>,
+    /// Screen only the islands of shard K of N (island i with i mod N = K - 1) into
+    /// DIR/journal; rerunning without --shard then simulates the front from the journal.
     #[arg(long, value_name = "K/N", value_parser = parse_shard)]
     pub(crate) shard: Option<Shard>,
 }
