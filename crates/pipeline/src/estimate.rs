@@ -94,13 +94,16 @@ pub fn estimate_window(
     window: (f64, f64),
 ) -> Result<Estimate, PipelineError> {
     ws.ensure(inputs);
+    // The workspace's ground is the walk's terrain (a bad combination is reported here).
+    inputs
+        .sim_ground()
+        .map_err(PipelineError::dynamics(Stage::Estimate))?;
     let settings = ReferenceSettings {
         compensate: false,
         ..inputs.reference
     };
-    let reference =
-        GroundReference::new(&ws.model, &mut ws.data, &inputs.ground, pattern, &settings)
-            .map_err(PipelineError::reaction(Stage::Estimate))?;
+    let reference = GroundReference::new(&ws.model, &mut ws.data, &ws.ground, pattern, &settings)
+        .map_err(PipelineError::reaction(Stage::Estimate))?;
     estimate_over(ws, inputs, &reference, Some(window))
 }
 
