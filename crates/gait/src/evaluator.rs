@@ -237,8 +237,10 @@ impl<'a> Evaluator<'a> {
             if let Err(r) = self.knee.check(&legs) {
                 return (Outcome::Infeasible(f.t, r), crit);
             }
+            // On terrain (a support line) the quick sums, which take the ZMP on level ground,
+            // do not apply: every sample is exact.
             let quick = match f.chain_zmp(b, &hip, &legs) {
-                Ok((x, load)) if load >= self.load_floor => {
+                Ok((x, load)) if load >= self.load_floor && f.line.is_none() => {
                     let m = signed_margin(x, self.support[i]).min(self.cap);
                     Some((m, QUICK_EPS * x.abs().max(1.0)))
                 }
@@ -294,7 +296,7 @@ impl<'a> Evaluator<'a> {
         for i in self.window.clone() {
             let f = &self.frames[i];
             let Ok(k) = f.kin(b, c) else { return };
-            let Ok(x) = zmp_of(b, &k) else { return };
+            let Ok(x) = zmp_of(b, f.line, &k) else { return };
             margins.push((signed_margin(x, self.support[i]), i));
             // Smallest knee bend first.
             stretch.push((k.q[4].min(k.q[7]), i));
@@ -413,7 +415,7 @@ pub(crate) fn frame_state(
 ) -> Result<(crate::plan::Kin, f64), String> {
     let k = f.kin(b, c).map_err(|(side, e)| leg_failure(side, &e))?;
     knee_check(&k, min_knee_bend)?;
-    let x = zmp_of(b, &k).map_err(zmp_reason)?;
+    let x = zmp_of(b, f.line, &k).map_err(zmp_reason)?;
     Ok((k, x))
 }
 
