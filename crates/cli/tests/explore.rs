@@ -112,6 +112,15 @@ fn front_rows_are_reproduced_by_their_walk_files_and_jobs_do_not_matter() {
             );
             let got: f64 = row[col(&format!("peak_power_{kind}"))].parse().unwrap();
             assert!(rel(got, peaks[k].peak_power) < 1e-9);
+            let got: f64 = row[col(&format!("peak_speed_{kind}"))].parse().unwrap();
+            assert!(rel(got, peaks[k].peak_speed) < 1e-9);
+            // RMS torque: the larger of the kind's two joints.
+            let rms = [k, k + 3]
+                .map(|j| specs.steady[j].rms_torque)
+                .into_iter()
+                .fold(0.0f64, f64::max);
+            let got: f64 = row[col(&format!("rms_torque_{kind}"))].parse().unwrap();
+            assert!(rel(got, rms) < 1e-9, "rms {kind}: {got} vs {rms}");
         }
         let walk =
             walkspec_gait::WalkParams::from_ron_str(&String::from_utf8(read(&a, &row[0])).unwrap())
