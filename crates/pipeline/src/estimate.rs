@@ -69,18 +69,7 @@ pub fn estimate(
     inputs: &Inputs,
     pattern: &Pattern,
 ) -> Result<Estimate, PipelineError> {
-    ws.ensure(inputs);
-    // The workspace's ground is the walk's terrain (a bad combination is reported here).
-    inputs
-        .sim_ground()
-        .map_err(PipelineError::dynamics(Stage::Estimate))?;
-    let settings = ReferenceSettings {
-        compensate: false,
-        ..inputs.reference
-    };
-    let reference = GroundReference::new(&ws.model, &mut ws.data, &ws.ground, pattern, &settings)
-        .map_err(PipelineError::reaction(Stage::Estimate))?;
-    estimate_into(ws, inputs, &reference)
+    estimate_in(ws, inputs, pattern, None)
 }
 
 /// [`estimate`] over the samples inside `window` [s] only (`k / sample_rate` in `window`):
@@ -93,6 +82,17 @@ pub fn estimate_window(
     pattern: &Pattern,
     window: (f64, f64),
 ) -> Result<Estimate, PipelineError> {
+    estimate_in(ws, inputs, pattern, Some(window))
+}
+
+/// The planned reaction of `pattern` without compensation, then the estimate over `window`
+/// (`None`: every sample).
+fn estimate_in(
+    ws: &mut Workspace,
+    inputs: &Inputs,
+    pattern: &Pattern,
+    window: Option<(f64, f64)>,
+) -> Result<Estimate, PipelineError> {
     ws.ensure(inputs);
     // The workspace's ground is the walk's terrain (a bad combination is reported here).
     inputs
@@ -104,7 +104,7 @@ pub fn estimate_window(
     };
     let reference = GroundReference::new(&ws.model, &mut ws.data, &ws.ground, pattern, &settings)
         .map_err(PipelineError::reaction(Stage::Estimate))?;
-    estimate_over(ws, inputs, &reference, Some(window))
+    estimate_over(ws, inputs, &reference, window)
 }
 
 pub(crate) fn estimate_into(
