@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::ActuatorError;
 use crate::drive::{Drive, gear_load};
+use crate::format::sig;
 use crate::gear::{GearRange, gear_range};
 use crate::motor::Motor;
 use crate::series::{JointSeries, trapezoid_weight, window_indices};
@@ -316,22 +317,4 @@ pub fn fit_motor(
         energy,
         per_joint,
     }))
-}
-
-/// Four significant figures (the CLI's console format), for the words of
-/// [`GearRange::empty_reason`].
-pub(crate) fn sig(x: f64) -> String {
-    if !x.is_finite() {
-        return format!("{x}");
-    }
-    if x == 0.0 {
-        return "0".to_string();
-    }
-    let mag = x.abs().log10().floor() as i32;
-    if (-3..6).contains(&mag) {
-        let decimals = (3 - mag).max(0) as usize;
-        format!("{x:.decimals$}")
-    } else {
-        format!("{x:.3e}")
-    }
 }

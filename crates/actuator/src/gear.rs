@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::ActuatorError;
 use crate::drive::gear_load;
-use crate::energy::sig;
+use crate::format::sig;
 use crate::motor::Motor;
 use crate::series::{JointSeries, trapezoid_weight, window_indices};
 

@@ -51,6 +51,7 @@
 mod drive;
 mod energy;
 mod error;
+mod format;
 mod gear;
 mod motor;
 mod series;
@@ -61,6 +62,7 @@ pub use energy::{
     ElectricalEnergy, Fit, NoFit, Regeneration, electrical_constants, electrical_energy, fit_motor,
 };
 pub use error::ActuatorError;
+pub use format::sig;
 pub use gear::{Bound, GearRange, Limit, RatioCheck, check_ratio, gear_range};
 pub use motor::{Motor, RatioLimits, load_motors_ron};
 pub use series::{JointColumns, JointSeries};

@@ -1,21 +1,8 @@
 //! Console tables: aligned columns and 4-significant-digit numbers.
 
-/// A number for the console: 4 significant digits, plain notation for 1e-3 <= |x| < 1e6.
-pub(crate) fn sig(x: f64) -> String {
-    if !x.is_finite() {
-        return format!("{x}");
-    }
-    if x == 0.0 {
-        return "0".to_string();
-    }
-    let mag = x.abs().log10().floor() as i32;
-    if (-3..6).contains(&mag) {
-        let decimals = (3 - mag).max(0) as usize;
-        format!("{x:.decimals$}")
-    } else {
-        format!("{x:.3e}")
-    }
-}
+/// A number for the console: 4 significant digits, plain notation for 1e-3 <= |x| < 1e6 (the
+/// format of walkspec-actuator's messages, which the tables quote).
+pub(crate) use walkspec_actuator::sig;
 
 /// Lays out a console table: a header row, a rule, then the rows, columns padded; the first
 /// column left-aligned, the others right-aligned.
