@@ -101,13 +101,13 @@ fn walk_file(
     r: &Record,
     k: usize,
 ) -> Result<String, ExploreError> {
-    let mut walk = base.clone();
-    let mut set = Vec::with_capacity(names.len());
-    for (name, &v) in names.iter().zip(&r.values) {
-        walk.set(name, v)
-            .map_err(|e| ExploreError::Inputs(format!("front row {}: {e}", k + 1)))?;
-        set.push(format!("{name} = {v}"));
-    }
+    let walk = crate::run::walk_with(base, names, &r.values)
+        .map_err(|e| ExploreError::Inputs(format!("front row {}: {e}", k + 1)))?;
+    let set: Vec<String> = names
+        .iter()
+        .zip(&r.values)
+        .map(|(name, v)| format!("{name} = {v}"))
+        .collect();
     Ok(format!(
         "// Walk {} of the front of exploration `{}` (row {} of front.csv): the space's base\n\
          // walk with {}.\n\

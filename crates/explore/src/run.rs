@@ -160,19 +160,92 @@ impl Runner<'_> {
     }
 }
 
-/// The walk at unit-cube point `x`: the base walk with each explored parameter set to
-/// `min + x (max - min)`.
-fn walk_at(space: &Space, base: &WalkParams, x: &[f64]) -> (Vec<f64>, Result<WalkParams, String>) {
+/// The base walk with the explored parameters `names` set to `values` (in their units).
+pub(crate) fn walk_with(
+    base: &WalkParams,
+    names: &[String],
+    values: &[f64],
+) -> Result<WalkParams, String> {
     let mut walk = base.clone();
-    let mut values = Vec::with_capacity(x.len());
-    for ((name, &(lo, hi)), &u) in space.parameters.iter().zip(x) {
-        let v = if u >= 1.0 { hi } else { lo + u * (hi - lo) };
-        values.push(v);
-        if let Err(e) = walk.set(name, v) {
-            return (values, Err(e.to_string()));
-        }
+    for (name, &v) in names.iter().zip(values) {
+        walk.set(name, v).map_err(|e| e.to_string())?;
     }
-    (values, Ok(walk))
+    Ok(walk)
+}
+
+/// The explored parameters' values at unit-cube point `x`: `min + x (max - min)` each (the
+/// range's `max` exactly at `x >= 1`).
+fn values_at(space: &Space, x: &[f64]) -> Vec<f64> {
+    space
+        .parameters
+        .values()
+        .zip(x)
+        .map(|(&(lo, hi), &u)| if u >= 1.0 { hi } else { lo + u * (hi - lo) })
+        .collect()
+}
+
+/// What judging a screened batch needs besides the runner.
+struct Screening<'a> {
+    space: &'a Space,
+    base_walk: &'a WalkParams,
+    names: &'a [String],
+    objectives: &'a [Objective],
+    limits: &'a Limits,
+}
+
+impl Screening<'_> {
+    /// Screens the walks at unit-cube points `xs` as batch `key` of `island`'s `stage`,
+    /// appends their records and returns the optimiser's view of them.
+    fn batch(
+        &self,
+        runner: &mut Runner<'_>,
+        key: &str,
+        xs: &[Vec<f64>],
+        (island, stage): (usize, Stage),
+        records: &mut Vec<Record>,
+    ) -> Result<Vec<Evaluation>, ExploreError> {
+        let values: Vec<Vec<f64>> = xs.iter().map(|x| values_at(self.space, x)).collect();
+        let walks: Vec<_> = values
+            .iter()
+            .map(|v| walk_with(self.base_walk, self.names, v))
+            .collect();
+        let outcomes = runner.batch(key, &walks, Fidelity::Screen)?;
+        let mut evals = Vec::with_capacity(xs.len());
+        for (values, o) in values.into_iter().zip(outcomes) {
+            let e = judge(&o, self.objectives, self.limits);
+            records.push(Record {
+                island,
+                stage,
+                values,
+                status: status_of(&o, self.limits, self.objectives),
+                violation: e.violation,
+                outcome: o,
+            });
+            evals.push(e);
+        }
+        Ok(evals)
+    }
+}
+
+/// The objectives of record `i` as NSGA-II minimises them.
+fn minimised(objectives: &[Objective], records: &[Record], i: usize) -> Vec<f64> {
+    objectives
+        .iter()
+        .map(|o| o.minimised(records[i].outcome.figures[o.figure]))
+        .collect()
+}
+
+/// The records among `candidates` that no other of them dominates (ascending).
+fn front_of(objectives: &[Objective], records: &[Record], candidates: &[usize]) -> Vec<usize> {
+    let objs: Vec<Vec<f64>> = candidates
+        .iter()
+        .map(|&i| minimised(objectives, records, i))
+        .collect();
+    let refs: Vec<&[f64]> = objs.iter().map(|v| v.as_slice()).collect();
+    pareto_front(&refs)
+        .into_iter()
+        .map(|k| candidates[k])
+        .collect()
 }
 
 /// The optimiser's view of an outcome.
@@ -296,49 +369,37 @@ pub fn explore(
 
     let mut records: Vec<Record> = Vec::new();
     let dims = names.len();
+    let screening = Screening {
+        space,
+        base_walk: &base_walk,
+        names: &names,
+        objectives: &objectives,
+        limits: &limits,
+    };
     for &island in &islands {
         let mut rng = SplitMix64::stream(space.seed, island as u64);
         let design = latin_hypercube(s.initial, dims, &mut rng);
         let mut evals = Vec::with_capacity(design.len());
         for (c, chunk) in design.chunks(DESIGN_BATCH).enumerate() {
-            let walks: Vec<_> = chunk
-                .iter()
-                .map(|x| walk_at(space, &base_walk, x))
-                .collect();
-            let just: Vec<_> = walks.iter().map(|(_, w)| w.clone()).collect();
-            let outcomes =
-                runner.batch(&format!("i{island}-design-{c}"), &just, Fidelity::Screen)?;
-            for ((values, _), o) in walks.into_iter().zip(outcomes) {
-                evals.push(judge(&o, &objectives, &limits));
-                records.push(Record {
-                    island,
-                    stage: Stage::Design,
-                    values,
-                    status: status_of(&o, &limits, &objectives),
-                    violation: evals.last().map_or(0.0, |e| e.violation),
-                    outcome: o,
-                });
-            }
+            evals.extend(screening.batch(
+                &mut runner,
+                &format!("i{island}-design-{c}"),
+                chunk,
+                (island, Stage::Design),
+                &mut records,
+            )?);
         }
         let mut opt = Nsga2::new(Settings::with_population(s.population), dims, rng);
         opt.seed(design, evals);
         for g in 1..=s.generations {
             let xs = opt.offspring();
-            let walks: Vec<_> = xs.iter().map(|x| walk_at(space, &base_walk, x)).collect();
-            let just: Vec<_> = walks.iter().map(|(_, w)| w.clone()).collect();
-            let outcomes = runner.batch(&format!("i{island}-g{g}"), &just, Fidelity::Screen)?;
-            let mut evals = Vec::with_capacity(xs.len());
-            for ((values, _), o) in walks.into_iter().zip(outcomes) {
-                evals.push(judge(&o, &objectives, &limits));
-                records.push(Record {
-                    island,
-                    stage: Stage::Generation(g),
-                    values,
-                    status: status_of(&o, &limits, &objectives),
-                    violation: evals.last().map_or(0.0, |e| e.violation),
-                    outcome: o,
-                });
-            }
+            let evals = screening.batch(
+                &mut runner,
+                &format!("i{island}-g{g}"),
+                &xs,
+                (island, Stage::Generation(g)),
+                &mut records,
+            )?;
             opt.advance(xs, evals);
         }
     }
@@ -372,23 +433,12 @@ pub fn explore(
     if feasible.is_empty() {
         return Err(nothing_feasible(&records, &limits, false));
     }
-    let minimised = |records: &[Record], i: usize| -> Vec<f64> {
-        objectives
-            .iter()
-            .map(|o| o.minimised(records[i].outcome.figures[o.figure]))
-            .collect()
-    };
-    let objs: Vec<Vec<f64>> = feasible.iter().map(|&i| minimised(&records, i)).collect();
-    let refs: Vec<&[f64]> = objs.iter().map(|v| v.as_slice()).collect();
-    let mut chosen: Vec<usize> = pareto_front(&refs)
-        .into_iter()
-        .map(|k| feasible[k])
-        .collect();
+    let mut chosen = front_of(&objectives, &records, &feasible);
     if chosen.len() > space.front.simulate {
         let evals: Vec<Evaluation> = chosen
             .iter()
             .map(|&i| Evaluation {
-                objectives: minimised(&records, i),
+                objectives: minimised(&objectives, &records, i),
                 violation: 0.0,
             })
             .collect();
@@ -403,21 +453,12 @@ pub fn explore(
     }
 
     // Simulate them.
-    let walks: Vec<(Vec<f64>, Result<WalkParams, String>)> = chosen
+    let walks: Vec<Result<WalkParams, String>> = chosen
         .iter()
-        .map(|&i| {
-            let mut walk = base_walk.clone();
-            for (name, &v) in names.iter().zip(&records[i].values) {
-                if let Err(e) = walk.set(name, v) {
-                    return (records[i].values.clone(), Err(e.to_string()));
-                }
-            }
-            (records[i].values.clone(), Ok(walk))
-        })
+        .map(|&i| walk_with(&base_walk, &names, &records[i].values))
         .collect();
     for (c, chunk) in walks.chunks(FRONT_BATCH).enumerate() {
-        let just: Vec<_> = chunk.iter().map(|(_, w)| w.clone()).collect();
-        let outcomes = runner.batch(&format!("front-{c}"), &just, Fidelity::Simulate)?;
+        let outcomes = runner.batch(&format!("front-{c}"), chunk, Fidelity::Simulate)?;
         for (k, o) in outcomes.into_iter().enumerate() {
             let screened_of = chosen[c * FRONT_BATCH + k];
             let not_walked = space.front.require_walked && o.not_walked.is_some();
@@ -449,7 +490,7 @@ pub fn explore(
             records.push(Record {
                 island: records[screened_of].island,
                 stage: Stage::Simulated,
-                values: chunk[k].0.clone(),
+                values: records[screened_of].values.clone(),
                 outcome: o,
                 violation,
                 status,
@@ -468,19 +509,17 @@ pub fn explore(
             space.front.require_walked,
         ));
     }
-    let objs: Vec<Vec<f64>> = simulated.iter().map(|&i| minimised(&records, i)).collect();
-    let refs: Vec<&[f64]> = objs.iter().map(|v| v.as_slice()).collect();
-    let mut front: Vec<usize> = pareto_front(&refs)
-        .into_iter()
-        .map(|k| simulated[k])
-        .collect();
+    let mut front = front_of(&objectives, &records, &simulated);
     for &i in &simulated {
         if !front.contains(&i) {
             records[i].status = format!("dominated when simulated ({})", records[i].status);
         }
     }
     front.sort_by(|&a, &b| {
-        let (x, y) = (minimised(&records, a), minimised(&records, b));
+        let (x, y) = (
+            minimised(&objectives, &records, a),
+            minimised(&objectives, &records, b),
+        );
         x.iter()
             .zip(&y)
             .map(|(p, q)| p.total_cmp(q))
