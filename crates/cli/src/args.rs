@@ -168,21 +168,8 @@ pub(crate) struct SlurmSweepArgs {
 /// Options of `slurm explore`.
 #[derive(Debug, Args)]
 pub(crate) struct SlurmExploreArgs {
-    /// Space file (RON), as for `explore`; its `screen.islands` must be at least --tasks.
-    #[arg(long, value_name = "SPACE.ron")]
-    pub(crate) space: PathBuf,
-    /// Robot (RON or URDF), as for `explore`.
-    #[arg(long, value_name = "ROBOT.ron|.urdf")]
-    pub(crate) robot: Option<PathBuf>,
-    /// Ground (RON), as for `explore`.
-    #[arg(long, value_name = "GROUND.ron")]
-    pub(crate) ground: Option<PathBuf>,
-    /// Simulation settings (RON), as for `explore`.
-    #[arg(long, value_name = "SIM.ron")]
-    pub(crate) sim: Option<PathBuf>,
-    /// Motor catalogue (RON), as for `explore`.
-    #[arg(long, value_name = "MOTORS.ron")]
-    pub(crate) motors: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) inputs: ExploreInputs,
     #[command(flatten)]
     pub(crate) slurm: SlurmOptions,
 }
@@ -336,11 +323,14 @@ pub(crate) struct SweepArgs {
     pub(crate) shard: Option<Shard>,
 }
 
-/// Options of `explore`.
-#[derive(Debug, Args)]
-pub(crate) struct ExploreArgs {
+/// The input files of `explore` and `slurm explore` (also what a sharded exploration records
+/// in its directory, as absolute paths, for `walkspec merge`).
+#[derive(Debug, Clone, Args, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ExploreInputs {
     /// Space file (RON): explored parameter ranges, objectives, constraints, seed, sizes
-    /// (see docs/explore.md; `walkspec init` writes an example).
+    /// (see docs/explore.md; `walkspec init` writes an example). On Slurm its
+    /// `screen.islands` must be at least --tasks.
     #[arg(long, value_name = "SPACE.ron")]
     pub(crate) space: PathBuf,
     /// Robot (RON or URDF, as for `plan`). Default: the bundled Huang 1999 robot.
@@ -355,6 +345,13 @@ pub(crate) struct ExploreArgs {
     /// Motor catalogue (RON) for the `fits_motors` constraint. Default: the bundled one.
     #[arg(long, value_name = "MOTORS.ron")]
     pub(crate) motors: Option<PathBuf>,
+}
+
+/// Options of `explore`.
+#[derive(Debug, Args)]
+pub(crate) struct ExploreArgs {
+    #[command(flatten)]
+    pub(crate) inputs: ExploreInputs,
     #[command(flatten)]
     pub(crate) out: OutDir,
     /// Worker threads [count, >= 1]. Default: one per CPU core. Results do not depend on it.

@@ -43,6 +43,12 @@ pub(crate) fn dispatch(command: Command, stdout: &mut dyn Write) -> CliResult<()
     }
 }
 
+/// `path` made absolute (it must exist): the paths job scripts and recorded inputs hold.
+pub(crate) fn absolute(path: &Path, what: &str) -> CliResult<std::path::PathBuf> {
+    std::fs::canonicalize(path)
+        .map_err(|e| CliError::input(format!("{what} `{}`: {e}", path.display())))
+}
+
 /// The robot: the file if given (a `.urdf` file by the URDF mapping of
 /// `walkspec_model::biped_from_urdf_str`, anything else as RON), else the bundled Huang 1999
 /// robot.

@@ -6,10 +6,11 @@
 //! that left no shard file. Paths are absolute: the nodes must share the file system.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use walkspec_pipeline::{SweepSpec, expand};
 
+use super::absolute;
 use crate::args::{SlurmCommand, SlurmExploreArgs, SlurmOptions, SlurmSweepArgs};
 use crate::commands::sweep::SHARDS;
 use crate::error::{CliError, CliResult};
@@ -19,11 +20,6 @@ use crate::output::{OutFile, prepare_dir, write_all};
 /// `text` quoted for a POSIX shell.
 fn quote(text: &str) -> String {
     format!("'{}'", text.replace('\'', r"'\''"))
-}
-
-fn absolute(path: &Path, what: &str) -> CliResult<PathBuf> {
-    std::fs::canonicalize(path)
-        .map_err(|e| CliError::input(format!("{what} `{}`: {e}", path.display())))
 }
 
 /// Runs the command.
@@ -226,7 +222,8 @@ fn sweep(args: &SlurmSweepArgs, stdout: &mut dyn Write) -> CliResult<()> {
 }
 
 fn explore(args: &SlurmExploreArgs, stdout: &mut dyn Write) -> CliResult<()> {
-    let space = load("space", &args.space, |t| {
+    let inputs = &args.inputs;
+    let space = load("space", &inputs.space, |t| {
         walkspec_explore::Space::from_ron_str(t).map_err(|e| e.to_string())
     })?;
     let tasks = args.slurm.tasks as usize;
@@ -238,13 +235,13 @@ fn explore(args: &SlurmExploreArgs, stdout: &mut dyn Write) -> CliResult<()> {
     }
     let mut command = format!(
         "explore --space {}",
-        quote(&absolute(&args.space, "space file")?.to_string_lossy())
+        quote(&absolute(&inputs.space, "space file")?.to_string_lossy())
     );
     command.push_str(&input_flags(&[
-        ("--robot", &args.robot, "robot file"),
-        ("--ground", &args.ground, "ground file"),
-        ("--sim", &args.sim, "simulation settings"),
-        ("--motors", &args.motors, "motors file"),
+        ("--robot", &inputs.robot, "robot file"),
+        ("--ground", &inputs.ground, "ground file"),
+        ("--sim", &inputs.sim, "simulation settings"),
+        ("--motors", &inputs.motors, "motors file"),
     ])?);
     write_scripts(
         &Job {

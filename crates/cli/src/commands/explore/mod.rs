@@ -8,7 +8,8 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use walkspec_explore::{DirJournal, ExploreError, Options, Space, explore, files};
 use walkspec_pipeline::Inputs;
 
-use crate::args::ExploreArgs;
+use super::absolute;
+use crate::args::{ExploreArgs, ExploreInputs};
 use crate::commands::sweep::SHARDS;
 use crate::error::{CliError, CliResult};
 use crate::input::load;
@@ -21,16 +22,6 @@ mod pictures;
 /// that `walkspec merge DIR` reruns the exploration from the journal with the same inputs.
 pub(crate) const INPUTS_FILE: &str = "explore.inputs.ron";
 
-#[derive(Debug, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RecordedInputs {
-    space: PathBuf,
-    robot: Option<PathBuf>,
-    ground: Option<PathBuf>,
-    sim: Option<PathBuf>,
-    motors: Option<PathBuf>,
-}
-
 /// The marker a finished shard writes: `DIR/shards/explore.K-of-N.done`.
 pub(crate) fn done_marker(k: usize, n: usize) -> String {
     format!("explore.{k}-of-{n}.done")
@@ -41,19 +32,14 @@ pub(crate) fn done_marker_pattern(n: usize) -> String {
     format!("explore.$k-of-{n}.done")
 }
 
-fn absolute(path: &Path, what: &str) -> CliResult<PathBuf> {
-    std::fs::canonicalize(path)
-        .map_err(|e| CliError::input(format!("{what} `{}`: {e}", path.display())))
-}
-
 /// `walkspec merge DIR` of a sharded exploration: every shard's marker must be there (else
 /// exit 1 naming the missing ones); then the exploration runs again with the recorded inputs,
 /// reads every screened batch from DIR/journal, simulates the front and writes the files of
 /// the one-machine run.
 pub(crate) fn merge(dir: &Path, stdout: &mut dyn Write) -> CliResult<()> {
     let inputs_path = dir.join(INPUTS_FILE);
-    let recorded: RecordedInputs = load("exploration inputs", &inputs_path, |t| {
-        ron::from_str::<RecordedInputs>(t).map_err(|e| e.to_string())
+    let recorded: ExploreInputs = load("exploration inputs", &inputs_path, |t| {
+        ron::from_str::<ExploreInputs>(t).map_err(|e| e.to_string())
     })?;
     let shards = dir.join(SHARDS);
     let mut counts = std::collections::BTreeMap::<usize, Vec<usize>>::new();
@@ -95,11 +81,7 @@ pub(crate) fn merge(dir: &Path, stdout: &mut dyn Write) -> CliResult<()> {
     }
     let _ = writeln!(stdout, "merging {count} explore shards");
     let args = ExploreArgs {
-        space: recorded.space,
-        robot: recorded.robot,
-        ground: recorded.ground,
-        sim: recorded.sim,
-        motors: recorded.motors,
+        inputs: recorded,
         out: crate::args::OutDir {
             out: dir.to_path_buf(),
         },
@@ -131,15 +113,16 @@ fn explore_error(e: ExploreError) -> CliError {
 
 /// Runs the command.
 pub(crate) fn run(args: &ExploreArgs, stdout: &mut dyn Write) -> CliResult<()> {
-    let shown = args.space.display().to_string();
-    let space = load("space", &args.space, |t| {
+    let inputs = &args.inputs;
+    let shown = inputs.space.display().to_string();
+    let space = load("space", &inputs.space, |t| {
         Space::from_ron_str(t).map_err(|e| e.to_string())
     })?;
-    let robot = super::robot(args.robot.as_deref())?;
-    let ground = super::ground(args.ground.as_deref())?;
-    let sim = super::sim_params(args.sim.as_deref())?;
+    let robot = super::robot(inputs.robot.as_deref())?;
+    let ground = super::ground(inputs.ground.as_deref())?;
+    let sim = super::sim_params(inputs.sim.as_deref())?;
     let motors = if space.needs_motors() {
-        super::motors(args.motors.as_deref())?
+        super::motors(inputs.motors.as_deref())?
     } else {
         Vec::new()
     };
@@ -213,12 +196,12 @@ pub(crate) fn run(args: &ExploreArgs, stdout: &mut dyn Write) -> CliResult<()> {
         let abs = |p: &Option<PathBuf>, what: &str| -> CliResult<Option<PathBuf>> {
             p.as_deref().map(|p| absolute(p, what)).transpose()
         };
-        let recorded = RecordedInputs {
-            space: absolute(&args.space, "space file")?,
-            robot: abs(&args.robot, "robot file")?,
-            ground: abs(&args.ground, "ground file")?,
-            sim: abs(&args.sim, "simulation settings")?,
-            motors: abs(&args.motors, "motors file")?,
+        let recorded = ExploreInputs {
+            space: absolute(&inputs.space, "space file")?,
+            robot: abs(&inputs.robot, "robot file")?,
+            ground: abs(&inputs.ground, "ground file")?,
+            sim: abs(&inputs.sim, "simulation settings")?,
+            motors: abs(&inputs.motors, "motors file")?,
         };
         let text = ron::ser::to_string_pretty(&recorded, ron::ser::PrettyConfig::default())
             .map_err(|e| CliError::failed(format!("cannot record the inputs: {e}")))?;
