@@ -711,7 +711,6 @@ fn chain_zmp(
     legs: [(&LegChain, &Motion2); 2],
     foot_sc: [(f64, f64); 2],
 ) -> Result<(f64, f64), walkspec_zmp::ZmpError> {
-    use walkspec_zmp::ZmpError;
     let g = b.gravity;
     let o = walkspec_model::PointState {
         pos: [hip.pos.x, hip.pos.z],
@@ -758,22 +757,7 @@ fn chain_zmp(
         add(shin.zmp_terms(b.shin.com, b.shin.mass, b.shin.inertia, g));
         add(foot.zmp_terms(b.foot.com, b.foot.mass, b.foot.inertia, g));
     }
-    if den.is_nan() {
-        return Err(ZmpError::NonFinite {
-            what: "vertical ground reaction",
-        });
-    }
-    if den <= 0.0 {
-        return Err(ZmpError::NoVerticalLoad {
-            vertical_force: den,
-        });
-    }
-    let x = num / den;
-    if x.is_finite() {
-        Ok((x, den))
-    } else {
-        Err(ZmpError::NonFinite { what: "zmp_x" })
-    }
+    walkspec_zmp::zmp_from_sums(num, den).map(|x| (x, den))
 }
 
 /// ZMP x [m] of a candidate's kinematics: on level ground at z = 0 (`line` `None`), else

@@ -31,4 +31,4 @@ mod zmp;
 pub use error::ZmpError;
 pub use margin::{MarginReport, signed_margin};
 pub use support::{FootContact, SupportRule, support_interval, support_interval_from_points};
-pub use zmp::{link_masses, zmp_on_line_from_states, zmp_x, zmp_x_from_states};
+pub use zmp::{link_masses, zmp_from_sums, zmp_on_line_from_states, zmp_x, zmp_x_from_states};

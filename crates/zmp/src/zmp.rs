@@ -75,22 +75,40 @@ pub fn zmp_x_from_states(
             - m * s.com_acc[0] * (s.com[1] - ground_height)
             - inertias[i] * s.pitch_acc;
     }
-    if den.is_nan() {
-        return Err(ZmpError::NonFinite {
-            what: "vertical ground reaction",
-        });
-    }
-    if den <= 0.0 {
-        return Err(ZmpError::NoVerticalLoad {
-            vertical_force: den,
-        });
-    }
+    zmp_from_sums(num, den)
+}
+
+/// [m] The level-ground ZMP `x = num / den` from its two sums: `num` [N m] the moment sum
+/// `sum m_i (zdd_i + g) x_i - m_i xdd_i (z_i - h) - I_i phidd_i` and `den` [N] the vertical
+/// ground reaction `sum m_i (zdd_i + g)` ([`zmp_x_from_states`]'s formula, for callers that
+/// sum the links their own way).
+///
+/// Errors: [`ZmpError::NoVerticalLoad`] when `den <= 0` N; [`ZmpError::NonFinite`] for a NaN
+/// `den` or a non-finite result.
+#[inline]
+pub fn zmp_from_sums(num: f64, den: f64) -> Result<f64, ZmpError> {
+    pressing(den, "vertical ground reaction")?;
     let x = num / den;
     if x.is_finite() {
         Ok(x)
     } else {
         Err(ZmpError::NonFinite { what: "zmp_x" })
     }
+}
+
+/// Whether the ground reaction `force` [N] (vertical, or normal to a support line, named
+/// `what`) presses into the ground.
+#[inline]
+fn pressing(force: f64, what: &'static str) -> Result<(), ZmpError> {
+    if force.is_nan() {
+        return Err(ZmpError::NonFinite { what });
+    }
+    if force <= 0.0 {
+        return Err(ZmpError::NoVerticalLoad {
+            vertical_force: force,
+        });
+    }
+    Ok(())
 }
 
 /// [m] World point `(x, z)` of the ZMP on an inclined support line: where the line of
@@ -132,16 +150,7 @@ pub fn zmp_on_line_from_states(
         moment += rz * gx - rx * gz + inertias[i] * s.pitch_acc;
     }
     let normal_force = -direction[1] * fx + direction[0] * fz;
-    if normal_force.is_nan() {
-        return Err(ZmpError::NonFinite {
-            what: "normal ground reaction",
-        });
-    }
-    if normal_force <= 0.0 {
-        return Err(ZmpError::NoVerticalLoad {
-            vertical_force: normal_force,
-        });
-    }
+    pressing(normal_force, "normal ground reaction")?;
     let s = -moment / normal_force;
     let c = [point[0] + s * direction[0], point[1] + s * direction[1]];
     if c[0].is_finite() && c[1].is_finite() {
