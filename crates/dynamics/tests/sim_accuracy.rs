@@ -3,7 +3,6 @@
 //! of each integrator and step are compared with a very fine reference (Dormand-Prince at
 //! rtol 1e-10). Run with `--nocapture` for the table recorded in docs/method/dynamics-sim.md.
 
-use std::f64::consts::PI;
 use std::time::Instant;
 
 use walkspec_dynamics::{
@@ -11,21 +10,8 @@ use walkspec_dynamics::{
 };
 use walkspec_model::Biped;
 
-/// Walking-like joint motion (as in the simulation bench): both legs swing in antiphase
-/// at T_c = 0.9 s (hip +/- 0.15 rad, knee 0 to 0.3 rad), ankles keep the feet parallel to
-/// the trunk. The feet scuff, slide and strike the ground: a hard test of stiff contact.
-fn walk_like(t: f64, j: &mut JointTarget) {
-    const A: f64 = 0.15;
-    let w = 2.0 * PI / 0.9;
-    for (leg, phase) in [(0usize, 0.0), (1, PI)] {
-        let (s, c) = (w * t + phase).sin_cos();
-        let h = [A * s, A * w * c, -A * w * w * s];
-        let k = [A * (1.0 - c), A * w * s, A * w * w * c];
-        j.q[3 * leg..3 * leg + 3].copy_from_slice(&[h[0], k[0], -(h[0] + k[0])]);
-        j.v[3 * leg..3 * leg + 3].copy_from_slice(&[h[1], k[1], -(h[1] + k[1])]);
-        j.a[3 * leg..3 * leg + 3].copy_from_slice(&[h[2], k[2], -(h[2] + k[2])]);
-    }
-}
+mod common;
+use common::walk_like;
 
 fn run(params: SimParams) -> (Result<(), DynamicsError>, SimOutput, f64) {
     let mut sim = Simulator::new(&Biped::huang1999(), Ground::huang1999(), params).unwrap();

@@ -4,24 +4,12 @@
 //! so the run is the same; the calls drop by at least one in seven right-hand sides.
 
 use std::cell::RefCell;
-use std::f64::consts::PI;
 
 use walkspec_dynamics::{Ground, JointTarget, SimOutput, SimParams, Simulator};
 use walkspec_model::Biped;
 
-/// Walking-like joint motion (as in `sim_accuracy.rs`): both legs swing in antiphase.
-fn walk_like(t: f64, j: &mut JointTarget) {
-    const A: f64 = 0.15;
-    let w = 2.0 * PI / 0.9;
-    for (leg, phase) in [(0usize, 0.0), (1, PI)] {
-        let (s, c) = (w * t + phase).sin_cos();
-        let h = [A * s, A * w * c, -A * w * w * s];
-        let k = [A * (1.0 - c), A * w * s, A * w * w * c];
-        j.q[3 * leg..3 * leg + 3].copy_from_slice(&[h[0], k[0], -(h[0] + k[0])]);
-        j.v[3 * leg..3 * leg + 3].copy_from_slice(&[h[1], k[1], -(h[1] + k[1])]);
-        j.a[3 * leg..3 * leg + 3].copy_from_slice(&[h[2], k[2], -(h[2] + k[2])]);
-    }
-}
+mod common;
+use common::walk_like;
 
 #[test]
 fn the_reference_is_asked_once_per_distinct_time() {
