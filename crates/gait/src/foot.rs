@@ -62,6 +62,10 @@ pub(crate) struct SwingEnds {
     /// start; empty on level ground): the toe rises past each one's height before it
     /// reaches it, the heel comes down only beyond it (see [`EDGE_CLEARANCE`]).
     pub(crate) edges: Vec<[f64; 2]>,
+    /// The last riser's edge `(x, z)` [m] (x relative to the swing's start) between the
+    /// start place's heel and the landing heel, if any: the stair nose the landing heel
+    /// comes down past (see `landing_via`).
+    pub(crate) landing_nose: Option<[f64; 2]>,
 }
 
 /// [m] The swing's toe is at least this above an edge ahead of it by the time it is this
@@ -87,6 +91,7 @@ impl SwingEnds {
             heel_pivot: [stride + heel[0], 0.0],
             apex_z: params.apex_height,
             edges: Vec::new(),
+            landing_nose: None,
         }
     }
 }
@@ -274,11 +279,12 @@ impl SwingShape {
                 ],
             )
         };
+        let mut air_x = air_x;
         let mut air_z = build_z(&air_x, [None, None])?;
         if !ends.edges.is_empty() {
             // Where the plain swing passes an edge too low, the ankle height gets a via knot
             // (the first edge on the rise, the last on the fall).
-            let vias = edge_vias(
+            let mut vias = edge_vias(
                 &pitch,
                 &air_x,
                 &air_z,
@@ -286,6 +292,34 @@ impl SwingShape {
                 &ends.edges,
                 [td, to, tc],
             );
+            if vias[1].is_some() {
+                // A stair nose behind the landing: the landing via in x and z, and the rise's
+                // via found again along the new x.
+                if let Some((t, x, z)) = landing_via(&pitch, heel, ends, [to, tc]) {
+                    air_x = spline_with_ends(
+                        &[td, to, t, tc],
+                        &[lift.pos.x, params.apex_forward, x, land.pos.x],
+                        EndState {
+                            slope: lift.vel.x,
+                            curvature: lift.acc.x,
+                        },
+                        EndState {
+                            slope: land.vel.x,
+                            curvature: land.acc.x,
+                        },
+                    )?;
+                    let plain = build_z(&air_x, [None, None])?;
+                    let rise = edge_vias(
+                        &pitch,
+                        &air_x,
+                        &plain,
+                        [toe, heel],
+                        &ends.edges,
+                        [td, to, tc],
+                    )[0];
+                    vias = [rise, Some((t, z))];
+                }
+            }
             if vias != [None, None] {
                 air_z = build_z(&air_x, vias)?;
             }
@@ -358,6 +392,34 @@ pub(crate) fn still(x: f64, z: f64, pitch: f64) -> Motion2 {
         pos: Pose2 { x, z, pitch },
         ..Motion2::default()
     }
+}
+
+/// [s] How long before heel strike the landing heel is over the stair nose behind its
+/// landing point (see [`landing_via`]): 4 [`VIA_GAP`].
+const LANDING_DESCENT: f64 = 0.08;
+
+/// The landing via `(t [s], ankle x [m], ankle z [m])` over `ends.landing_nose`: at
+/// `t = T_c - LANDING_DESCENT` the heel is halfway from the nose to its landing point
+/// (horizontally) and `EDGE_CLEARANCE` above the higher of the two, so it comes down onto
+/// the tread past the nose, instead of passing the nose in the last moments before heel
+/// strike. `None` without a nose, or when `t` would come within [`VIA_GAP`] of the apex
+/// time `T_o` (`times` `[T_o, T_c]`).
+fn landing_via(
+    pitch: &CubicSpline,
+    heel: [f64; 2],
+    ends: &SwingEnds,
+    times: [f64; 2],
+) -> Option<(f64, f64, f64)> {
+    let [to, tc] = times;
+    let nose = ends.landing_nose?;
+    let t = tc - LANDING_DESCENT;
+    if t < to + VIA_GAP {
+        return None;
+    }
+    let w = rotated(pitch.value(t), heel);
+    let x = 0.5 * (nose[0] + ends.heel_pivot[0]);
+    let z = nose[1].max(ends.heel_pivot[1]) + EDGE_CLEARANCE;
+    Some((t, x - w[0], z - w[1]))
 }
 
 /// [s] A via knot is kept at least this far from the swing's other knots.

@@ -98,6 +98,12 @@ pub(crate) fn swing_ends(p: &WalkParams, holds: &[Foothold], k: usize) -> SwingE
             .filter(|e| e[0] > a.heel[0] && e[0] < b.toe[0])
             .map(|e| [e[0] - x0, e[1]])
             .collect(),
+        landing_nose: p
+            .terrain
+            .risers()
+            .filter(|e| e[0] > a.heel[0] && e[0] < b.heel[0])
+            .last()
+            .map(|e| [e[0] - x0, e[1]]),
     }
 }
 

@@ -3,7 +3,7 @@
 //! ground, the swing clears every stair nose, the terrain's validation names the field, and
 //! a terrain that is level ground in disguise plans as level ground does.
 
-use walkspec_gait::{GaitError, Pattern, WalkParams, plan, steady_margin};
+use walkspec_gait::{EventKind, GaitError, Pattern, WalkParams, plan, steady_margin};
 use walkspec_model::{Biped, GroundPiece, Motion2, Terrain};
 
 fn fixture(name: &str) -> WalkParams {
@@ -119,9 +119,9 @@ fn the_swing_clears_every_stair_nose() {
     for s in &c {
         // Never below the ground (zero only at lift-off and touch-down, on the pivot).
         assert!(s.min_gap > -1e-12, "{s:?}");
-        // Every swing passes over a nose with at least 4 cm to spare.
+        // Every swing passes over a nose with more than EDGE_CLEARANCE (2 cm) to spare.
         let g = s.edge_gap.expect("every stair swing passes a nose");
-        assert!(g > 0.04, "{s:?}");
+        assert!(g > 0.02, "{s:?}");
     }
     // Independently: the sole's vertical gap over each nose, every 0.1 ms of each swing.
     let edges: Vec<[f64; 2]> = p.terrain.edges().collect();
@@ -143,12 +143,74 @@ fn the_swing_clears_every_stair_nose() {
         .iter()
         .filter_map(|s| s.edge_gap)
         .fold(f64::INFINITY, f64::min);
-    assert!(min > 0.04, "{min}");
+    assert!(min > 0.02, "{min}");
     assert!((min - reported).abs() < 1e-3, "{min} vs {reported}");
     // Level ground: no edges, the sole clears the ground.
     let level = plan(&b, &WalkParams::huang1999()).unwrap();
     for s in level.swing_clearance() {
         assert!(s.edge_gap.is_none() && s.min_gap > -1e-12);
+    }
+}
+
+#[test]
+fn the_landing_heel_comes_down_past_the_nose_without_a_late_jolt() {
+    // The landing via: 80 ms before heel strike the heel is already past the stair nose
+    // behind its landing point (halfway to it) and more than 2 cm above the nose, and from
+    // there comes down onto the tread. A via that lifted the heel over the nose 40 ms before
+    // heel strike made the swing knee's acceleration jump from -80 to +345 rad/s^2 within
+    // 15 ms, and the stance hip's torque spike to 295 N m.
+    let b = Biped::huang1999();
+    let (p, pat) = planned("stairs_up");
+    let noses: Vec<[f64; 2]> = p.terrain.risers().collect();
+    let mut strikes = 0;
+    for e in pat.contact_events() {
+        if e.kind != EventKind::HeelStrike || e.step >= p.steps {
+            continue;
+        }
+        let landing = sole(&b, &pat.body(e.time + 1e-3).ankles[e.step % 2])[0];
+        let nose = noses
+            .iter()
+            .rev()
+            .find(|n| n[0] < landing[0])
+            .expect("a nose behind every landing");
+        if landing[0] - nose[0] > 0.05 {
+            // The stop step lands 0.3 m past the platform's nose: no via needed.
+            continue;
+        }
+        let heel = sole(&b, &pat.body(e.time - 0.08).ankles[e.step % 2])[0];
+        assert!(
+            (heel[0] - 0.5 * (nose[0] + landing[0])).abs() < 1e-9,
+            "step {}: heel {heel:?}, nose {nose:?}, landing {landing:?}",
+            e.step
+        );
+        assert!(heel[1] > nose[1] + 0.02 - 1e-9, "step {}: {heel:?}", e.step);
+        strikes += 1;
+    }
+    assert_eq!(strikes, p.steps - 1);
+    // The planned joint accelerations over the steady steps stay below 120 rad/s^2 (measured:
+    // hip 59, knee 103, ankle 70; the late via's knee reached 345). Climbing lifts the swing
+    // foot 0.45 m, so they exceed level walking's (29, 33, 52), by at most 3.5 times.
+    let mut level = p.clone();
+    level.terrain = Terrain::default();
+    let flat = plan(&b, &level).unwrap();
+    let peak = |pat: &Pattern| {
+        let (t0, t1) = pat.steady_window();
+        let mut m = [0.0f64; 3];
+        let n = ((t1 - t0) / 1e-3).round() as usize;
+        for i in 0..=n {
+            let a = pat.eval(t0 + (t1 - t0) * i as f64 / n as f64).a;
+            for j in 0..3 {
+                m[j] = m[j].max(a[3 + j].abs()).max(a[6 + j].abs());
+            }
+        }
+        m
+    };
+    let (up, down) = (peak(&pat), peak(&flat));
+    for j in 0..3 {
+        assert!(
+            up[j] < 120.0 && up[j] < 3.5 * down[j],
+            "joint {j}: {up:?} vs level {down:?}"
+        );
     }
 }
 

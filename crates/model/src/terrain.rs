@@ -133,6 +133,15 @@ impl Terrain {
         })
     }
 
+    /// [m] The edges `(x, z)` of the risers (the pieces' starts where the height jumps by
+    /// more than 1e-9 m, up or down; not the kinks between slopes), in increasing x.
+    pub fn risers(&self) -> impl Iterator<Item = [f64; 2]> + '_ {
+        self.pieces.iter().enumerate().filter_map(|(i, p)| {
+            let before = self.plane(i.checked_sub(1)).height(p.from);
+            ((p.height - before).abs() > 1e-9).then_some([p.from, before.max(p.height)])
+        })
+    }
+
     /// [m] Highest ground point over world x in `[x0, x1]` [m]: the ends and the edges
     /// between them (the ground is piecewise linear).
     pub fn max_height(&self, x0: f64, x1: f64) -> f64 {
@@ -189,6 +198,17 @@ mod tests {
         };
         assert!((ramp.height(1.5) - a.tan()).abs() < 1e-15);
         assert_eq!(ramp.edges().next(), Some([0.5, 0.0]));
+        // Risers: the stairs' edges; a kink is not one, a step down is (its upper corner).
+        assert_eq!(t.risers().collect::<Vec<_>>(), e);
+        assert_eq!(ramp.risers().next(), None);
+        let down = Terrain {
+            pieces: vec![GroundPiece {
+                from: 0.5,
+                height: -0.15,
+                slope: 0.0,
+            }],
+        };
+        assert_eq!(down.risers().collect::<Vec<_>>(), vec![[0.5, 0.0]]);
         let p = ramp.plane_at(1.0);
         // A point 0.01 m above the surface along the normal.
         let n = p.normal();

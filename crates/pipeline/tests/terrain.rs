@@ -67,19 +67,27 @@ fn climbing_needs_more_knee_power_and_work_than_level_walking() {
             "{name}: knee work {up:?} vs {flat:?}"
         );
         if name == "stairs_up" {
-            // The hip's peak torque and power several times level walking's; the knee's peak
-            // torque about level walking's (the hip heights over the local ground keep the
-            // stance knee as bent as on level ground).
+            // The hip's peak torque, power and work up (its torque by 20 %, its power by half,
+            // its work twice); the knee's peak torque up a little (4 %: the hip heights over the
+            // local ground keep the stance knee about as bent as on level ground). No landing
+            // spike: the ankle's peak is level walking's within 10 %, the hip's below 1.4 times.
             assert!(
-                up[2] > 2.0 * flat[2],
+                up[2] > 1.1 * flat[2] && up[2] < 1.4 * flat[2],
                 "{name}: hip torque {up:?} vs {flat:?}"
             );
             assert!(
-                up[3] > 2.0 * flat[3],
+                up[3] > 1.3 * flat[3],
                 "{name}: hip power {up:?} vs {flat:?}"
             );
-            assert!(up[5] > 2.0 * flat[5], "{name}: hip work {up:?} vs {flat:?}");
-            assert!((up[0] / flat[0] - 1.0).abs() < 0.15, "{name}: knee torque");
+            assert!(up[5] > 1.8 * flat[5], "{name}: hip work {up:?} vs {flat:?}");
+            assert!(
+                up[0] > flat[0] && up[0] < 1.15 * flat[0],
+                "{name}: knee torque {up:?} vs {flat:?}"
+            );
+            assert!(
+                (up[7] / flat[7] - 1.0).abs() < 0.1,
+                "{name}: ankle torque {up:?} vs {flat:?}"
+            );
         } else {
             // On the ramp the hips' positive work rises too; the peak torques do not (the
             // knee's is 4 % below level walking's, the hip's 21 %).
