@@ -26,6 +26,9 @@ pub(crate) const MAX_SLOPE: f64 = 0.35;
 /// [m] Slopes and heights within this are the same plane (rounding of the inputs).
 const SAME_PLANE: f64 = 1e-12;
 
+/// [m] An edge less than this above the start and the landing planes is on them.
+const PROTRUDES: f64 = 1e-9;
+
 /// One foot place: the foot flat on its ground plane.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Foothold {
@@ -92,10 +95,14 @@ pub(crate) fn swing_ends(p: &WalkParams, holds: &[Foothold], k: usize) -> SwingE
         toe_pivot: [a.toe[0] - x0, a.toe[1]],
         heel_pivot: [b.heel[0] - x0, b.heel[1]],
         apex_z: ground + p.apex_height,
+        // Only the edges above the start or the landing plane (extended) can meet the
+        // sole: a kink a ramp makes with the level, or a piece boundary on one plane, lies on
+        // them and is passed like the ground itself.
         edges: p
             .terrain
             .edges()
             .filter(|e| e[0] > a.heel[0] && e[0] < b.toe[0])
+            .filter(|e| e[1] > a.plane.height(e[0]).min(b.plane.height(e[0])) + PROTRUDES)
             .map(|e| [e[0] - x0, e[1]])
             .collect(),
         landing_nose: p

@@ -302,28 +302,42 @@ fn a_walk_without_terrain_is_written_without_it() {
 
 #[test]
 fn level_ground_written_as_terrain_plans_as_level_ground() {
-    // One level piece at z = 0 from far behind: the terrain path (per-step swings, the hip
-    // over the local ground, the ZMP on the support line) must reproduce the level plan.
+    // One level piece at z = 0 from far behind, or level pieces meeting 1.5 cm behind every
+    // landing heel (the stairs' nose places, flush): the terrain path (per-step swings, the
+    // hip over the local ground, the ZMP on the support line) must reproduce the level plan.
+    // A boundary on the ground is no edge to clear (it once drew the stairs' late via).
     let b = Biped::huang1999();
     let level = WalkParams::huang1999();
-    let mut flat = level.clone();
-    flat.terrain = Terrain {
-        pieces: vec![GroundPiece {
-            from: -100.0,
+    let one = vec![GroundPiece {
+        from: -100.0,
+        height: 0.0,
+        slope: 0.0,
+    }];
+    let flush = (1..=6)
+        .map(|j| GroundPiece {
+            from: j as f64 * level.step_length - b.heel_point()[0].abs() - 0.015,
             height: 0.0,
             slope: 0.0,
-        }],
-    };
+        })
+        .collect();
+    for pieces in [one, flush] {
+        let mut flat = level.clone();
+        flat.terrain = Terrain { pieces };
+        same_plan(&b, &level, &flat);
+    }
+}
+
+fn same_plan(b: &Biped, level: &WalkParams, flat: &WalkParams) {
     // The objective of the (x_sd, x_ed) search, over a grid: equal to rounding.
     for x_sd in [0.05, 0.12, 0.2, 0.28] {
         for x_ed in [0.05, 0.12, 0.2] {
-            let ma = steady_margin(&b, &level, x_sd, x_ed).unwrap().overall;
-            let mc = steady_margin(&b, &flat, x_sd, x_ed).unwrap().overall;
+            let ma = steady_margin(b, level, x_sd, x_ed).unwrap().overall;
+            let mc = steady_margin(b, flat, x_sd, x_ed).unwrap().overall;
             assert!((ma - mc).abs() < 1e-12, "({x_sd}, {x_ed}): {ma} vs {mc}");
         }
     }
-    let a = plan(&b, &level).unwrap();
-    let c = plan(&b, &flat).unwrap();
+    let a = plan(b, level).unwrap();
+    let c = plan(b, flat).unwrap();
     let (ra, rc) = (a.search(), c.search());
     assert_eq!((ra.x_sd, ra.x_ed), (rc.x_sd, rc.x_ed));
     assert!((ra.steady.overall - rc.steady.overall).abs() < 1e-12);
