@@ -64,7 +64,7 @@ pub(crate) struct SwingEnds {
     pub(crate) edges: Vec<[f64; 2]>,
     /// The last riser's edge `(x, z)` [m] (x relative to the swing's start) between the
     /// start place's heel and the landing heel, if any: the stair nose the landing heel
-    /// comes down past (see `landing_via`).
+    /// comes down past (see `landing_x_via`).
     pub(crate) landing_nose: Option<[f64; 2]>,
 }
 
@@ -292,10 +292,10 @@ impl SwingShape {
                 &ends.edges,
                 [td, to, tc],
             );
-            if vias[1].is_some() {
-                // A stair nose behind the landing: the landing via in x and z, and the rise's
-                // via found again along the new x.
-                if let Some((t, x, z)) = landing_via(&pitch, heel, ends, [to, tc]) {
+            if let (Some(_), Some(nose)) = (vias[1], ends.landing_nose) {
+                // A stair nose behind the landing: the landing via in x, then the rise's via
+                // and the fall's via over the nose found again along the new x.
+                if let Some((t, x)) = landing_x_via(&pitch, heel, ends, nose, [to, tc]) {
                     air_x = spline_with_ends(
                         &[td, to, t, tc],
                         &[lift.pos.x, params.apex_forward, x, land.pos.x],
@@ -317,7 +317,7 @@ impl SwingShape {
                         &ends.edges,
                         [td, to, tc],
                     )[0];
-                    vias = [rise, Some((t, z))];
+                    vias = [rise, nose_via(&pitch, &air_x, &plain, heel, nose, [to, t])];
                 }
             }
             if vias != [None, None] {
@@ -394,32 +394,67 @@ pub(crate) fn still(x: f64, z: f64, pitch: f64) -> Motion2 {
     }
 }
 
-/// [s] How long before heel strike the landing heel is over the stair nose behind its
-/// landing point (see [`landing_via`]): 4 [`VIA_GAP`].
+/// [s] How long before heel strike the landing heel is past the stair nose behind its
+/// landing point (see [`landing_x_via`]): 4 [`VIA_GAP`].
 const LANDING_DESCENT: f64 = 0.08;
 
-/// The landing via `(t [s], ankle x [m], ankle z [m])` over `ends.landing_nose`: at
-/// `t = T_c - LANDING_DESCENT` the heel is halfway from the nose to its landing point
-/// (horizontally) and `EDGE_CLEARANCE` above the higher of the two, so it comes down onto
-/// the tread past the nose, instead of passing the nose in the last moments before heel
-/// strike. `None` without a nose, or when `t` would come within [`VIA_GAP`] of the apex
-/// time `T_o` (`times` `[T_o, T_c]`).
-fn landing_via(
+/// [m/s^2] Down a stair the heel is past the nose as long before heel strike as a fall from
+/// `EDGE_CLEARANCE` above the nose to the landing tread takes at this constant acceleration
+/// (0.45 g; 0.28 s for a 0.15 m riser), if that is longer than [`LANDING_DESCENT`].
+const DESCENT_ACCEL: f64 = 4.4;
+
+/// The landing via in x, `(t [s], ankle x [m])`, for the stair nose `nose` behind the
+/// landing heel: at `t = T_c - LANDING_DESCENT` (down a stair: see [`DESCENT_ACCEL`]) the
+/// heel is halfway from the nose to its landing point (horizontally), so it comes down onto
+/// the tread past the nose instead of passing the nose in the last moments before heel
+/// strike. `None` when `t` would come within [`VIA_GAP`] of the apex time `T_o` (`times`
+/// `[T_o, T_c]`).
+fn landing_x_via(
     pitch: &CubicSpline,
     heel: [f64; 2],
     ends: &SwingEnds,
+    nose: [f64; 2],
     times: [f64; 2],
-) -> Option<(f64, f64, f64)> {
+) -> Option<(f64, f64)> {
     let [to, tc] = times;
-    let nose = ends.landing_nose?;
-    let t = tc - LANDING_DESCENT;
+    let drop = nose[1] - ends.heel_pivot[1];
+    let descent = if drop > 1e-9 {
+        (2.0 * (drop + EDGE_CLEARANCE) / DESCENT_ACCEL)
+            .sqrt()
+            .max(LANDING_DESCENT)
+    } else {
+        LANDING_DESCENT
+    };
+    let t = tc - descent;
     if t < to + VIA_GAP {
         return None;
     }
-    let w = rotated(pitch.value(t), heel);
     let x = 0.5 * (nose[0] + ends.heel_pivot[0]);
-    let z = nose[1].max(ends.heel_pivot[1]) + EDGE_CLEARANCE;
-    Some((t, x - w[0], z - w[1]))
+    Some((t, x - rotated(pitch.value(t), heel)[0]))
+}
+
+/// The fall's via in z over `nose` once the landing via has moved the swing's x:
+/// `(t [s], ankle z [m])` at the first time `t` in `[T_o + VIA_GAP, t_x]` the heel is over
+/// the nose (`times` `[T_o, t_x]`, `t_x` the landing via's time, when the heel is past it),
+/// the ankle height that puts the heel `EDGE_CLEARANCE` above it; `None` when the swing
+/// `air_z` without a fall via already passes that high.
+fn nose_via(
+    pitch: &CubicSpline,
+    air_x: &CubicSpline,
+    air_z: &CubicSpline,
+    heel: [f64; 2],
+    nose: [f64; 2],
+    times: [f64; 2],
+) -> Option<(f64, f64)> {
+    let [to, tx] = times;
+    let a = to + VIA_GAP;
+    let at = |i: usize| a + (tx - a) * i as f64 / VIA_SCAN as f64;
+    let t = (0..=VIA_SCAN)
+        .map(at)
+        .find(|&t| air_x.value(t) + rotated(pitch.value(t), heel)[0] >= nose[0])
+        .unwrap_or(tx);
+    let z = nose[1] + EDGE_CLEARANCE - rotated(pitch.value(t), heel)[1];
+    (air_z.value(t) < z).then_some((t, z))
 }
 
 /// [s] A via knot is kept at least this far from the swing's other knots.

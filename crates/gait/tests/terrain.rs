@@ -31,7 +31,7 @@ fn planned(name: &str) -> (WalkParams, Pattern) {
 
 #[test]
 fn both_fixtures_plan_with_a_positive_pivot_aware_margin() {
-    for name in ["stairs_up", "ramp_10deg"] {
+    for name in ["stairs_up", "stairs_down", "ramp_10deg"] {
         let (_, pat) = planned(name);
         let r = pat.search();
         assert!(r.pivot_aware.overall > 0.02, "{name}: {:?}", r.pivot_aware);
@@ -43,7 +43,7 @@ fn both_fixtures_plan_with_a_positive_pivot_aware_margin() {
 #[test]
 fn feet_rest_flat_on_the_local_ground_and_pivot_on_it() {
     let b = Biped::huang1999();
-    for name in ["stairs_up", "ramp_10deg"] {
+    for name in ["stairs_up", "stairs_down", "ramp_10deg"] {
         let (p, pat) = planned(name);
         let t = &p.terrain;
         let (tc, td) = (p.step_period, p.double_support);
@@ -89,7 +89,7 @@ fn hip_heights_are_above_the_local_ground() {
     // Eq. (4)'s knots: H_hmax over the stance place at mid single support, H_hmin over the
     // mean of both places at mid double support (the steady steps, whose knots are the
     // walk's own, not the start's or the stop's).
-    for name in ["stairs_up", "ramp_10deg"] {
+    for name in ["stairs_up", "stairs_down", "ramp_10deg"] {
         let (p, pat) = planned(name);
         let (tc, td, ds) = (p.step_period, p.double_support, p.step_length);
         let h = |j: usize| p.terrain.height(j as f64 * ds);
@@ -113,38 +113,41 @@ fn hip_heights_are_above_the_local_ground() {
 #[test]
 fn the_swing_clears_every_stair_nose() {
     let b = Biped::huang1999();
-    let (p, pat) = planned("stairs_up");
-    let c = pat.swing_clearance();
-    assert_eq!(c.len(), p.steps);
-    for s in &c {
-        // Never below the ground (zero only at lift-off and touch-down, on the pivot).
-        assert!(s.min_gap > -1e-12, "{s:?}");
-        // Every swing passes over a nose with more than EDGE_CLEARANCE (2 cm) to spare.
-        let g = s.edge_gap.expect("every stair swing passes a nose");
-        assert!(g > 0.02, "{s:?}");
-    }
-    // Independently: the sole's vertical gap over each nose, every 0.1 ms of each swing.
-    let edges: Vec<[f64; 2]> = p.terrain.edges().collect();
-    let mut min = f64::INFINITY;
-    for k in 0..p.steps {
-        let s = pat.step_time(k);
-        for i in 0..=10_000 {
-            let t = s + p.double_support + (p.step_period - p.double_support) * i as f64 / 1e4;
-            let [h, toe] = sole(&b, &pat.body(t).ankles[k % 2]);
-            for e in &edges {
-                if e[0] >= h[0] && e[0] <= toe[0] {
-                    let z = h[1] + (toe[1] - h[1]) * (e[0] - h[0]) / (toe[0] - h[0]);
-                    min = min.min(z - e[1]);
+    for name in ["stairs_up", "stairs_down"] {
+        let (p, pat) = planned(name);
+        let c = pat.swing_clearance();
+        assert_eq!(c.len(), p.steps);
+        for s in &c {
+            // Never below the ground (zero only at lift-off and touch-down, on the pivot).
+            assert!(s.min_gap > -1e-12, "{name}: {s:?}");
+            // Every swing passes over a nose with EDGE_CLEARANCE (2 cm) to spare: the nose
+            // via puts the heel 2 cm over it at the first scan time it is past it.
+            let g = s.edge_gap.expect("every stair swing passes a nose");
+            assert!(g > 0.0199, "{name}: {s:?}");
+        }
+        // Independently: the sole's vertical gap over each nose, every 0.1 ms of each swing.
+        let edges: Vec<[f64; 2]> = p.terrain.edges().collect();
+        let mut min = f64::INFINITY;
+        for k in 0..p.steps {
+            let s = pat.step_time(k);
+            for i in 0..=10_000 {
+                let t = s + p.double_support + (p.step_period - p.double_support) * i as f64 / 1e4;
+                let [h, toe] = sole(&b, &pat.body(t).ankles[k % 2]);
+                for e in &edges {
+                    if e[0] >= h[0] && e[0] <= toe[0] {
+                        let z = h[1] + (toe[1] - h[1]) * (e[0] - h[0]) / (toe[0] - h[0]);
+                        min = min.min(z - e[1]);
+                    }
                 }
             }
         }
+        let reported = c
+            .iter()
+            .filter_map(|s| s.edge_gap)
+            .fold(f64::INFINITY, f64::min);
+        assert!(min > 0.0199, "{name}: {min}");
+        assert!((min - reported).abs() < 1e-3, "{name}: {min} vs {reported}");
     }
-    let reported = c
-        .iter()
-        .filter_map(|s| s.edge_gap)
-        .fold(f64::INFINITY, f64::min);
-    assert!(min > 0.02, "{min}");
-    assert!((min - reported).abs() < 1e-3, "{min} vs {reported}");
     // Level ground: no edges, the sole clears the ground.
     let level = plan(&b, &WalkParams::huang1999()).unwrap();
     for s in level.swing_clearance() {
@@ -154,45 +157,46 @@ fn the_swing_clears_every_stair_nose() {
 
 #[test]
 fn the_landing_heel_comes_down_past_the_nose_without_a_late_jolt() {
-    // The landing via: 80 ms before heel strike the heel is already past the stair nose
-    // behind its landing point (halfway to it) and more than 2 cm above the nose, and from
-    // there comes down onto the tread. A via that lifted the heel over the nose 40 ms before
-    // heel strike made the swing knee's acceleration jump from -80 to +345 rad/s^2 within
-    // 15 ms, and the stance hip's torque spike to 295 N m.
+    // The landing via: 80 ms before heel strike (down a stair 0.28 s, the fall of the riser
+    // at 0.45 g) the heel is already past the stair nose behind its landing point, halfway to
+    // it, and comes down onto the tread from there; it passed over the nose 2 cm above it
+    // (the swing clearance test). A via that lifted the heel over the nose 40 ms before heel
+    // strike made the swing knee's acceleration jump from -80 to +345 rad/s^2 within 15 ms,
+    // and the stance hip's torque spike to 295 N m.
     let b = Biped::huang1999();
-    let (p, pat) = planned("stairs_up");
-    let noses: Vec<[f64; 2]> = p.terrain.risers().collect();
-    let mut strikes = 0;
-    for e in pat.contact_events() {
-        if e.kind != EventKind::HeelStrike || e.step >= p.steps {
-            continue;
+    for (name, before) in [("stairs_up", 0.08), ("stairs_down", (0.34f64 / 4.4).sqrt())] {
+        let (p, pat) = planned(name);
+        let noses: Vec<[f64; 2]> = p.terrain.risers().collect();
+        let mut strikes = 0;
+        for e in pat.contact_events() {
+            if e.kind != EventKind::HeelStrike || e.step >= p.steps {
+                continue;
+            }
+            let landing = sole(&b, &pat.body(e.time + 1e-3).ankles[e.step % 2])[0];
+            let nose = noses
+                .iter()
+                .rev()
+                .find(|n| n[0] < landing[0])
+                .expect("a nose behind every landing");
+            if landing[0] - nose[0] > 0.05 {
+                // The stop step lands 0.3 m past the last nose: no via needed.
+                continue;
+            }
+            let heel = sole(&b, &pat.body(e.time - before).ankles[e.step % 2])[0];
+            assert!(
+                (heel[0] - 0.5 * (nose[0] + landing[0])).abs() < 1e-9,
+                "{name} step {}: heel {heel:?}, nose {nose:?}, landing {landing:?}",
+                e.step
+            );
+            assert!(heel[1] > landing[1], "{name} step {}: {heel:?}", e.step);
+            strikes += 1;
         }
-        let landing = sole(&b, &pat.body(e.time + 1e-3).ankles[e.step % 2])[0];
-        let nose = noses
-            .iter()
-            .rev()
-            .find(|n| n[0] < landing[0])
-            .expect("a nose behind every landing");
-        if landing[0] - nose[0] > 0.05 {
-            // The stop step lands 0.3 m past the platform's nose: no via needed.
-            continue;
-        }
-        let heel = sole(&b, &pat.body(e.time - 0.08).ankles[e.step % 2])[0];
-        assert!(
-            (heel[0] - 0.5 * (nose[0] + landing[0])).abs() < 1e-9,
-            "step {}: heel {heel:?}, nose {nose:?}, landing {landing:?}",
-            e.step
-        );
-        assert!(heel[1] > nose[1] + 0.02 - 1e-9, "step {}: {heel:?}", e.step);
-        strikes += 1;
+        assert_eq!(strikes, p.steps - 1, "{name}");
     }
-    assert_eq!(strikes, p.steps - 1);
-    // The planned joint accelerations over the steady steps stay below 120 rad/s^2 (measured:
-    // hip 59, knee 103, ankle 70; the late via's knee reached 345). Climbing lifts the swing
-    // foot 0.45 m, so they exceed level walking's (29, 33, 52), by at most 3.5 times.
-    let mut level = p.clone();
-    level.terrain = Terrain::default();
-    let flat = plan(&b, &level).unwrap();
+    // The planned joint accelerations over the stairs' steady steps stay below 120 rad/s^2
+    // up and 220 down (measured: hip 57, knee 94, ankle 71 up; knee 209 down, braking the
+    // swing's fall down two risers; the late via's knee reached 345). They exceed level
+    // walking's (29, 33, 52 rad/s^2 with the stairs' timing), by at most 3.5 times up.
     let peak = |pat: &Pattern| {
         let (t0, t1) = pat.steady_window();
         let mut m = [0.0f64; 3];
@@ -205,12 +209,18 @@ fn the_landing_heel_comes_down_past_the_nose_without_a_late_jolt() {
         }
         m
     };
-    let (up, down) = (peak(&pat), peak(&flat));
+    let (p, pat) = planned("stairs_up");
+    let mut level = p.clone();
+    level.terrain = Terrain::default();
+    let (up, flat) = (peak(&pat), peak(&plan(&b, &level).unwrap()));
+    let down = peak(&planned("stairs_down").1);
+    eprintln!("peak joint accelerations [rad/s^2]: up {up:?}, down {down:?}, level {flat:?}");
     for j in 0..3 {
         assert!(
-            up[j] < 120.0 && up[j] < 3.5 * down[j],
-            "joint {j}: {up:?} vs level {down:?}"
+            up[j] < 120.0 && up[j] < 3.5 * flat[j],
+            "joint {j}: {up:?} vs level {flat:?}"
         );
+        assert!(down[j] < 220.0, "joint {j}: {down:?}");
     }
 }
 

@@ -1,8 +1,9 @@
-//! Walks on terrain through the pipeline: both fixtures walk in the simulation (its ground
+//! Walks on terrain through the pipeline: the fixtures walk in the simulation (its ground
 //! the same piecewise planes) within the consistent-walking thresholds (`WALKED`); the
 //! inverse-dynamics estimate along the plan (the planned reaction shared over the touching
 //! points) shows the knee power, the hip torque and power and the legs' positive work of
-//! climbing stairs and a ramp above the same walk on level ground; the planned ZMP on the
+//! climbing stairs and a ramp above the same walk on level ground, and the knees' negative
+//! work of going down stairs; the planned ZMP on the
 //! support plane is where the planned reaction crosses it.
 
 use walkspec_gait::WalkParams;
@@ -18,9 +19,9 @@ fn fixture(name: &str) -> WalkParams {
 }
 
 /// Steady-window `[knee peak torque, knee peak power, hip peak torque, hip peak power, knee
-/// positive work, hip positive work, knee RMS torque, ankle peak torque]` of the estimate
-/// [N m, W, J], the larger of both legs (work: both legs summed).
-fn demand(walk: WalkParams) -> [f64; 8] {
+/// positive work, hip positive work, knee RMS torque, ankle peak torque, knee negative work]`
+/// of the estimate [N m, W, J], the larger of both legs (work: both legs summed).
+fn demand(walk: WalkParams) -> [f64; 9] {
     let inputs = Inputs {
         walk,
         ..Inputs::huang1999()
@@ -43,6 +44,7 @@ fn demand(walk: WalkParams) -> [f64; 8] {
             .peak_torque
             .value
             .max(s(JointName::AnkleL).peak_torque.value),
+        kr.negative_work + kl.negative_work,
     ]
 }
 
@@ -54,7 +56,7 @@ fn climbing_needs_more_knee_power_and_work_than_level_walking() {
         level.terrain = Terrain::default();
         let (up, flat) = (demand(walk), demand(level));
         eprintln!(
-            "{name}: [knee N m, knee W, hip N m, hip W, knee J+, hip J+, knee RMS N m, ankle N m] {up:.1?} vs level {flat:.1?}"
+            "{name}: [knee N m, knee W, hip N m, hip W, knee J+, hip J+, knee RMS N m, ankle N m, knee J-] {up:.1?} vs level {flat:.1?}"
         );
         // Both: the knee's peak power and the knees' positive work clearly up (the legs lift
         // the body: 0.15 m a step on the stairs, 0.06 m on the ramp).
@@ -67,12 +69,13 @@ fn climbing_needs_more_knee_power_and_work_than_level_walking() {
             "{name}: knee work {up:?} vs {flat:?}"
         );
         if name == "stairs_up" {
-            // The hip's peak torque, power and work up (its torque by 20 %, its power by half,
-            // its work twice); the knee's peak torque up a little (4 %: the hip heights over the
-            // local ground keep the stance knee about as bent as on level ground). No landing
-            // spike: the ankle's peak is level walking's within 10 %, the hip's below 1.4 times.
+            // The hip's peak power and work up (its power by 44 %, its work twice), its peak
+            // torque a little (6 %); the knee's peak torque up a little (4 %: the hip heights
+            // over the local ground keep the stance knee about as bent as on level ground).
+            // No landing spike: the ankle's peak is level walking's within 10 %, the hip's
+            // below 1.3 times.
             assert!(
-                up[2] > 1.1 * flat[2] && up[2] < 1.4 * flat[2],
+                up[2] > flat[2] && up[2] < 1.3 * flat[2],
                 "{name}: hip torque {up:?} vs {flat:?}"
             );
             assert!(
@@ -104,8 +107,38 @@ fn climbing_needs_more_knee_power_and_work_than_level_walking() {
 }
 
 #[test]
+fn going_down_stairs_the_knees_brake_the_body() {
+    // Down the stairs the knees do a fifth of level walking's positive work and four times
+    // its negative work (lowering the 60 kg robot 0.15 m a step, 88 J); the knee's peak
+    // torque is 10 % above level walking's, the hip's (the swing hip braking the leg's fall
+    // down two risers, 150 ms before heel strike) a third above. Level walking here has the
+    // descent's timing (T_o = 0.47 s).
+    let walk = fixture("stairs_down");
+    let mut level = walk.clone();
+    level.terrain = Terrain::default();
+    let (down, flat) = (demand(walk), demand(level));
+    eprintln!("stairs_down: {down:.1?} vs level {flat:.1?}");
+    assert!(
+        down[8] < 3.0 * flat[8],
+        "knee negative work {down:?} vs {flat:?}"
+    );
+    assert!(
+        down[4] < 0.5 * flat[4],
+        "knee positive work {down:?} vs {flat:?}"
+    );
+    assert!(
+        down[0] > 1.05 * flat[0] && down[0] < 1.2 * flat[0],
+        "knee torque {down:?} vs {flat:?}"
+    );
+    assert!(
+        down[2] > 1.2 * flat[2] && down[2] < 1.5 * flat[2],
+        "hip torque {down:?} vs {flat:?}"
+    );
+}
+
+#[test]
 fn both_fixtures_walk_in_simulation_within_the_walked_thresholds() {
-    for name in ["stairs_up", "ramp_10deg"] {
+    for name in ["stairs_up", "stairs_down", "ramp_10deg"] {
         let inputs = Inputs {
             walk: fixture(name),
             ..Inputs::huang1999()
@@ -163,7 +196,7 @@ fn the_zmp_on_the_support_plane_is_where_the_planned_reaction_crosses_it() {
     // support line (the stance foot's plane, the common plane, or the line through both
     // foot places on different planes) must be the planned ZMP, at every sample where the
     // distribution supplies the whole wrench (no residual moment).
-    for name in ["stairs_up", "ramp_10deg"] {
+    for name in ["stairs_up", "stairs_down", "ramp_10deg"] {
         let inputs = Inputs {
             walk: fixture(name),
             ..Inputs::huang1999()
