@@ -184,18 +184,30 @@ impl SwingShape {
         let (th, thd, thdd) = pitch.eval(tc);
         let land = pivot_ankle(ends.heel_pivot, heel, th, thd, thdd);
         let to = params.apex_time;
-        let air_x = spline_with_ends(
-            &[td, to, tc],
-            &[lift.pos.x, params.apex_forward, land.pos.x],
-            EndState {
-                slope: lift.vel.x,
-                curvature: lift.acc.x,
-            },
-            EndState {
-                slope: land.vel.x,
-                curvature: land.acc.x,
-            },
-        )?;
+        // The ankle x through lift-off, the apex and landing, and the landing via `(t, x)`
+        // if any (between the apex and landing).
+        let build_x = |via: Option<(f64, f64)>| {
+            let (mut knots, mut values) = (vec![td, to], vec![lift.pos.x, params.apex_forward]);
+            if let Some((t, x)) = via {
+                knots.push(t);
+                values.push(x);
+            }
+            knots.push(tc);
+            values.push(land.pos.x);
+            spline_with_ends(
+                &knots,
+                &values,
+                EndState {
+                    slope: lift.vel.x,
+                    curvature: lift.acc.x,
+                },
+                EndState {
+                    slope: land.vel.x,
+                    curvature: land.acc.x,
+                },
+            )
+        };
+        let air_x = build_x(None)?;
         let build_z = |air_x: &CubicSpline, vias: [Option<(f64, f64)>; 2]| {
             // z also gets its third derivative at both ends, so that the toe leaves the
             // ground (and the heel reaches it) along +-J (t - t_end)^3 / 6, not below
@@ -296,18 +308,7 @@ impl SwingShape {
                 // A stair nose behind the landing: the landing via in x, then the rise's via
                 // and the fall's via over the nose found again along the new x.
                 if let Some((t, x)) = landing_x_via(&pitch, heel, ends, nose, [to, tc]) {
-                    air_x = spline_with_ends(
-                        &[td, to, t, tc],
-                        &[lift.pos.x, params.apex_forward, x, land.pos.x],
-                        EndState {
-                            slope: lift.vel.x,
-                            curvature: lift.acc.x,
-                        },
-                        EndState {
-                            slope: land.vel.x,
-                            curvature: land.acc.x,
-                        },
-                    )?;
+                    air_x = build_x(Some((t, x)))?;
                     let plain = build_z(&air_x, [None, None])?;
                     let rise = edge_vias(
                         &pitch,
