@@ -88,8 +88,10 @@ pub(crate) struct BenchPeers {
 /// Options of `reproduce-figures`.
 #[derive(Debug, Args)]
 pub(crate) struct ReproduceFigures {
-    /// Run only one figure's sweep.
-    #[arg(long, value_parser = ["fig7", "fig8", "fig9"])]
+    /// Run only one figure's sweep (`terrain`: the stairs and ramp figure).
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(
+        crate::figures::FIGURES.map(|f| f.name)
+    ))]
     pub(crate) only: Option<String>,
     /// Output folder (created if missing); a relative path is taken from the workspace root.
     #[arg(long, default_value = "target/figures")]

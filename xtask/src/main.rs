@@ -1,7 +1,8 @@
 //! Project automation for walkspec, run as `cargo xtask <command>` (alias in `.cargo/config.toml`).
 //!
 //! Commands:
-//! - `reproduce-figures`: rerun the paper's sweeps (Figs. 7-9) and write data, plots and a report.
+//! - `reproduce-figures`: rerun the paper's sweeps (Figs. 7-9) and the terrain figure (stairs
+//!   and ramp, default gait) and write data, plots and a report.
 //! - `tidy`: house-rule checks over the source tree (also run as a test by `cargo test`).
 //! - `browser-test`: the explorer of `walkspec serve` in a real browser.
 //! - `cluster-test`: the Slurm sweep on a real one-node Slurm cluster on localhost.

@@ -67,6 +67,19 @@ impl Row {
             .map_or(f64::NAN, |i| self.params[i])
     }
 
+    /// The value of `name` at this point: the walk parameter used when `name` is one of
+    /// [`PARAMS`], else the swept value of that name (the terrain figure's `rise` [m] and
+    /// `slope` [rad]), NaN when the row has neither.
+    pub(crate) fn value(&self, name: &str) -> f64 {
+        if PARAMS.contains(&name) {
+            return self.param(name);
+        }
+        self.swept
+            .iter()
+            .find(|(n, _)| n == name)
+            .map_or(f64::NAN, |(_, v)| *v)
+    }
+
     /// Peak of `quantity` (index into [`QUANTITIES`]) at `joint` (index into [`JOINTS`]),
     /// NaN where the point failed.
     pub(crate) fn peak(&self, quantity: usize, joint: usize) -> f64 {
@@ -90,12 +103,14 @@ pub(crate) fn fmt_f64(x: f64) -> String {
     }
 }
 
-/// The CSV header; `with_hip` adds the `hip` column after `series`.
-pub(crate) fn header(with_hip: bool) -> Vec<String> {
+/// The CSV header; `with_hip` adds the `hip` column after `series`, then come the `swept`
+/// columns (swept names that are not in [`PARAMS`], each row's value of it or empty).
+pub(crate) fn header(with_hip: bool, swept: &[&str]) -> Vec<String> {
     let mut h = vec!["series".to_string()];
     if with_hip {
         h.push("hip".to_string());
     }
+    h.extend(swept.iter().map(|s| s.to_string()));
     h.extend(PARAMS.iter().map(|p| p.to_string()));
     h.extend(["x_sd", "x_ed", "margin"].map(String::from));
     for q in QUANTITIES {
@@ -107,16 +122,21 @@ pub(crate) fn header(with_hip: bool) -> Vec<String> {
     h
 }
 
-/// The CSV text of `rows` (header first, one line per row, `\n` line ends).
-pub(crate) fn to_csv(rows: &[Row], with_hip: bool) -> anyhow::Result<String> {
+/// The CSV text of `rows` (header first, one line per row, `\n` line ends); columns as
+/// [`header`].
+pub(crate) fn to_csv(rows: &[Row], with_hip: bool, swept: &[&str]) -> anyhow::Result<String> {
     let mut w = csv::WriterBuilder::new()
         .terminator(csv::Terminator::Any(b'\n'))
         .from_writer(Vec::new());
-    w.write_record(header(with_hip))?;
+    w.write_record(header(with_hip, swept))?;
     for row in rows {
         let mut rec = vec![row.series.clone()];
         if with_hip {
             rec.push(row.hip.clone());
+        }
+        for name in swept {
+            let value = row.swept.iter().find(|(n, _)| n == name).map(|(_, v)| *v);
+            rec.push(value.map_or_else(String::new, fmt_f64));
         }
         rec.extend(row.params.iter().map(|&x| fmt_f64(x)));
         match &row.outcome {
@@ -221,7 +241,7 @@ mod tests {
 
     #[test]
     fn csv_has_the_columns_and_quotes_reasons() {
-        let text = to_csv(&[row("a", 0.12, true), row("a", 0.2, false)], false).unwrap();
+        let text = to_csv(&[row("a", 0.12, true), row("a", 0.2, false)], false, &[]).unwrap();
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(
             lines[0],
@@ -237,7 +257,40 @@ mod tests {
             lines[2],
             "a,0.2,0.8,0.78,0.25,0.25,,,,,,,,,,,,,\"leg, too short\""
         );
-        assert_eq!(header(true)[1], "hip");
+        assert_eq!(header(true, &[])[1], "hip");
+    }
+
+    #[test]
+    fn swept_columns_carry_each_rows_value_or_nothing() {
+        let mut stairs = row("stairs", 0.15, true);
+        stairs.swept = vec![("rise".into(), 0.03)];
+        let mut ramp = row("ramp", 0.15, false);
+        ramp.swept = vec![("slope".into(), 0.0436)];
+        let text = to_csv(&[stairs.clone(), ramp.clone()], false, &["rise", "slope"]).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert!(
+            lines[0].starts_with("series,rise,slope,H_ao,H_hmax,"),
+            "{}",
+            lines[0]
+        );
+        assert!(
+            lines[1].starts_with("stairs,0.03,,0.15,0.8,"),
+            "{}",
+            lines[1]
+        );
+        assert!(
+            lines[2].starts_with("ramp,,0.0436,0.15,0.8,"),
+            "{}",
+            lines[2]
+        );
+        assert_eq!(
+            lines[1].split(',').count(),
+            header(false, &["rise", "slope"]).len()
+        );
+        // A walk parameter reads the value used, anything else the swept value.
+        assert_eq!(stairs.value("H_ao"), 0.15);
+        assert_eq!(stairs.value("rise"), 0.03);
+        assert!(stairs.value("slope").is_nan() && ramp.value("rise").is_nan());
     }
 
     #[test]

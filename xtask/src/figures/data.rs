@@ -1,5 +1,5 @@
-//! The data files: one CSV per figure and gait set (and per dense sweep), and report.md
-//! with its settings list.
+//! The data files: one CSV per figure and gait set that runs it (and per dense sweep), and
+//! report.md with its settings list.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -8,7 +8,7 @@ use anyhow::Context;
 use walkspec_pipeline::Inputs;
 
 use super::outcome::walk_params;
-use super::sets::{Fig, SETS, set_rows};
+use super::sets::{Fig, Part, Source};
 use super::sweeps::Sweep;
 use crate::report::{self, SetReport};
 use crate::rows::{self, short};
@@ -38,17 +38,26 @@ fn settings_text(base: &Inputs, sweeps: &[Sweep], dense: bool) -> anyhow::Result
         ron::to_string(w)?
     );
     for sw in sweeps {
-        s.push_str(&format!(
-            "- `fixtures/sweeps/{}.ron` ({}): {} points{}.\n",
-            sw.name,
-            sw.title,
-            sw.points.len(),
-            if !dense || sw.dense.is_empty() {
-                String::new()
-            } else {
-                format!(", dense {} points", sw.dense.len())
-            }
-        ));
+        let line = match sw.figure.source {
+            Source::SweepFile => format!(
+                "- {} ({}): {} points{}.\n",
+                sw.source,
+                sw.figure.title,
+                sw.points.len(),
+                if !dense || sw.dense.is_empty() {
+                    String::new()
+                } else {
+                    format!(", dense {} points", sw.dense.len())
+                }
+            ),
+            Source::Terrain => format!(
+                "- {} ({} points, default gait only): {}.\n",
+                sw.figure.title,
+                sw.points.len(),
+                sw.source
+            ),
+        };
+        s.push_str(&line);
     }
     Ok(s)
 }
@@ -64,24 +73,25 @@ pub(super) struct Data {
 }
 
 /// Writes the data files (one CSV per figure and set, and per dense sweep) and report.md
-/// (cheap, serial).
+/// (its `parts`, each with its claims; cheap, serial).
 pub(super) fn write_data(
     out: &Path,
     base: &Inputs,
     sweeps: &[Sweep],
     figs: &[Fig<'_>],
-    set_claims: &[Vec<report::Claim>],
+    parts: &[Part<'_>],
+    part_claims: &[Vec<report::Claim>],
     default_walked: &[f64; 8],
 ) -> anyhow::Result<Data> {
     let mut files = Vec::new();
     let mut figures = Vec::new();
     for fig in figs {
         let name = &fig.name();
-        let with_hip = fig.sweep.name == "fig9";
+        let (with_hip, swept) = (fig.sweep.figure.hip_column, fig.sweep.figure.swept_columns);
         let stem = out.join(name);
         write(
             &stem.with_extension("csv"),
-            &rows::to_csv(&fig.rows, with_hip)?,
+            &rows::to_csv(&fig.rows, with_hip, swept)?,
             &mut files,
         )?;
         files.extend([stem.with_extension("png"), stem.with_extension("svg")]);
@@ -89,7 +99,7 @@ pub(super) fn write_data(
             let dstem = out.join(format!("{name}_dense"));
             write(
                 &dstem.with_extension("csv"),
-                &rows::to_csv(&fig.dense, with_hip)?,
+                &rows::to_csv(&fig.dense, with_hip, swept)?,
                 &mut files,
             )?;
             files.extend([dstem.with_extension("png"), dstem.with_extension("svg")]);
@@ -102,13 +112,14 @@ pub(super) fn write_data(
             .count();
         figures.push((name.clone(), fig.rows.len() + fig.dense.len(), failed));
     }
-    let set_reports: Vec<SetReport<'_>> = SETS
+    let set_reports: Vec<SetReport<'_>> = parts
         .iter()
-        .zip(set_claims)
-        .map(|(set, claims)| SetReport {
-            title: set.title,
-            suffix: set.suffix,
-            figures: set_rows(figs, set),
+        .zip(part_claims)
+        .map(|(part, claims)| SetReport {
+            title: &part.title,
+            suffix: part.suffix,
+            claims_heading: part.claims_heading,
+            figures: part.figures.clone(),
             claims,
         })
         .collect();

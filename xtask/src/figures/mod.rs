@@ -1,15 +1,18 @@
-//! `cargo xtask reproduce-figures`: reruns the paper's sweeps (Figs. 7-9) through the whole
-//! pipeline in parallel and writes, per figure, the CSV data, the 2x3 plot (PNG and SVG) and,
-//! for the default walk, torque and ZMP time series and a stick-figure animation, then
-//! `report.md` with the paper's claims beside the measured numbers.
+//! `cargo xtask reproduce-figures`: reruns the paper's sweeps (Figs. 7-9) and the terrain
+//! figure (the stairs and ramp fixtures at other rises and slopes, default gait only) through
+//! the whole pipeline in one parallel run and writes, per figure, the CSV data, the 2x3 plot
+//! (PNG and SVG) and, for the default walk, torque and ZMP time series and a stick-figure
+//! animation, then `report.md` with the paper's (and issue 16's) claims beside the measured
+//! numbers.
 //!
 //! Everything written to files is a function of the inputs alone (no times, no thread
 //! counts): the data files are byte-identical whatever `--jobs` is. Timing goes to stdout.
 //!
-//! The stages of [`reproduce`] live one per file: `sweeps` (the sweep files and their
-//! titles), `run` (running every point), `sets` (the gait sets and the figures made of the
-//! outcomes), `outcome` (an outcome as a CSV row), `data` (the CSVs and report.md), `draw`
-//! (the plots); `command` prints the summary and wires the golden check and bless.
+//! The stages of [`reproduce`] live one per file: `sweeps` (the sweep files, and the terrain
+//! figure's points built from the walk fixtures), `run` (running every point), `sets` (the
+//! figures, which gait sets run each, and the figures and report parts made of the outcomes),
+//! `outcome` (an outcome as a CSV row), `data` (the CSVs and report.md), `draw` (the plots);
+//! `command` prints the summary and wires the golden check and bless.
 
 mod command;
 mod data;
@@ -32,17 +35,14 @@ pub(crate) use command::command;
 use data::write_data;
 use draw::draw;
 use run::run_points;
-pub(crate) use sets::SETS;
-use sets::{all_points, claims_of, figures_of};
+pub(crate) use sets::{FIGURES, OWN_CLAIMS, SET_CLAIMS, SETS, Sets};
+use sets::{all_points, claims_of, figures_of, parts};
 use sweeps::select_sweeps;
-
-/// The figures, in order.
-pub(crate) const FIGURES: [&str; 3] = ["fig7", "fig8", "fig9"];
 
 /// What to run and where to write it.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Options {
-    /// Only this figure (`fig7`, `fig8`, `fig9`), or all.
+    /// Only this figure (`fig7`, `fig8`, `fig9`, `terrain`), or all.
     pub(crate) only: Option<String>,
     /// Output folder (created if missing).
     pub(crate) out: PathBuf,
@@ -63,8 +63,9 @@ pub(crate) struct Summary {
     pub(crate) files: Vec<PathBuf>,
     /// Per figure: name, points, failed points (sweep and dense together).
     pub(crate) figures: Vec<(String, usize, usize)>,
-    /// The claims of each gait set (in [`SETS`] order), with the set's title.
-    pub(crate) claims: Vec<(&'static str, report::Claim)>,
+    /// The claims of each part of the report (the gait sets in [`SETS`] order, then the
+    /// default-only figures), with the part's title.
+    pub(crate) claims: Vec<(String, report::Claim)>,
     /// report.md as a run without `--dense` writes it (the golden report).
     pub(crate) report_plain: String,
     /// Sweep points run.
@@ -83,7 +84,8 @@ pub(crate) struct Summary {
 
 /// Runs the reproduction: see the module docs. The stages, in order: [`select_sweeps`],
 /// [`run_points`] (the default walk, every sweep point and the animation), [`figures_of`],
-/// [`claims_of`], [`write_data`] (CSVs and report.md), [`draw`] (the plots).
+/// [`parts`] and their [`claims_of`], [`write_data`] (CSVs and report.md), [`draw`] (the
+/// plots).
 pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> {
     let started = Instant::now();
     if opts.jobs == Some(0) {
@@ -111,11 +113,12 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
     };
 
     let figs = figures_of(&sweeps, &ran.outcomes)?;
-    let set_claims = claims_of(&figs);
-    let claims: Vec<(&'static str, report::Claim)> = SETS
+    let parts = parts(&figs);
+    let part_claims = claims_of(&parts);
+    let claims: Vec<(String, report::Claim)> = parts
         .iter()
-        .zip(&set_claims)
-        .flat_map(|(set, cs)| cs.iter().map(|c| (set.title, c.clone())))
+        .zip(&part_claims)
+        .flat_map(|(part, cs)| cs.iter().map(|c| (part.title.clone(), c.clone())))
         .collect();
     lap("claims", &mut stages);
 
@@ -126,7 +129,8 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
         &base,
         &sweeps,
         &figs,
-        &set_claims,
+        &parts,
+        &part_claims,
         &default_walked,
     )?;
     let mut files = data.files;
@@ -182,6 +186,68 @@ mod tests {
         fs::read(path).is_ok_and(|b| b.starts_with(magic))
     }
 
+    /// One CSV of a reduced run in `one` (1 job): its header, its rows (every number of a
+    /// successful row parses and is finite), the golden file's first two points, the same
+    /// bytes as the run in `two` (2 jobs), and its plots.
+    fn check_csv(one: &Path, two: &Path, stem: &str, fig: &sets::Figure) {
+        let csv = one.join(format!("{stem}.csv"));
+        let text = fs::read_to_string(&csv).unwrap();
+        let mut reader = csv::Reader::from_reader(text.as_bytes());
+        let head: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+        assert_eq!(
+            head,
+            rows::header(fig.hip_column, fig.swept_columns),
+            "{stem}"
+        );
+        let records: Vec<csv::StringRecord> = reader.records().collect::<Result<_, _>>().unwrap();
+        assert_eq!(records.len(), 2, "{stem}: one row per point");
+        let status = head.len() - 1;
+        let labels = 1 + usize::from(fig.hip_column);
+        let swept = fig.swept_columns.len();
+        for r in &records {
+            assert_eq!(r.len(), head.len());
+            // The swept columns: one value at least, each a finite number.
+            let values: Vec<&str> = r
+                .iter()
+                .skip(labels)
+                .take(swept)
+                .filter(|f| !f.is_empty())
+                .collect();
+            assert!(swept == 0 || !values.is_empty(), "{stem}: {r:?}");
+            for v in values {
+                assert!(v.parse::<f64>().unwrap().is_finite(), "{stem}: {v}");
+            }
+            if &r[status] == "ok" {
+                // Every number of a successful row parses and is finite.
+                for field in r.iter().skip(labels + swept).take(status - labels - swept) {
+                    assert!(field.parse::<f64>().unwrap().is_finite(), "{stem}: {field}");
+                }
+            }
+        }
+        // The same values as the golden files' first two points.
+        let golden =
+            fs::read_to_string(root().join(golden::DIR).join(format!("{stem}.csv"))).unwrap();
+        let d = golden::compare_csv(&format!("{stem}.csv"), &golden, &text, Some(2)).unwrap();
+        assert!(
+            d.is_empty(),
+            "differs from {}:\n{}",
+            golden::DIR,
+            d.join("\n")
+        );
+        // Byte-identical data whatever the thread count.
+        let other = fs::read(two.join(format!("{stem}.csv"))).unwrap();
+        assert_eq!(
+            text.as_bytes(),
+            &other[..],
+            "{stem}.csv differs between 1 and 2 jobs"
+        );
+        assert!(starts_with(
+            &one.join(format!("{stem}.png")),
+            b"\x89PNG\r\n\x1a\n"
+        ));
+        assert!(starts_with(&one.join(format!("{stem}.svg")), b"<svg"));
+    }
+
     /// Two points of every sweep (and of every dense sweep), end to end through the command's
     /// own code path, with 1 and then 2 worker threads.
     #[test]
@@ -191,59 +257,26 @@ mod tests {
         let s1 = reproduce(&root(), &options(one.clone(), 1)).unwrap();
         let s2 = reproduce(&root(), &options(two.clone(), 2)).unwrap();
         assert_eq!(
-            s1.points, 24,
-            "2 points x (sweep + dense) x 3 figures x 2 gait sets"
+            s1.points, 26,
+            "2 points x (sweep + dense) x 3 figures x 2 gait sets, and 2 terrain points"
         );
         assert_eq!(s1.files.len(), s2.files.len());
-        for name in FIGURES
-            .iter()
-            .flat_map(|f| SETS.map(|set| format!("{f}{}", set.suffix)))
-        {
-            let fig9 = name.starts_with("fig9");
-            for stem in [name.to_string(), format!("{name}_dense")] {
-                let csv = one.join(format!("{stem}.csv"));
-                let text = fs::read_to_string(&csv).unwrap();
-                let mut reader = csv::Reader::from_reader(text.as_bytes());
-                let head: Vec<String> =
-                    reader.headers().unwrap().iter().map(String::from).collect();
-                assert_eq!(head, rows::header(fig9), "{stem}");
-                let records: Vec<csv::StringRecord> =
-                    reader.records().collect::<Result<_, _>>().unwrap();
-                assert_eq!(records.len(), 2, "{stem}: one row per point");
-                let status = head.len() - 1;
-                for r in &records {
-                    assert_eq!(r.len(), head.len());
-                    if &r[status] == "ok" {
-                        // Every number of a successful row parses and is finite.
-                        for field in r.iter().skip(if fig9 { 2 } else { 1 }).take(status - 2) {
-                            assert!(field.parse::<f64>().unwrap().is_finite(), "{stem}: {field}");
-                        }
-                    }
+        for fig in &FIGURES {
+            for set in SETS.iter().filter(|set| fig.runs_in(set)) {
+                let name = format!("{}{}", fig.name, set.suffix);
+                let dense = [format!("{name}_dense")];
+                let stems =
+                    std::iter::once(name.clone()).chain(dense.into_iter().filter(|_| fig.dense));
+                for stem in stems {
+                    check_csv(&one, &two, &stem, fig);
                 }
-                // The same values as the golden files' first two points.
-                let golden =
-                    fs::read_to_string(root().join(golden::DIR).join(format!("{stem}.csv")))
-                        .unwrap();
-                let d =
-                    golden::compare_csv(&format!("{stem}.csv"), &golden, &text, Some(2)).unwrap();
-                assert!(
-                    d.is_empty(),
-                    "differs from {}:\n{}",
-                    golden::DIR,
-                    d.join("\n")
-                );
-                // Byte-identical data whatever the thread count.
-                let other = fs::read(two.join(format!("{stem}.csv"))).unwrap();
-                assert_eq!(
-                    text.as_bytes(),
-                    &other[..],
-                    "{stem}.csv differs between 1 and 2 jobs"
-                );
-                assert!(starts_with(
-                    &one.join(format!("{stem}.png")),
-                    b"\x89PNG\r\n\x1a\n"
-                ));
-                assert!(starts_with(&one.join(format!("{stem}.svg")), b"<svg"));
+            }
+            if !fig.dense {
+                assert!(!one.join(format!("{}_dense.csv", fig.name)).exists());
+            }
+            for set in SETS.iter().filter(|set| !fig.runs_in(set)) {
+                let name = format!("{}{}", fig.name, set.suffix);
+                assert!(!one.join(format!("{name}.csv")).exists(), "{name}.csv");
             }
         }
         for stem in ["torques_cycle", "zmp_cycle"] {
@@ -268,6 +301,28 @@ mod tests {
                 set.title
             );
         }
+        // The terrain figure's own part, after the sets' (its claims undetermined: the two
+        // points are the first two rises).
+        let terrain = FIGURES
+            .iter()
+            .find(|f| f.sets == Sets::DefaultOnly)
+            .unwrap();
+        let at = report
+            .find(&format!("## {} (`terrain.csv`)", terrain.part_title()))
+            .unwrap();
+        assert!(at > report.find(&format!("## {}", SETS[1].title)).unwrap());
+        assert!(report[at..].contains(&format!("### {OWN_CLAIMS}")));
+        assert!(
+            report[at..].contains("#### terrain stairs (fixed hip), by rise (2 points, 0 failed)")
+        );
+        assert!(report[at..].contains(
+            "| Terrain | climbing stairs (0.15 m rise) needs more knee power than level walking |"
+        ));
+        assert!(
+            s1.claims
+                .iter()
+                .any(|(part, c)| *part == terrain.part_title() && c.figure == "Terrain")
+        );
         assert!(report.contains("### Did the simulated robot walk the plan?"));
         for f in &s1.files {
             assert!(f.is_file(), "{} listed but missing", f.display());
@@ -292,7 +347,7 @@ mod tests {
         // A missing file names the path.
         let missing = scratch("no-root");
         let opts = options(scratch("unused"), 1);
-        let err = load_sweep(&missing, "fig7", &opts).unwrap_err();
+        let err = load_sweep(&missing, &FIGURES[0], &opts).unwrap_err();
         let msg = format!("{err:#}");
         assert!(
             msg.contains("fixtures/sweeps/fig7.ron") && msg.contains("cannot read"),
@@ -300,7 +355,11 @@ mod tests {
         );
         let mut opts = options(scratch("unused"), 1);
         opts.only = Some("fig6".into());
-        assert!(format!("{:#}", reproduce(&root(), &opts).unwrap_err()).contains("fig6"));
+        let msg = format!("{:#}", reproduce(&root(), &opts).unwrap_err());
+        assert!(
+            msg.contains("fig6") && msg.contains("fig9, terrain"),
+            "{msg}"
+        );
         opts.only = None;
         opts.jobs = Some(0);
         assert!(format!("{:#}", reproduce(&root(), &opts).unwrap_err()).contains("--jobs 0"));

@@ -59,13 +59,18 @@ pub(crate) fn specs_text(scratch: &Path) -> anyhow::Result<String> {
     Ok(text.replace(&prefix, ""))
 }
 
-/// The golden CSV files, in order: every figure of both gait sets, then the dense ones.
+/// The golden CSV files, in order: every figure of every gait set that runs it, then the
+/// dense ones (of the figures that have a dense sweep).
 pub(crate) fn csv_names() -> Vec<String> {
     let mut names = Vec::new();
-    for dense in ["", "_dense"] {
+    for dense in [false, true] {
         for set in crate::figures::SETS {
-            for fig in crate::figures::FIGURES {
-                names.push(format!("{fig}{}{dense}.csv", set.suffix));
+            for fig in crate::figures::FIGURES
+                .iter()
+                .filter(|f| f.runs_in(&set) && (f.dense || !dense))
+            {
+                let tail = if dense { "_dense" } else { "" };
+                names.push(format!("{}{}{tail}.csv", fig.name, set.suffix));
             }
         }
     }
@@ -177,6 +182,21 @@ mod tests {
 
     fn root() -> PathBuf {
         crate::project_root()
+    }
+
+    #[test]
+    fn golden_csvs_are_every_figures_of_every_set_that_runs_it() {
+        let names = csv_names();
+        assert_eq!(names.len(), 13, "{names:?}");
+        assert_eq!(
+            names[..4],
+            ["fig7.csv", "fig8.csv", "fig9.csv", "terrain.csv"]
+        );
+        assert!(names.contains(&"fig9_paper_dense.csv".to_string()));
+        assert!(
+            !names.iter().any(|n| n.starts_with("terrain_")),
+            "{names:?}"
+        );
     }
 
     /// Every golden file is there, and the default walk's specs match (a few seconds).

@@ -1,5 +1,5 @@
 //! The generated blocks of `docs/results.md`: rendered from the golden report.md's tracking,
-//! claims and default-walk tables, filled in between their markers, and checked to be in sync.
+//! claims and default-walk tables (and the claims of each default-only figure's part), filled in between their markers, and checked to be in sync.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -51,7 +51,9 @@ fn section<'a>(report: &'a str, title: &str) -> anyhow::Result<&'a str> {
 /// - `tracking`: the worst tracking figures of both gait sets side by side;
 /// - `claims`: each claim, the default gait's measurement and verdict, the paper timing's
 ///   verdict;
-/// - `default`: the default walk's "did it walk the plan" figures against their bounds.
+/// - `default`: the default walk's "did it walk the plan" figures against their bounds;
+/// - one block per figure that only the default gait runs (`terrain`), named after it: its
+///   part's claims, rules, measurements and verdicts.
 pub(super) fn results_blocks(report: &str) -> anyhow::Result<Vec<(&'static str, String)>> {
     let [default, paper] = crate::figures::SETS.map(|s| section(report, s.title));
     let (default, paper) = (default?, paper?);
@@ -72,7 +74,8 @@ pub(super) fn results_blocks(report: &str) -> anyhow::Result<Vec<(&'static str, 
             d[0], d[3], d[1], d[4], p[1], p[4]
         );
     }
-    let claimed = "### The paper's claims";
+    let claimed = format!("### {}", crate::figures::SET_CLAIMS);
+    let claimed = claimed.as_str();
     let (cd, cp) = (table_after(default, claimed)?, table_after(paper, claimed)?);
     let mut claims = String::from(
         "| figure | claim | default gait: measured | verdict | paper's timing: verdict |\n|---|---|---|---|---|\n",
@@ -100,11 +103,26 @@ pub(super) fn results_blocks(report: &str) -> anyhow::Result<Vec<(&'static str, 
             let _ = writeln!(default_walk, "|{}", "---|".repeat(row.len()));
         }
     }
-    Ok(vec![
+    let mut blocks = vec![
         ("tracking", tracking),
         ("claims", claims),
         ("default", default_walk),
-    ])
+    ];
+    let own = format!("### {}", crate::figures::OWN_CLAIMS);
+    for fig in crate::figures::FIGURES
+        .iter()
+        .filter(|f| f.sets == crate::figures::Sets::DefaultOnly)
+    {
+        let part = section(report, &fig.part_title())?;
+        let rows = table_after(part, &own)?;
+        let mut block = String::from("| claim | rule | measured | verdict |\n|---|---|---|---|\n");
+        // Columns: figure, claim, rule, measured, verdict.
+        for r in &rows[1..] {
+            let _ = writeln!(block, "| {} | {} | {} | {} |", r[1], r[2], r[3], r[4]);
+        }
+        blocks.push((fig.name, block));
+    }
+    Ok(blocks)
 }
 
 /// `doc` with each block `<!-- golden:NAME -->` ... `<!-- /golden -->` replaced by the

@@ -27,7 +27,20 @@ pub(crate) fn groups(rows: &[Row]) -> Vec<(String, Vec<&Row>)> {
     out
 }
 
-/// Axis text for the swept parameters of `rows`: their names and unit.
+/// The unit of a swept name: [rad] for the slopes (`q_b`, `q_f`, the terrain's `slope`), [m]
+/// for the heights and lengths (`H_*`, `L_*`, the terrain's `rise`), None otherwise.
+fn unit_of(name: &str) -> Option<&'static str> {
+    if name.starts_with('q') || name == "slope" {
+        Some("rad")
+    } else if name.starts_with('H') || name.starts_with('L') || name == "rise" {
+        Some("m")
+    } else {
+        None
+    }
+}
+
+/// Axis text for the swept parameters of `rows`: their names and unit ("q_b, q_f [rad]"), or
+/// each name with its own when they differ ("rise [m] / slope [rad]").
 pub(crate) fn swept_axis(rows: &[Row]) -> String {
     let all: Vec<&Row> = rows.iter().collect();
     let mut names = rows::varying_names(&all);
@@ -37,17 +50,19 @@ pub(crate) fn swept_axis(rows: &[Row]) -> String {
             .map(|r| r.swept.iter().map(|(n, _)| n.clone()).collect())
             .unwrap_or_default();
     }
-    let unit = if names.iter().all(|n| n.starts_with('q')) {
-        "rad"
-    } else if names
-        .iter()
-        .all(|n| n.starts_with('H') || n.starts_with('L'))
-    {
-        "m"
-    } else {
-        "m or rad"
-    };
-    format!("{} [{unit}]", names.join(", "))
+    let units: Vec<Option<&str>> = names.iter().map(|n| unit_of(n)).collect();
+    match units.first() {
+        Some(Some(u)) if units.iter().all(|x| x == &Some(*u)) => {
+            format!("{} [{u}]", names.join(", "))
+        }
+        _ if units.iter().all(Option::is_some) && !names.is_empty() => names
+            .iter()
+            .zip(&units)
+            .map(|(n, u)| format!("{n} [{}]", u.unwrap_or("?")))
+            .collect::<Vec<_>>()
+            .join(" / "),
+        _ => format!("{} [m or rad]", names.join(", ")),
+    }
 }
 
 /// Upper end of a value axis: 10 % above the largest finite value (1 if there is none).

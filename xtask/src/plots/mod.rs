@@ -111,4 +111,32 @@ mod tests {
         assert_eq!(swept_axis(&one), "H_ao [m]");
         let _ = std::fs::remove_dir_all(&dir);
     }
+
+    #[test]
+    fn swept_axis_names_each_unit() {
+        let with = |swept: &[(&str, f64)]| {
+            let mut r = row("a", 0.15, true);
+            r.swept = swept.iter().map(|(n, v)| (n.to_string(), *v)).collect();
+            r
+        };
+        let slopes = [
+            with(&[("q_b", 0.1), ("q_f", 0.1)]),
+            with(&[("q_b", 0.2), ("q_f", 0.3)]),
+        ];
+        assert_eq!(swept_axis(&slopes), "q_b, q_f [rad]");
+        let hips = [
+            with(&[("H_hmax", 0.7), ("H_hmin", 0.66)]),
+            with(&[("H_hmax", 0.8), ("H_hmin", 0.76)]),
+        ];
+        assert_eq!(swept_axis(&hips), "H_hmax, H_hmin [m]");
+        let terrain = [
+            with(&[("rise", 0.0)]),
+            with(&[("rise", 0.15)]),
+            with(&[("slope", 0.0)]),
+            with(&[("slope", 0.1)]),
+        ];
+        assert_eq!(swept_axis(&terrain), "rise [m] / slope [rad]");
+        let other = [with(&[("D_s", 0.4)]), with(&[("D_s", 0.5)])];
+        assert_eq!(swept_axis(&other), "D_s [m or rad]");
+    }
 }

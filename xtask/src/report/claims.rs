@@ -1,5 +1,6 @@
-//! The paper's claims about Figs. 7-9, each judged by a stated rule on the rows, with an
-//! explanation from where the peaks sit when it does not hold.
+//! The paper's claims about Figs. 7-9, and issue 16's about the terrain figure, each judged by
+//! a stated rule on the rows, with an explanation from where the peaks sit when it does not
+//! hold.
 
 use std::fmt::Write as _;
 
@@ -375,6 +376,176 @@ fn fig9_claims(rows: &[Row], locate: &Locate<'_>) -> Vec<Claim> {
     claims
 }
 
+/// [m] The stair rise the terrain claims set against level ground: the stairs fixture's
+/// (`fixtures/walks/stairs_up.ron`, one of the terrain figure's rises).
+pub(crate) const STAIRS_RISE: f64 = 0.15;
+/// [rad] The ramp slope the terrain claim sets against level ground: the ramp fixture's 10
+/// degrees (`fixtures/walks/ramp_10deg.ron`, one of the terrain figure's slopes).
+pub(crate) const RAMP_SLOPE: f64 = 10.0_f64.to_radians();
+
+/// The row of `series` whose swept `name` is `value` (to 1e-12).
+fn row_at<'a>(rows: &'a [Row], series: &str, name: &str, value: f64) -> Option<&'a Row> {
+    rows.iter()
+        .find(|r| r.series == series && (r.value(name) - value).abs() <= 1e-12)
+}
+
+/// A terrain claim: climbing (series `series` at `name` = `at`, `at_text` with its unit)
+/// needs a larger knee peak
+/// `quantity` than level walking (the same series at `name` = 0), by more than
+/// [`CHANGE_PCT`]. Where it does not hold, `why` says by how much the knee's peak changes,
+/// what rises instead between the same two points, and where the knee's peaks sit.
+fn climb_claim(
+    rows: &[Row],
+    (series, name, at, at_text): (&str, &str, f64, &str),
+    quantity: usize,
+    claim: &str,
+    locate: &Locate<'_>,
+) -> Claim {
+    let what = format!("{} {}", JOINTS[1], QUANTITIES[quantity]);
+    let rule = format!(
+        "the knee's peak {} at {name} = {at_text} exceeds level walking's ({name} = 0, the same walk with the terrain removed) by more than {CHANGE_PCT} %",
+        QUANTITIES[quantity],
+    );
+    let (level, up) = (
+        row_at(rows, series, name, 0.0),
+        row_at(rows, series, name, at),
+    );
+    let trend = match (level, up) {
+        (Some(l), Some(u)) => Trend::of(&[l, u], |r| r.peak(quantity, 1)),
+        _ => None,
+    };
+    let (Some(t), Some(level), Some(up)) = (trend, level, up) else {
+        let state = |r: Option<&Row>, v: f64| match r {
+            None => format!("{name} = {} is not in the sweep", short(v)),
+            Some(r) if r.outcome.is_err() => format!("{name} = {} failed", short(v)),
+            Some(_) => format!("{name} = {} simulated", short(v)),
+        };
+        return Claim {
+            figure: "Terrain".into(),
+            claim: claim.into(),
+            rule,
+            measured: format!("{}; {}", state(level, 0.0), state(up, at)),
+            verdict: Verdict::Undetermined,
+            why: String::new(),
+        };
+    };
+    let measured = format!(
+        "{what} [{}]: level ({}) {} -> {} {} ({:+.1} %)",
+        UNITS[quantity],
+        swept_text(level),
+        short(t.first),
+        swept_text(up),
+        short(t.last),
+        t.change_pct
+    );
+    let verdict = if t.change_pct > CHANGE_PCT {
+        Verdict::Holds
+    } else {
+        Verdict::Fails
+    };
+    let mut why = String::new();
+    if verdict == Verdict::Fails {
+        let (a, b) = (short(t.last), short(t.first));
+        let unit = UNITS[quantity];
+        if t.change_pct.abs() <= CHANGE_PCT {
+            let _ = write!(
+                why,
+                "at {} the knee's peak {} is level walking's within {:.1} % ({a} against {b} {unit})",
+                swept_text(up),
+                QUANTITIES[quantity],
+                t.change_pct.abs()
+            );
+        } else {
+            let _ = write!(
+                why,
+                "at {} the knee's peak {} is {:.1} % below level walking's ({a} against {b} {unit})",
+                swept_text(up),
+                QUANTITIES[quantity],
+                -t.change_pct
+            );
+        }
+        let rising: Vec<String> = [1, 0, 2]
+            .into_iter()
+            .flat_map(|joint| (0..3).map(move |q| (q, joint)))
+            .filter(|&(q, joint)| (q, joint) != (quantity, 1))
+            .filter_map(|(q, joint)| {
+                let t = Trend::of(&[level, up], |r| r.peak(q, joint))?;
+                (t.change_pct > CHANGE_PCT).then(|| {
+                    format!(
+                        "{} {} -> {} {} ({:+.1} %)",
+                        spec_name(q, joint),
+                        short(t.first),
+                        short(t.last),
+                        UNITS[q],
+                        t.change_pct
+                    )
+                })
+            })
+            .collect();
+        if rising.is_empty() {
+            let _ = write!(
+                why,
+                "; no other peak rises by more than {CHANGE_PCT} % between the two"
+            );
+        } else {
+            let _ = write!(
+                why,
+                "; what rises by more than {CHANGE_PCT} % instead: {}",
+                rising.join(", ")
+            );
+        }
+        let _ = write!(why, ". {}", peak_story([level, up], quantity, 1, locate));
+    }
+    Claim {
+        figure: "Terrain".into(),
+        claim: claim.into(),
+        rule,
+        measured,
+        verdict,
+        why,
+    }
+}
+
+/// Issue 16's claim about the terrain figure, split into what can be judged apart: climbing
+/// the stairs fixture needs more knee power, and more knee torque, than the same walk on
+/// level ground; climbing the ramp fixture needs more knee power.
+fn terrain_claims(rows: &[Row], locate: &Locate<'_>) -> Vec<Claim> {
+    let rise = format!("{} m", short(STAIRS_RISE));
+    let slope = format!(
+        "{} rad ({} degrees)",
+        short(RAMP_SLOPE),
+        short(RAMP_SLOPE.to_degrees())
+    );
+    let stairs = ("stairs", "rise", STAIRS_RISE, rise.as_str());
+    let ramp = ("ramp", "slope", RAMP_SLOPE, slope.as_str());
+    vec![
+        climb_claim(
+            rows,
+            stairs,
+            2,
+            &format!("climbing stairs ({rise} rise) needs more knee power than level walking"),
+            locate,
+        ),
+        climb_claim(
+            rows,
+            stairs,
+            0,
+            &format!("climbing stairs ({rise} rise) needs more knee torque than level walking"),
+            locate,
+        ),
+        climb_claim(
+            rows,
+            ramp,
+            2,
+            &format!(
+                "climbing a {} degree ramp needs more knee power than level walking",
+                short(RAMP_SLOPE.to_degrees())
+            ),
+            locate,
+        ),
+    ]
+}
+
 /// The claims of the figures present.
 pub(crate) fn claims(figures: &[FigureRows<'_>], locate: &Locate<'_>) -> Vec<Claim> {
     let mut out = Vec::new();
@@ -383,6 +554,7 @@ pub(crate) fn claims(figures: &[FigureRows<'_>], locate: &Locate<'_>) -> Vec<Cla
             "fig7" => fig7_claims(f.rows, locate),
             "fig8" => fig8_claims(f.rows, locate),
             "fig9" => fig9_claims(f.rows, locate),
+            "terrain" => terrain_claims(f.rows, locate),
             _ => Vec::new(),
         });
     }
@@ -442,6 +614,7 @@ mod tests {
             &[SetReport {
                 title: "default gait",
                 suffix: "",
+                claims_heading: "The paper's claims",
                 figures: vec![FigureRows {
                     name: "fig7",
                     rows: &rows,
@@ -492,5 +665,141 @@ mod tests {
             c[2].why
         );
         assert_eq!(equal_slopes(&rows, "fixed").len(), 0);
+    }
+    /// A terrain row: `series` at swept `name` = `value`, its knee's peak torque, speed and
+    /// power and its hip's peak torque set (the other peaks as [`row`]'s with k = 1).
+    fn climb_row(series: &str, name: &str, value: f64, knee: [f64; 3], hip_torque: f64) -> Row {
+        let mut r = row(
+            series,
+            "fixed",
+            &[(name, value)],
+            [0.15, 0.78, 0.74, 0.2, 0.1],
+            1.0,
+        );
+        if let Ok(m) = &mut r.outcome {
+            for (q, v) in knee.into_iter().enumerate() {
+                m.peaks[q][1] = v;
+            }
+            m.peaks[0][0] = hip_torque;
+        }
+        r
+    }
+
+    #[test]
+    fn terrain_rules_set_the_fixtures_against_level_ground() {
+        let rows = [
+            climb_row("stairs", "rise", 0.0, [128.9, 2.2, 73.7], 64.0),
+            // Between the two: not what the claims compare.
+            climb_row("stairs", "rise", 0.03, [200.0, 9.0, 500.0], 90.0),
+            climb_row("stairs", "rise", STAIRS_RISE, [129.1, 5.1, 141.9], 75.1),
+            climb_row("ramp", "slope", 0.0, [122.6, 2.0, 66.7], 66.3),
+            climb_row("ramp", "slope", RAMP_SLOPE, [116.5, 2.5, 80.7], 48.6),
+        ];
+        let at = |_: &Row, _: usize, _: usize| Some("right knee, its stance leg".to_string());
+        let c = terrain_claims(&rows, &at);
+        assert_eq!(c.len(), 3);
+        assert_eq!(c[0].verdict, Verdict::Holds, "{c:?}");
+        assert_eq!(
+            c[0].measured,
+            "knee power [W]: level (rise = 0) 73.7 -> rise = 0.15 141.9 (+92.5 %)"
+        );
+        assert!(c[0].why.is_empty());
+        assert!(
+            c[0].rule.starts_with(
+                "the knee's peak power at rise = 0.15 m exceeds level walking's (rise = 0,"
+            ),
+            "{}",
+            c[0].rule
+        );
+        // +0.2 %: the torque claim does not hold, and the data say why.
+        assert_eq!(c[1].verdict, Verdict::Fails, "{c:?}");
+        assert!(
+            c[1].measured
+                .contains("128.9 -> rise = 0.15 129.1 (+0.2 %)")
+        );
+        let why = &c[1].why;
+        assert!(
+            why.starts_with(
+                "at rise = 0.15 the knee's peak torque is level walking's within 0.2 % \
+                 (129.1 against 128.9 N m)"
+            ),
+            "{why}"
+        );
+        assert!(
+            why.contains("knee speed 2.2 -> 5.1 rad/s (+131.8 %), knee power 73.7 -> 141.9 W")
+                && why.contains("hip torque 64 -> 75.1 N m (+17.3 %)"),
+            "{why}"
+        );
+        assert!(
+            !why.contains("ankle"),
+            "the ankle's peaks do not change: {why}"
+        );
+        assert!(why.contains("right knee, its stance leg"), "{why}");
+        assert_eq!(c[2].verdict, Verdict::Holds, "{c:?}");
+        assert_eq!(
+            c[2].claim,
+            "climbing a 10 degree ramp needs more knee power than level walking"
+        );
+        assert!(
+            c[2].rule.contains("slope = 0.175 rad (10 degrees)"),
+            "{}",
+            c[2].rule
+        );
+        assert!(
+            c[2].measured
+                .contains("level (slope = 0) 66.7 -> slope = 0.175 80.7")
+        );
+    }
+
+    #[test]
+    fn terrain_rule_needs_more_than_the_change_threshold() {
+        let judge = |torque: f64| {
+            let rows = [
+                climb_row("stairs", "rise", 0.0, [100.0, 2.0, 50.0], 60.0),
+                climb_row("stairs", "rise", STAIRS_RISE, [torque, 2.0, 50.0], 60.0),
+            ];
+            terrain_claims(&rows, &|_: &Row, _: usize, _: usize| None)[1].clone()
+        };
+        assert_eq!(judge(105.1).verdict, Verdict::Holds);
+        let c = judge(104.9);
+        assert_eq!(c.verdict, Verdict::Fails);
+        assert!(c.why.contains("within 4.9 %"), "{}", c.why);
+        assert!(c.why.contains("no other peak rises"), "{}", c.why);
+        let c = judge(92.0);
+        assert_eq!(c.verdict, Verdict::Fails);
+        assert!(
+            c.why.contains("is 8.0 % below level walking's"),
+            "{}",
+            c.why
+        );
+    }
+
+    #[test]
+    fn terrain_claims_without_both_points_are_undetermined() {
+        let none = |_: &Row, _: usize, _: usize| None;
+        // A run limited to the first two rises: no 0.15 m, no ramp.
+        let rows = [
+            climb_row("stairs", "rise", 0.0, [100.0, 2.0, 50.0], 60.0),
+            climb_row("stairs", "rise", 0.03, [100.0, 2.0, 50.0], 60.0),
+        ];
+        let c = terrain_claims(&rows, &none);
+        assert!(
+            c.iter().all(|c| c.verdict == Verdict::Undetermined),
+            "{c:?}"
+        );
+        assert_eq!(
+            c[0].measured,
+            "rise = 0 simulated; rise = 0.15 is not in the sweep"
+        );
+        let mut failed = climb_row("stairs", "rise", STAIRS_RISE, [1.0; 3], 1.0);
+        failed.outcome = Err("no feasible candidate".into());
+        let rows = [rows[0].clone(), failed];
+        let c = terrain_claims(&rows, &none);
+        assert_eq!(c[1].verdict, Verdict::Undetermined);
+        assert!(
+            c[1].measured.ends_with("rise = 0.15 failed"),
+            "{}",
+            c[1].measured
+        );
     }
 }

@@ -18,6 +18,8 @@ use crate::rows::{Row, short};
 
 use claims::Verdict;
 pub(crate) use claims::{Claim, claims};
+#[cfg(test)]
+pub(crate) use claims::{RAMP_SLOPE, STAIRS_RISE};
 use trends::{CHANGE_PCT, SAME_PCT, trends};
 use walked::{default_walk_table, walked_table};
 
@@ -32,7 +34,7 @@ pub(crate) struct FigureRows<'a> {
 
 fn sorted_by<'a>(rows: impl Iterator<Item = &'a Row>, key: &str) -> Vec<&'a Row> {
     let mut v: Vec<&Row> = rows.collect();
-    v.sort_by(|a, b| a.param(key).total_cmp(&b.param(key)));
+    v.sort_by(|a, b| a.value(key).total_cmp(&b.value(key)));
     v
 }
 
@@ -45,13 +47,16 @@ fn swept_text(row: &Row) -> String {
         .join(", ")
 }
 
-/// One gait set's part of the report: its rows per figure and its claims.
+/// One part of the report (a gait set's figures, or a figure of its own): its rows per
+/// figure and its claims.
 #[derive(Debug, Clone)]
 pub(crate) struct SetReport<'a> {
     /// Heading, e.g. "default gait (sequential heel-toe, pivot-aware margin)".
     pub(crate) title: &'a str,
     /// The suffix of its files (`""`, `"_paper"`).
     pub(crate) suffix: &'a str,
+    /// The heading of its claims table ("The paper's claims").
+    pub(crate) claims_heading: &'a str,
     /// Its figures' rows.
     pub(crate) figures: Vec<FigureRows<'a>>,
     /// Its claims.
@@ -98,7 +103,7 @@ fn claims_table(s: &mut String, claims: &[Claim]) {
     let _ = writeln!(s);
 }
 
-/// The Markdown report: per gait set the claims, whether the simulation walked the plan
+/// The Markdown report: per part (gait set, or a figure of its own) the claims, whether the simulation walked the plan
 /// and the trends of every specification.
 pub(crate) fn markdown(
     sets: &[SetReport<'_>],
@@ -138,7 +143,7 @@ pub(crate) fn markdown(
             .map(|f| format!("`{}{}.csv`", f.name, set.suffix))
             .collect();
         let _ = writeln!(s, "## {} ({})\n", set.title, files.join(", "));
-        let _ = writeln!(s, "### The paper's claims\n");
+        let _ = writeln!(s, "### {}\n", set.claims_heading);
         claims_table(&mut s, set.claims);
         let _ = writeln!(s, "### Did the simulated robot walk the plan?\n");
         walked_table(&mut s, set);
