@@ -111,8 +111,10 @@ pub(super) fn stairs_at(stairs: &WalkParams, rise: f64) -> anyhow::Result<WalkPa
         bail!("{STAIRS_WALK}: terrain is empty: the stairs need at least one riser");
     };
     let h1 = first.height;
-    if !(h1 > 0.0) {
-        bail!("{STAIRS_WALK}: terrain[0].height is {h1} m: the first riser must be above 0 m");
+    if !(h1.is_finite() && h1 > 0.0) {
+        bail!(
+            "{STAIRS_WALK}: terrain[0].height is {h1} m: the first riser must be finite and above 0 m"
+        );
     }
     for (k, p) in pieces.iter().enumerate() {
         if p.slope != 0.0 {
