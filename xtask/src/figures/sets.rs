@@ -57,6 +57,11 @@ impl Figure {
             Sets::DefaultOnly => *set == SETS[0],
         }
     }
+
+    /// The title of the report's part of a [`Sets::DefaultOnly`] figure.
+    pub(crate) fn part_title(&self) -> String {
+        format!("{}, default gait", self.title)
+    }
 }
 
 /// The figures, in order: the paper's Figs. 7-9 from their sweep files, then the terrain
@@ -189,13 +194,6 @@ pub(super) struct Part<'f> {
 pub(crate) const SET_CLAIMS: &str = "The paper's claims";
 /// The heading of the claims of a default-only figure's part.
 pub(crate) const OWN_CLAIMS: &str = "The claims";
-
-impl Figure {
-    /// The title of the report's part of a [`Sets::DefaultOnly`] figure.
-    pub(crate) fn part_title(&self) -> String {
-        format!("{}, default gait", self.title)
-    }
-}
 
 /// The report's parts: per gait set (in [`SETS`] order) the figures every set runs, so the
 /// two timings' parts compare like with like; then one part per figure that only the
