@@ -65,7 +65,7 @@ impl Figure {
 }
 
 /// The figures, in order: the paper's Figs. 7-9 from their sweep files, then the terrain
-/// figure (issue 16: peak specifications against stair rise and ramp slope, default gait only,
+/// figure (issue 16: peak specifications against stair rise, stair drop and ramp slope, default gait only,
 /// no dense sweep).
 pub(crate) const FIGURES: [Figure; 4] = [
     Figure {
@@ -97,12 +97,12 @@ pub(crate) const FIGURES: [Figure; 4] = [
     },
     Figure {
         name: "terrain",
-        title: "Terrain: stair rise and ramp slope",
+        title: "Terrain: stair rise, stair drop, ramp slope",
         source: Source::Terrain,
         sets: Sets::DefaultOnly,
         dense: false,
         hip_column: false,
-        swept_columns: &["rise", "slope"],
+        swept_columns: &["rise", "drop", "slope"],
     },
 ];
 

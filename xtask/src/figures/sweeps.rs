@@ -88,6 +88,12 @@ pub(crate) const RAMP_WALK: &str = "fixtures/walks/ramp_10deg.ron";
 /// [m] The terrain figure's stair rises (series `stairs`, swept name `rise`): riser k of
 /// [`STAIRS_WALK`] at k times the rise. 0 is that walk on level ground, 0.15 m the fixture.
 pub(crate) const STAIR_RISES: [f64; 7] = [0.0, 0.03, 0.06, 0.09, 0.12, 0.15, 0.18];
+/// The descending stairs fixture of the terrain figure, from the workspace root.
+pub(crate) const STAIRS_DOWN_WALK: &str = "fixtures/walks/stairs_down.ron";
+/// [m] The terrain figure's stair drops (series `stairs down`, swept name `drop`): riser k of
+/// [`STAIRS_DOWN_WALK`] at k times the drop below the start. 0 is that walk on level ground,
+/// 0.15 m the fixture (at 0.18 m its plan's ZMP leaves the support).
+pub(crate) const STAIR_DROPS: [f64; 6] = [0.0, 0.03, 0.06, 0.09, 0.12, 0.15];
 /// [deg] The terrain figure's ramp slopes (series `ramp`, swept name `slope`, in rad): the
 /// slope of [`RAMP_WALK`]'s one piece. 0 is that walk on level ground, 10 degrees the fixture.
 pub(crate) const RAMP_DEGREES: [f64; 6] = [0.0, 2.5, 5.0, 7.5, 10.0, 12.5];
@@ -100,33 +106,32 @@ fn read_walk(root: &Path, rel: &str) -> anyhow::Result<WalkParams> {
     WalkParams::from_ron_str(&text).map_err(|e| anyhow!("{}: {e}", path.display()))
 }
 
-/// The stairs walk with riser k at k `rise` [m]: its pieces' heights scaled by `rise` over
-/// its first riser's height (`rise` equal to that height gives the walk itself, bit for bit);
-/// at `rise` = 0 the walk on level ground (no terrain, not pieces of zero height). The walk
-/// must be a uniform staircase: level treads, piece k at k + 1 times the first riser's height
-/// (to 1e-12 m), which is positive.
-pub(super) fn stairs_at(stairs: &WalkParams, rise: f64) -> anyhow::Result<WalkParams> {
+/// The stairs walk `file` (for the messages) with riser k at k `rise` [m]: its pieces'
+/// heights scaled by `rise` over its first riser's height (`rise` equal to that height gives
+/// the walk itself, bit for bit); at `rise` = 0 the walk on level ground (no terrain, not
+/// pieces of zero height). The walk must be a uniform staircase: level treads, piece k at
+/// k + 1 times the first riser's height (to 1e-12 m), which is not 0 (positive going up,
+/// negative going down); `rise` has its sign, or is 0.
+pub(super) fn stairs_at(stairs: &WalkParams, file: &str, rise: f64) -> anyhow::Result<WalkParams> {
     let pieces = &stairs.terrain.pieces;
     let Some(first) = pieces.first() else {
-        bail!("{STAIRS_WALK}: terrain is empty: the stairs need at least one riser");
+        bail!("{file}: terrain is empty: the stairs need at least one riser");
     };
     let h1 = first.height;
-    if !(h1.is_finite() && h1 > 0.0) {
-        bail!(
-            "{STAIRS_WALK}: terrain[0].height is {h1} m: the first riser must be finite and above 0 m"
-        );
+    if !(h1.is_finite() && h1 != 0.0) {
+        bail!("{file}: terrain[0].height is {h1} m: the first riser must be finite and not 0 m");
     }
     for (k, p) in pieces.iter().enumerate() {
         if p.slope != 0.0 {
             bail!(
-                "{STAIRS_WALK}: terrain[{k}].slope is {} rad: the stairs' treads must be level (0)",
+                "{file}: terrain[{k}].slope is {} rad: the stairs' treads must be level (0)",
                 p.slope
             );
         }
         let want = (k + 1) as f64 * h1;
         if (p.height - want).abs() > 1e-12 {
             bail!(
-                "{STAIRS_WALK}: terrain[{k}].height is {} m: a uniform staircase has it at {} m \
+                "{file}: terrain[{k}].height is {} m: a uniform staircase has it at {} m \
                  ({} times the first riser's {} m)",
                 p.height,
                 short(want),
@@ -135,8 +140,13 @@ pub(super) fn stairs_at(stairs: &WalkParams, rise: f64) -> anyhow::Result<WalkPa
             );
         }
     }
-    if !(rise.is_finite() && rise >= 0.0) {
-        bail!("the stairs' rise is {rise} m: must be finite and at least 0 m");
+    let (up, range) = if h1 > 0.0 {
+        (rise >= 0.0, "at least 0 m (the stairs go up)")
+    } else {
+        (rise <= 0.0, "at most 0 m (the stairs go down)")
+    };
+    if !(rise.is_finite() && up) {
+        bail!("the stairs' rise is {rise} m: must be finite and {range}");
     }
     let mut walk = stairs.clone();
     if rise == 0.0 {
@@ -171,15 +181,26 @@ pub(super) fn ramp_at(ramp: &WalkParams, slope: f64) -> anyhow::Result<WalkParam
 
 /// The terrain figure's points (default gait only, fixed hip, no dense sweep): series
 /// `stairs`, [`STAIRS_WALK`] at each rise of [`STAIR_RISES`] ([`stairs_at`], swept name
-/// `rise` [m]), then series `ramp`, [`RAMP_WALK`] at each slope of [`RAMP_DEGREES`]
+/// `rise` [m]), series `stairs down`, [`STAIRS_DOWN_WALK`] at each drop of [`STAIR_DROPS`]
+/// (its rise the negative drop, swept name `drop` [m]), then series `ramp`, [`RAMP_WALK`] at each slope of [`RAMP_DEGREES`]
 /// ([`ramp_at`], swept name `slope` [rad]). The walks are validated when they run: an invalid
 /// one is its point's failure.
 pub(super) fn terrain_sweep(root: &Path, figure: &Figure, opts: &Options) -> anyhow::Result<Sweep> {
     let stairs = read_walk(root, STAIRS_WALK)?;
+    let down = read_walk(root, STAIRS_DOWN_WALK)?;
     let ramp = read_walk(root, RAMP_WALK)?;
     let mut built: Vec<(&str, &str, f64, WalkParams)> = Vec::new();
     for rise in STAIR_RISES {
-        built.push(("stairs", "rise", rise, stairs_at(&stairs, rise)?));
+        built.push((
+            "stairs",
+            "rise",
+            rise,
+            stairs_at(&stairs, STAIRS_WALK, rise)?,
+        ));
+    }
+    for drop in STAIR_DROPS {
+        let walk = stairs_at(&down, STAIRS_DOWN_WALK, -drop)?;
+        built.push(("stairs down", "drop", drop, walk));
     }
     for degrees in RAMP_DEGREES {
         let slope = degrees.to_radians();
@@ -211,11 +232,14 @@ pub(super) fn terrain_sweep(root: &Path, figure: &Figure, opts: &Options) -> any
         figure: *figure,
         name: figure.name.to_string(),
         source: format!(
-            "`{STAIRS_WALK}` with riser k at k rise, rise = {} m (series `stairs`), and \
+            "`{STAIRS_WALK}` with riser k at k rise, rise = {} m (series `stairs`), \
+             `{STAIRS_DOWN_WALK}` with riser k at k drop below the start, drop = {} m \
+             (series `stairs down`), and \
              `{RAMP_WALK}` with its one piece's slope at {} degrees (series `ramp`, swept as \
              `slope` [rad]); 0 is the walk with its terrain removed (level ground); built by \
              `terrain_sweep` in `xtask/src/figures/sweeps.rs`",
             list(&STAIR_RISES),
+            list(&STAIR_DROPS),
             list(&RAMP_DEGREES)
         ),
         points,
@@ -266,8 +290,8 @@ mod tests {
     fn stairs_scale_every_riser_and_level_ground_has_no_terrain() {
         let stairs = read_walk(&root(), STAIRS_WALK).unwrap();
         // The fixture's rise gives the fixture itself, bit for bit.
-        assert_eq!(stairs_at(&stairs, 0.15).unwrap(), stairs);
-        let low = stairs_at(&stairs, 0.03).unwrap();
+        assert_eq!(stairs_at(&stairs, STAIRS_WALK, 0.15).unwrap(), stairs);
+        let low = stairs_at(&stairs, STAIRS_WALK, 0.03).unwrap();
         assert_eq!(low.terrain.pieces.len(), 4);
         for (k, (p, q)) in low
             .terrain
@@ -286,7 +310,7 @@ mod tests {
         let mut rest_low = low.clone();
         rest_low.terrain = stairs.terrain.clone();
         assert_eq!(rest_low, stairs, "only the heights change");
-        let level = stairs_at(&stairs, 0.0).unwrap();
+        let level = stairs_at(&stairs, STAIRS_WALK, 0.0).unwrap();
         assert!(level.terrain.pieces.is_empty() && level.terrain.is_level());
         let mut want = stairs.clone();
         want.terrain = Default::default();
@@ -294,16 +318,23 @@ mod tests {
         // Not a uniform staircase: the field, the value and the rule.
         let mut odd = stairs.clone();
         odd.terrain.pieces[2].height = 0.5;
-        let msg = format!("{:#}", stairs_at(&odd, 0.03).unwrap_err());
+        let msg = format!("{:#}", stairs_at(&odd, STAIRS_WALK, 0.03).unwrap_err());
         assert!(
             msg.contains("terrain[2].height is 0.5 m") && msg.contains("0.45"),
             "{msg}"
         );
-        let msg = format!("{:#}", stairs_at(&stairs, -0.1).unwrap_err());
+        let msg = format!("{:#}", stairs_at(&stairs, STAIRS_WALK, -0.1).unwrap_err());
         assert!(
             msg.contains("-0.1 m") && msg.contains("at least 0"),
             "{msg}"
         );
+        // Going down: the fixture at its own rise, scaled the same way; a rise up is refused.
+        let down = read_walk(&root(), STAIRS_DOWN_WALK).unwrap();
+        assert_eq!(stairs_at(&down, STAIRS_DOWN_WALK, -0.15).unwrap(), down);
+        let shallow = stairs_at(&down, STAIRS_DOWN_WALK, -0.06).unwrap();
+        assert!((shallow.terrain.pieces[3].height + 0.24).abs() < 1e-15);
+        let msg = format!("{:#}", stairs_at(&down, STAIRS_DOWN_WALK, 0.1).unwrap_err());
+        assert!(msg.contains("at most 0"), "{msg}");
     }
 
     #[test]
@@ -343,14 +374,16 @@ mod tests {
             progress: false,
         };
         let sw = terrain_sweep(&root(), &terrain_figure(), &opts).unwrap();
-        assert_eq!(sw.points.len(), 13);
+        assert_eq!(sw.points.len(), 19);
         assert!(sw.dense.is_empty(), "no dense sweep, even with --dense");
         for (i, p) in sw.points.iter().enumerate() {
             assert_eq!(p.index, i);
             let (series, name, value, k) = if i < 7 {
                 ("stairs", "rise", STAIR_RISES[i], i)
+            } else if i < 13 {
+                ("stairs down", "drop", STAIR_DROPS[i - 7], i - 7)
             } else {
-                ("ramp", "slope", RAMP_DEGREES[i - 7].to_radians(), i - 7)
+                ("ramp", "slope", RAMP_DEGREES[i - 13].to_radians(), i - 13)
             };
             assert_eq!(p.series, series);
             assert_eq!(p.point, k);
@@ -361,6 +394,10 @@ mod tests {
         assert!(
             sw.source
                 .contains("0, 0.03, 0.06, 0.09, 0.12, 0.15, 0.18 m")
+        );
+        assert!(
+            sw.source
+                .contains("drop = 0, 0.03, 0.06, 0.09, 0.12, 0.15 m")
         );
         assert!(sw.source.contains("0, 2.5, 5, 7.5, 10, 12.5 degrees"));
         let limited = terrain_sweep(

@@ -32,7 +32,7 @@ pub(crate) fn groups(rows: &[Row]) -> Vec<(String, Vec<&Row>)> {
 fn unit_of(name: &str) -> Option<&'static str> {
     if name.starts_with('q') || name == "slope" {
         Some("rad")
-    } else if name.starts_with('H') || name.starts_with('L') || name == "rise" {
+    } else if name.starts_with('H') || name.starts_with('L') || name == "rise" || name == "drop" {
         Some("m")
     } else {
         None
