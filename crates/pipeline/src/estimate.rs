@@ -100,6 +100,8 @@ fn estimate_in(
         .map_err(PipelineError::dynamics(Stage::Estimate))?;
     let settings = ReferenceSettings {
         compensate: false,
+        // Evaluated once per sample: a table would cost more than it saves.
+        table_step: 0.0,
         ..inputs.reference
     };
     let reference = GroundReference::new(&ws.model, &mut ws.data, &ws.ground, pattern, &settings)

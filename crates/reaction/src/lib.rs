@@ -33,6 +33,7 @@ mod distribute;
 mod error;
 mod reference;
 mod schedule;
+mod table;
 
 pub use distribute::{Reaction, distribute};
 pub use error::ReactionError;
@@ -40,3 +41,4 @@ pub use reference::{
     GroundReference, ReferenceSettings, ReferenceState, planned_schedule, touching,
 };
 pub use schedule::{ContactSchedule, POINTS};
+pub use table::ReferenceTable;

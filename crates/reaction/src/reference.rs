@@ -25,6 +25,7 @@ use walkspec_spline::UniformBSpline;
 use crate::ReactionError;
 use crate::distribute::{Reaction, distribute};
 use crate::schedule::{ContactSchedule, POINTS};
+use crate::table::ReferenceTable;
 
 /// Settings of a [`GroundReference`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,6 +56,11 @@ pub struct ReferenceSettings {
     /// Whether the feet are lowered by the ground's penetration (default `true`); `false`
     /// gives the pattern's own joint motion (for comparison).
     pub compensate: bool,
+    /// [s] Grid step of the tabulated reference ([`crate::ReferenceTable`]: the exact
+    /// reference at `k table_step`, quintic Hermite between), `0` or in `[1e-5, 5e-3]`;
+    /// `0` evaluates the pattern, the corrections and the legs' inverse kinematics at every
+    /// call (default 0).
+    pub table_step: f64,
 }
 
 impl Default for ReferenceSettings {
@@ -66,6 +72,7 @@ impl Default for ReferenceSettings {
             rate: 500.0,
             smoothing: 0.005,
             compensate: true,
+            table_step: 0.0,
         }
     }
 }
@@ -109,6 +116,15 @@ impl ReferenceSettings {
                 format!("finite and in [2 / rate = {min}, 0.1] s"),
             ));
         }
+        if !(self.table_step == 0.0
+            || (self.table_step.is_finite() && (1e-5..=5e-3).contains(&self.table_step)))
+        {
+            return Err(ReactionError::invalid(
+                "table_step",
+                self.table_step,
+                "0 (exact) or finite and in [1e-5, 5e-3] s",
+            ));
+        }
         Ok(())
     }
 }
@@ -137,6 +153,8 @@ pub struct GroundReference {
     deepest: f64,
     /// [-] The ground law's exponent at rest (the sharing rule's springs).
     exponent: f64,
+    /// The tabulated reference over the walk (`settings.table_step > 0`).
+    table: Option<ReferenceTable>,
 }
 
 /// World offset `R(th) p` [m] of a foot-frame point `p`.
@@ -202,8 +220,10 @@ impl GroundReference {
             corrections: None,
             deepest: 0.0,
             exponent,
+            table: None,
         };
         if !settings.compensate {
+            reference.tabulate(settings.table_step);
             return Ok(reference);
         }
         let duration = pattern.duration();
@@ -312,7 +332,20 @@ impl GroundReference {
             .collect::<Result<Vec<_>, _>>()?;
         reference.corrections = Some(splines);
         reference.deepest = deepest;
+        reference.tabulate(settings.table_step);
         Ok(reference)
+    }
+
+    /// Builds the table of the exact reference with grid step `step` [s] over the walk
+    /// (none for `step == 0`).
+    fn tabulate(&mut self, step: f64) {
+        self.table = (step > 0.0)
+            .then(|| ReferenceTable::build(step, self.pattern.duration(), |t| self.eval_exact(t)));
+    }
+
+    /// The tabulated reference, if the settings asked for one.
+    pub fn table(&self) -> Option<&ReferenceTable> {
+        self.table.as_ref()
     }
 
     /// The pattern the reference follows.
@@ -385,10 +418,20 @@ impl GroundReference {
         out
     }
 
-    /// The reference state at `t` [s]: the planned hip and the joints by the legs' inverse
-    /// kinematics to the lowered ankles. A leg that cannot reach its lowered ankle (a knee
-    /// within the penetration of straight) is pulled to just within reach.
+    /// The reference state at `t` [s]: the table's interpolation where there is a table
+    /// (`settings.table_step > 0`, within its span), else [`GroundReference::eval_exact`].
+    #[inline]
     pub fn eval(&self, t: f64) -> ReferenceState {
+        match self.table.as_ref().and_then(|tab| tab.eval(t)) {
+            Some(s) => s,
+            None => self.eval_exact(t),
+        }
+    }
+
+    /// The exact reference state at `t` [s]: the planned hip and the joints by the legs'
+    /// inverse kinematics to the lowered ankles. A leg that cannot reach its lowered ankle (a
+    /// knee within the penetration of straight) is pulled to just within reach.
+    pub fn eval_exact(&self, t: f64) -> ReferenceState {
         let body = self.pattern.body(t);
         let ankles = self.lowered(t, body.ankles);
         let biped = self.pattern.biped();

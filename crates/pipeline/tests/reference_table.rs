@@ -1,0 +1,219 @@
+//! The tabulated joint reference (`ReferenceSettings::table_step`, quintic Hermite between
+//! exact nodes) against the exact one on the default walk: its interpolation error on a
+//! dense set of times, exactness at the nodes, and (ignored, `--release --nocapture`) the
+//! change of every spec and WALKED figure next to the integrator's own error against a
+//! tight-tolerance simulation (Dormand-Prince rtol 1e-10, as `sim_accuracy`), for the table
+//! in docs/performance.md.
+
+use std::time::Instant;
+
+use walkspec_dynamics::SimParams;
+use walkspec_pipeline::{Inputs, Results, WALKED, run, walked_values};
+use walkspec_reaction::GroundReference;
+
+fn reference_with(inputs: &Inputs, step: f64) -> GroundReference {
+    let pattern = walkspec_gait::plan(&inputs.robot, &inputs.walk).expect("plans");
+    let model = walkspec_dynamics::Model::new(&inputs.robot);
+    let mut data = walkspec_dynamics::Data::new(&model);
+    let settings = walkspec_reaction::ReferenceSettings {
+        table_step: step,
+        ..inputs.reference
+    };
+    GroundReference::new(&model, &mut data, &inputs.ground, &pattern, &settings).expect("ref")
+}
+
+/// Largest (q, v, a) errors [rad, rad/s, rad/s^2] of the table's joints against the exact
+/// reference over `n` times spread over the walk (off the nodes).
+fn table_error(r: &GroundReference, n: usize) -> [f64; 3] {
+    let d = r.pattern().duration();
+    let mut e = [0.0_f64; 3];
+    for j in 0..n {
+        let t = d * (j as f64 + 0.5) / n as f64;
+        let (s, x) = (r.eval(t), r.eval_exact(t));
+        for i in 3..9 {
+            e[0] = e[0].max((s.q[i] - x.q[i]).abs());
+            e[1] = e[1].max((s.v[i] - x.v[i]).abs());
+            e[2] = e[2].max((s.a[i] - x.a[i]).abs());
+        }
+    }
+    e
+}
+
+/// At every node the table is the exact reference to rounding; between nodes its joints are
+/// within bounds set by the grid step: the reference is C2 but its jerk jumps at the
+/// pattern's spline knots (the swing ankle's jerk jumps by up to ~6e4 rad/s^3, e.g. from
+/// -3.6e4 to +2.0e4 rad/s^3 at t = 3.4175 s) and at the ankle corrections' B-spline knots;
+/// a jump `J` inside a cell leaves an acceleration error of about `J h / 20` (3 rad/s^2 at
+/// h = 1 ms, measured 2.9 over 2e5 times, 1.3 over the 2e4 here), a rate error `~J h^2 / 50`
+/// and a position error `~J h^3 / 500`: the bounds 2e-7 rad, 1e-3 rad/s and 4 rad/s^2. A
+/// step of a quarter of that shrinks the acceleration's error at least twice (first order
+/// in h: the jumps dominate; smooth stretches are `O(h^4)`).
+#[test]
+fn the_table_is_exact_at_nodes_and_close_between() {
+    let inputs = Inputs::huang1999();
+    let r = reference_with(&inputs, 1e-3);
+    let table = r.table().expect("a table");
+    assert!(table.end() >= r.pattern().duration());
+    for k in (0..(r.pattern().duration() / 1e-3) as usize).step_by(7) {
+        let t = k as f64 * 1e-3;
+        let (s, x) = (r.eval(t), r.eval_exact(t));
+        for i in 0..9 {
+            assert!((s.q[i] - x.q[i]).abs() <= 1e-15 * x.q[i].abs().max(1.0), "q {t} {i}");
+            assert!((s.v[i] - x.v[i]).abs() <= 1e-12 * x.v[i].abs().max(1.0), "v {t} {i}");
+            assert!((s.a[i] - x.a[i]).abs() <= 1e-9 * x.a[i].abs().max(1.0), "a {t} {i}");
+        }
+    }
+    let e1 = table_error(&r, 20_011);
+    assert!(e1[0] < 2e-7 && e1[1] < 1e-3 && e1[2] < 4.0, "h = 1 ms: {e1:?}");
+    let e4 = table_error(&reference_with(&inputs, 2.5e-4), 20_011);
+    assert!(e4[2] < 0.5 * e1[2], "h = 0.25 ms: {e4:?} vs {e1:?}");
+    // Outside the walk the reference is the exact one (at rest).
+    let d = r.pattern().duration();
+    for t in [-0.01, table.end() + 1e-3] {
+        assert_eq!(r.eval(t), r.eval_exact(t), "{t} of {d}");
+    }
+}
+
+/// Without compensation (the pattern's own joint motion), the table follows the pattern's
+/// joints to the same bounds: no ground correction is involved, so the table is a pure
+/// interpolation of the pattern.
+#[test]
+fn without_compensation_the_table_follows_the_pattern() {
+    let mut inputs = Inputs::huang1999();
+    inputs.reference.compensate = false;
+    let r = reference_with(&inputs, 1e-3);
+    let e = table_error(&r, 10_007);
+    assert!(e[0] < 2e-7 && e[1] < 1e-3 && e[2] < 4.0, "{e:?}");
+    let d = r.pattern().duration();
+    for j in 0..997 {
+        let t = d * j as f64 / 997.0;
+        let (s, p) = (r.eval_exact(t), r.pattern().eval(t));
+        for i in 3..9 {
+            assert!((s.q[i] - p.q[i]).abs() < 1e-12, "{t} {i}");
+        }
+    }
+}
+
+fn figures(r: &Results) -> Vec<(String, f64)> {
+    let mut out = Vec::new();
+    for (w, specs) in [("steady", &r.specs.steady), ("whole", &r.specs.whole)] {
+        for (j, s) in specs.iter().enumerate() {
+            out.push((format!("{w} j{j} peak torque"), s.peak_torque.value));
+            out.push((format!("{w} j{j} peak speed"), s.peak_speed.value));
+            out.push((format!("{w} j{j} peak power"), s.peak_power.value));
+            out.push((format!("{w} j{j} rms torque"), s.rms_torque));
+        }
+    }
+    for (f, v) in WALKED.iter().zip(walked_values(&r.base_deviation, &r.tracking)) {
+        out.push((format!("WALKED {}", f.name), v));
+    }
+    out
+}
+
+/// (largest relative change of a spec figure and its name, of a WALKED figure and its name,
+/// largest and rms torque difference [N m]) between two runs.
+fn compare(a: &Results, b: &Results) -> (f64, String, f64, String, f64, f64) {
+    let (fa, fb) = (figures(a), figures(b));
+    let (mut spec, mut sname, mut walked, mut wname) = (0.0_f64, String::new(), 0.0, String::new());
+    for ((name, x), (_, y)) in fa.iter().zip(&fb) {
+        let rel = (x - y).abs() / x.abs().max(1e-300);
+        if name.starts_with("WALKED") {
+            if rel > walked {
+                (walked, wname) = (rel, name.clone());
+            }
+        } else if rel > spec {
+            (spec, sname) = (rel, name.clone());
+        }
+    }
+    let (ta, tb) = (&a.simulation.tau, &b.simulation.tau);
+    let n = ta.len().min(tb.len());
+    let (mut max, mut sum) = (0.0_f64, 0.0);
+    for k in 0..n {
+        for j in 0..6 {
+            let e = ta[k][j] - tb[k][j];
+            max = max.max(e.abs());
+            sum += e * e;
+        }
+    }
+    (spec, sname, walked, wname, max, (sum / (6 * n) as f64).sqrt())
+}
+
+fn timed_run(inputs: &Inputs) -> (Results, f64) {
+    let t0 = Instant::now();
+    let r = run(inputs).expect("runs");
+    (r, t0.elapsed().as_secs_f64() * 1e3)
+}
+
+/// The table of docs/performance.md (release, `--ignored --nocapture`).
+#[test]
+#[ignore = "measurement: cargo test --release -p walkspec-pipeline --test reference_table -- --ignored --nocapture"]
+fn tabulated_against_exact_and_tight_reference() {
+    let default = Inputs::huang1999();
+    let mut paper = Inputs::huang1999();
+    paper.walk = paper.walk.paper_timing();
+    for (walk, inputs) in [("default", default), ("paper timing", paper)] {
+        let mut tight = inputs.clone();
+        tight.sim = SimParams {
+            rtol: 1e-10,
+            atol: 1e-12,
+            dt_min: 1e-13,
+            ..inputs.sim
+        };
+        let (reference, ms) = timed_run(&tight);
+        println!(
+            "{walk}: tight reference (exact reference, rtol 1e-10): {} RHS, {ms:.0} ms",
+            reference.simulation.stats.rhs_evals
+        );
+        let (exact, ms) = timed_run(&inputs);
+        let (s, sn, w, wn, max, rms) = compare(&exact, &reference);
+        println!(
+            "| {walk} | exact | vs tight | {s:.2e} ({sn}) | {w:.2e} ({wn}) | {max:.3e} | {rms:.3e} | {} | {ms:.0} |",
+            exact.simulation.stats.rhs_evals
+        );
+        for step in [1e-3, 5e-4, 2.5e-4] {
+            let mut tab = inputs.clone();
+            tab.reference.table_step = step;
+            let (r, ms) = timed_run(&tab);
+            let (s, sn, w, wn, max, rms) = compare(&r, &exact);
+            println!(
+                "| {walk} | table {step:.2e} | vs exact | {s:.2e} ({sn}) | {w:.2e} ({wn}) | {max:.3e} | {rms:.3e} | {} | {ms:.0} |",
+                r.simulation.stats.rhs_evals
+            );
+            let (s, sn, w, wn, max, rms) = compare(&r, &reference);
+            println!(
+                "| {walk} | table {step:.2e} | vs tight | {s:.2e} ({sn}) | {w:.2e} ({wn}) | {max:.3e} | {rms:.3e} | | |"
+            );
+            let e = table_error(&r.reference, 50_021);
+            println!("  table error (q, v, a) joints: {:.3e} {:.3e} {:.3e}", e[0], e[1], e[2]);
+        }
+    }
+}
+
+#[test]
+#[ignore]
+fn probe_errors() {
+    let inputs = Inputs::huang1999();
+    for step in [1e-3, 5e-4, 2.5e-4, 1.25e-4] {
+        let r = reference_with(&inputs, step);
+        let d = r.pattern().duration();
+        let n = 200_003;
+        let mut worst = (0.0_f64, 0.0, 0usize);
+        let mut hist = [0usize; 6];
+        for j in 0..n {
+            let t = d * (j as f64 + 0.5) / n as f64;
+            let (s, x) = (r.eval(t), r.eval_exact(t));
+            for i in 3..9 {
+                let e = (s.a[i] - x.a[i]).abs();
+                if e > worst.0 { worst = (e, t, i); }
+                for (b, h) in hist.iter_mut().enumerate() { if e > 10f64.powi(-(b as i32)) { *h += 1; } }
+            }
+        }
+        println!("step {step:e}: worst a err {:.3e} at t {:.5} joint {}; counts > 1,0.1,..1e-5: {hist:?}", worst.0, worst.1, worst.2);
+        let t0 = worst.1;
+        for j in -10..=10 {
+            let t = t0 + j as f64 * 1e-4;
+            let x = r.eval_exact(t);
+            println!("   t {t:.5} a {:.5} v {:.6}", x.a[worst.2], x.v[worst.2]);
+        }
+    }
+}

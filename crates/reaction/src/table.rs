@@ -1,0 +1,236 @@
+//! A reference state tabulated on a uniform time grid and interpolated by quintic Hermite
+//! polynomials: the cheap stand-in for [`crate::GroundReference`]'s exact evaluation (the
+//! pattern's splines, the ankle corrections and the legs' inverse kinematics) at every
+//! integrator stage.
+//!
+//! At every node `t_k = k h` the table holds the exact reference `(q, v, a)`; on a cell
+//! `[t_k, t_k + h]` each coordinate is the quintic that matches the value, the first and
+//! the second derivative at both ends (C2 across nodes, exact at them), and its rate and
+//! acceleration are that quintic's first and second derivatives (so they are consistent
+//! with the position, as the exact reference's are). Where the reference is smooth over a
+//! cell the error is `O(h^6)` in the position, `O(h^5)` in the rate and `O(h^4)` in the
+//! acceleration; a jump of the jerk `J` inside a cell (a cubic spline's knot) leaves an
+//! acceleration error of order `J h / 10` there.
+
+use walkspec_model::{NQ, NV};
+
+use crate::reference::ReferenceState;
+
+/// The tabulated reference (see the module docs). Built once per reference; evaluating it
+/// does not allocate.
+#[derive(Debug, Clone)]
+pub struct ReferenceTable {
+    /// [s] Grid step `h`.
+    step: f64,
+    /// [1/s] `1 / h`.
+    inv_step: f64,
+    /// The exact states at `t_k = k h`, `k = 0..=n` (`n h` at or just beyond the span).
+    nodes: Vec<ReferenceState>,
+}
+
+impl ReferenceTable {
+    /// The table of `exact` on the nodes `k step` [s], `k = 0..=ceil(span / step)`, so the
+    /// nodes cover `[0, span]` [s]. `step` and `span` must be finite and positive (the
+    /// caller validates them: [`crate::ReferenceSettings::validate`]).
+    pub fn build(step: f64, span: f64, mut exact: impl FnMut(f64) -> ReferenceState) -> Self {
+        debug_assert!(step > 0.0 && span > 0.0 && step.is_finite() && span.is_finite());
+        let n = ((span / step) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+        let nodes = (0..=n).map(|k| exact(k as f64 * step)).collect();
+        ReferenceTable {
+            step,
+            inv_step: 1.0 / step,
+            nodes,
+        }
+    }
+
+    /// [s] The grid step.
+    pub fn step(&self) -> f64 {
+        self.step
+    }
+
+    /// [s] The last node's time (the table covers `[0, end]`).
+    pub fn end(&self) -> f64 {
+        (self.nodes.len() - 1) as f64 * self.step
+    }
+
+    /// The interpolated state at `t` [s], or `None` outside `[0, end]` (the caller falls back
+    /// to the exact reference there).
+    #[inline]
+    pub fn eval(&self, t: f64) -> Option<ReferenceState> {
+        let cells = self.nodes.len() - 1;
+        let x = t * self.inv_step;
+        if !(x >= 0.0 && x <= cells as f64) {
+            return None;
+        }
+        let h = self.step;
+        let mut k = (x as usize).min(cells - 1);
+        // `t / h` may round below a node's index: start the next cell exactly at its node
+        // (so a node's state is returned bit for bit).
+        if k + 1 < cells && t >= (k + 1) as f64 * h {
+            k += 1;
+        }
+        let u = (t - k as f64 * h) * self.inv_step;
+        let (n0, n1) = (&self.nodes[k], &self.nodes[k + 1]);
+        let b = Basis::at(u);
+        let (ih, ih2) = (self.inv_step, self.inv_step * self.inv_step);
+        let mut s = ReferenceState {
+            q: [0.0; NQ],
+            v: [0.0; NV],
+            a: [0.0; NV],
+        };
+        for i in 0..NQ {
+            let (y0, d0, c0) = (n0.q[i], n0.v[i], n0.a[i]);
+            let (y1, d1, c1) = (n1.q[i], n1.v[i], n1.a[i]);
+            let dy = y1 - y0;
+            s.q[i] = y0
+                + dy * b.p[3]
+                + h * (d0 * b.p[1] + d1 * b.p[4])
+                + h * h * (c0 * b.p[2] + c1 * b.p[5]);
+            s.v[i] = d0 * b.d[1] + d1 * b.d[4] + dy * b.d[3] * ih + h * (c0 * b.d[2] + c1 * b.d[5]);
+            s.a[i] =
+                c0 * b.c[2] + c1 * b.c[5] + dy * b.c[3] * ih2 + (d0 * b.c[1] + d1 * b.c[4]) * ih;
+        }
+        Some(s)
+    }
+}
+
+/// The quintic Hermite basis on `u` in `[0, 1]` and its first and second derivatives in `u`:
+/// index 0 and 3 the values at the start and the end (`H0 = 1 - H3`, only `H3` is used with
+/// the difference of the values), 1 and 4 the slopes (times `h`), 2 and 5 the curvatures
+/// (times `h^2`).
+struct Basis {
+    p: [f64; 6],
+    d: [f64; 6],
+    c: [f64; 6],
+}
+
+impl Basis {
+    #[inline]
+    fn at(u: f64) -> Basis {
+        let u2 = u * u;
+        let u3 = u2 * u;
+        let u4 = u3 * u;
+        let u5 = u4 * u;
+        let h3 = 10.0 * u3 - 15.0 * u4 + 6.0 * u5;
+        let p = [
+            1.0 - h3,
+            u - 6.0 * u3 + 8.0 * u4 - 3.0 * u5,
+            0.5 * (u2 - 3.0 * u3 + 3.0 * u4 - u5),
+            h3,
+            -4.0 * u3 + 7.0 * u4 - 3.0 * u5,
+            0.5 * (u3 - 2.0 * u4 + u5),
+        ];
+        let dh3 = 30.0 * u2 - 60.0 * u3 + 30.0 * u4;
+        let d = [
+            -dh3,
+            1.0 - 18.0 * u2 + 32.0 * u3 - 15.0 * u4,
+            0.5 * (2.0 * u - 9.0 * u2 + 12.0 * u3 - 5.0 * u4),
+            dh3,
+            -12.0 * u2 + 28.0 * u3 - 15.0 * u4,
+            0.5 * (3.0 * u2 - 8.0 * u3 + 5.0 * u4),
+        ];
+        let ch3 = 60.0 * u - 180.0 * u2 + 120.0 * u3;
+        let c = [
+            -ch3,
+            -36.0 * u + 96.0 * u2 - 60.0 * u3,
+            0.5 * (2.0 - 18.0 * u + 36.0 * u2 - 20.0 * u3),
+            ch3,
+            -24.0 * u + 84.0 * u2 - 60.0 * u3,
+            0.5 * (6.0 * u - 24.0 * u2 + 20.0 * u3),
+        ];
+        Basis { p, d, c }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A state whose every coordinate is the polynomial `poly` (coefficients of `t^0..`)
+    /// scaled by `i + 1`, with its exact derivatives.
+    fn poly_state(coef: &[f64], t: f64) -> ReferenceState {
+        let (mut y, mut d, mut c) = (0.0, 0.0, 0.0);
+        for (p, &a) in coef.iter().enumerate() {
+            let pf = p as f64;
+            y += a * t.powi(p as i32);
+            if p >= 1 {
+                d += a * pf * t.powi(p as i32 - 1);
+            }
+            if p >= 2 {
+                c += a * pf * (pf - 1.0) * t.powi(p as i32 - 2);
+            }
+        }
+        let s = |x: f64| std::array::from_fn(|i| x * (i + 1) as f64);
+        ReferenceState {
+            q: s(y),
+            v: s(d),
+            a: s(c),
+        }
+    }
+
+    /// A quintic is reproduced exactly (to rounding) with its rate and acceleration: the
+    /// interpolant is the unique quintic with the six end conditions. Nodes at `k h` give the
+    /// exact state (bit for bit at the start of a cell); outside `[0, end]` there is none.
+    #[test]
+    fn a_quintic_is_reproduced_and_nodes_are_exact() {
+        let coef = [0.3, -1.2, 2.0, 5.0, -4.0, 1.5];
+        let h = 1e-3;
+        let table = ReferenceTable::build(h, 0.1, |t| poly_state(&coef, t));
+        assert!((table.end() - 0.1).abs() < 1e-15, "{}", table.end());
+        for j in 0..=1000 {
+            let t = j as f64 * 1e-4 + 3.7e-6 * ((j % 7) as f64);
+            let Some(s) = table.eval(t) else {
+                assert!(t > table.end(), "{t}");
+                continue;
+            };
+            let e = poly_state(&coef, t);
+            for i in 0..NQ {
+                assert!((s.q[i] - e.q[i]).abs() < 1e-13, "q {t} {i}");
+                assert!((s.v[i] - e.v[i]).abs() < 1e-10, "v {t} {i}");
+                assert!((s.a[i] - e.a[i]).abs() < 1e-6, "a {t} {i}");
+            }
+        }
+        for k in 0..100 {
+            let t = k as f64 * h;
+            assert_eq!(table.eval(t), Some(poly_state(&coef, t)), "node {k}");
+        }
+        assert_eq!(table.eval(-1e-12), None);
+        assert_eq!(table.eval(0.1 + 1e-9), None);
+        assert_eq!(table.eval(f64::NAN), None);
+    }
+
+    /// A smooth non-polynomial (`sin(w t)`, w = 40 rad/s, h = 1 ms): the errors follow the
+    /// Hermite remainder `f^(6)(xi) h^6 u^3 (1 - u)^3 / 720` and its derivatives in `t`:
+    /// position `w^6 h^6 / 46080` (9e-14), rate `0.048 w^6 h^5 / 720` (3e-10), acceleration
+    /// `0.375 w^6 h^4 / 720` (2e-6); asserted with a factor 1.5.
+    #[test]
+    fn a_smooth_function_is_interpolated_to_the_hermite_bound() {
+        let (w, h) = (40.0_f64, 1e-3_f64);
+        let f = |t: f64| {
+            let (s, c) = (w * t).sin_cos();
+            ReferenceState {
+                q: [s; NQ],
+                v: [w * c; NV],
+                a: [-w * w * s; NV],
+            }
+        };
+        let w6 = w.powi(6);
+        let bound_q = 1.5 * w6 * h.powi(6) / 46080.0;
+        let bound_v = 1.5 * 0.048 * w6 * h.powi(5) / 720.0;
+        let bound_a = 1.5 * 0.375 * w6 * h.powi(4) / 720.0;
+        let table = ReferenceTable::build(h, 1.0, f);
+        let (mut eq, mut ev, mut ea) = (0.0_f64, 0.0_f64, 0.0_f64);
+        for j in 0..100_000 {
+            let t = (j as f64 + 0.37) * 1e-5;
+            let (s, e) = (table.eval(t).expect("inside"), f(t));
+            eq = eq.max((s.q[0] - e.q[0]).abs());
+            ev = ev.max((s.v[0] - e.v[0]).abs());
+            ea = ea.max((s.a[0] - e.a[0]).abs());
+        }
+        assert!(eq < bound_q, "{eq} vs {bound_q}");
+        assert!(ev < bound_v, "{ev} vs {bound_v}");
+        assert!(ea < bound_a, "{ea} vs {bound_a}");
+        // And the bounds are not loose: the measured errors are within a factor 3 of them.
+        assert!(eq > bound_q / 4.5 && ev > bound_v / 4.5 && ea > bound_a / 4.5);
+    }
+}
