@@ -1,6 +1,8 @@
 //! A driver for profiling (callgrind) and quick timings of the pipeline's stages:
-//! `cargo run --release -p walkspec-pipeline --example profile -- WHAT [STEPS] [REPEATS]`
+//! `cargo run --release -p walkspec-pipeline --example profile -- WHAT [STEPS] [REPEATS] [TABLE_STEP] [TABLE_TOL]`
 //! with WHAT one of `plan`, `report` (the search's report), `screen` (plan + inverse-dynamics estimate), `full`.
+//! `TABLE_STEP` [s] and `TABLE_TOL` [rad/s^2] are the reference's `table_step` and
+//! `table_accel_tol` (default: the settings' defaults; a step of 0 is the exact reference).
 //! Prints the median wall time per repeat [ms] on the current thread pool.
 
 use std::time::Instant;
@@ -14,6 +16,12 @@ fn main() {
     let repeats: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(5);
     let mut inputs = Inputs::huang1999();
     inputs.walk.steps = steps;
+    if let Some(h) = args.get(4).and_then(|s| s.parse().ok()) {
+        inputs.reference.table_step = h;
+    }
+    if let Some(tol) = args.get(5).and_then(|s| s.parse().ok()) {
+        inputs.reference.table_accel_tol = tol;
+    }
     let mut ws = Workspace::new(&inputs);
     let mut times = Vec::with_capacity(repeats);
     for _ in 0..repeats {

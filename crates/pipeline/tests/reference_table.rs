@@ -58,13 +58,25 @@ fn the_table_is_exact_at_nodes_and_close_between() {
         let t = k as f64 * 1e-3;
         let (s, x) = (r.eval(t), r.eval_exact(t));
         for i in 0..9 {
-            assert!((s.q[i] - x.q[i]).abs() <= 1e-15 * x.q[i].abs().max(1.0), "q {t} {i}");
-            assert!((s.v[i] - x.v[i]).abs() <= 1e-12 * x.v[i].abs().max(1.0), "v {t} {i}");
-            assert!((s.a[i] - x.a[i]).abs() <= 1e-9 * x.a[i].abs().max(1.0), "a {t} {i}");
+            assert!(
+                (s.q[i] - x.q[i]).abs() <= 1e-15 * x.q[i].abs().max(1.0),
+                "q {t} {i}"
+            );
+            assert!(
+                (s.v[i] - x.v[i]).abs() <= 1e-12 * x.v[i].abs().max(1.0),
+                "v {t} {i}"
+            );
+            assert!(
+                (s.a[i] - x.a[i]).abs() <= 1e-9 * x.a[i].abs().max(1.0),
+                "a {t} {i}"
+            );
         }
     }
     let e1 = table_error(&r, 20_011);
-    assert!(e1[0] < 2e-7 && e1[1] < 1e-3 && e1[2] < 4.0, "h = 1 ms: {e1:?}");
+    assert!(
+        e1[0] < 2e-7 && e1[1] < 1e-3 && e1[2] < 4.0,
+        "h = 1 ms: {e1:?}"
+    );
     let e4 = table_error(&reference_with(&inputs, 2.5e-4), 20_011);
     assert!(e4[2] < 0.5 * e1[2], "h = 0.25 ms: {e4:?} vs {e1:?}");
     // Outside the walk the reference is the exact one (at rest).
@@ -104,7 +116,10 @@ fn figures(r: &Results) -> Vec<(String, f64)> {
             out.push((format!("{w} j{j} rms torque"), s.rms_torque));
         }
     }
-    for (f, v) in WALKED.iter().zip(walked_values(&r.base_deviation, &r.tracking)) {
+    for (f, v) in WALKED
+        .iter()
+        .zip(walked_values(&r.base_deviation, &r.tracking))
+    {
         out.push((format!("WALKED {}", f.name), v));
     }
     out
@@ -135,7 +150,14 @@ fn compare(a: &Results, b: &Results) -> (f64, String, f64, String, f64, f64) {
             sum += e * e;
         }
     }
-    (spec, sname, walked, wname, max, (sum / (6 * n) as f64).sqrt())
+    (
+        spec,
+        sname,
+        walked,
+        wname,
+        max,
+        (sum / (6 * n) as f64).sqrt(),
+    )
 }
 
 fn timed_run(inputs: &Inputs) -> (Results, f64) {
@@ -143,6 +165,18 @@ fn timed_run(inputs: &Inputs) -> (Results, f64) {
     let r = run(inputs).expect("runs");
     (r, t0.elapsed().as_secs_f64() * 1e3)
 }
+
+/// (grid step [s], acceleration tolerance of the exact fallback [rad/s^2]) measured.
+const CONFIGS: [(f64, f64); 8] = [
+    (1e-3, f64::INFINITY),
+    (5e-4, f64::INFINITY),
+    (2.5e-4, f64::INFINITY),
+    (1e-3, 0.01),
+    (5e-4, 0.01),
+    (2.5e-4, 0.01),
+    (1e-3, 1e-3),
+    (5e-4, 1e-3),
+];
 
 /// The table of docs/performance.md (release, `--ignored --nocapture`).
 #[test]
@@ -170,50 +204,60 @@ fn tabulated_against_exact_and_tight_reference() {
             "| {walk} | exact | vs tight | {s:.2e} ({sn}) | {w:.2e} ({wn}) | {max:.3e} | {rms:.3e} | {} | {ms:.0} |",
             exact.simulation.stats.rhs_evals
         );
-        for step in [1e-3, 5e-4, 2.5e-4] {
+        for (step, tol) in CONFIGS {
             let mut tab = inputs.clone();
             tab.reference.table_step = step;
+            tab.reference.table_accel_tol = tol;
             let (r, ms) = timed_run(&tab);
             let (s, sn, w, wn, max, rms) = compare(&r, &exact);
             println!(
-                "| {walk} | table {step:.2e} | vs exact | {s:.2e} ({sn}) | {w:.2e} ({wn}) | {max:.3e} | {rms:.3e} | {} | {ms:.0} |",
+                "| {walk} | table {step:.2e} tol {tol:e} | vs exact | {s:.2e} ({sn}) | {w:.2e} ({wn}) | {max:.3e} | {rms:.3e} | {} | {ms:.0} |",
                 r.simulation.stats.rhs_evals
             );
             let (s, sn, w, wn, max, rms) = compare(&r, &reference);
             println!(
-                "| {walk} | table {step:.2e} | vs tight | {s:.2e} ({sn}) | {w:.2e} ({wn}) | {max:.3e} | {rms:.3e} | | |"
+                "| {walk} | table {step:.2e} tol {tol:e} | vs tight | {s:.2e} ({sn}) | {w:.2e} ({wn}) | {max:.3e} | {rms:.3e} | | |"
+            );
+            // Both at the tight tolerance: the table's own effect, without the default
+            // tolerance's step-sequence noise.
+            let mut tight_tab = tight.clone();
+            tight_tab.reference.table_step = step;
+            tight_tab.reference.table_accel_tol = tol;
+            let (rt, _) = timed_run(&tight_tab);
+            let (s, sn, w, wn, max, rms) = compare(&rt, &reference);
+            println!(
+                "| {walk} | table {step:.2e} tol {tol:e} at rtol 1e-10 | vs tight | {s:.2e} ({sn}) | {w:.2e} ({wn}) | {max:.3e} | {rms:.3e} | {} | |",
+                rt.simulation.stats.rhs_evals
             );
             let e = table_error(&r.reference, 50_021);
-            println!("  table error (q, v, a) joints: {:.3e} {:.3e} {:.3e}", e[0], e[1], e[2]);
+            println!(
+                "  table error (q, v, a) joints: {:.3e} {:.3e} {:.3e}",
+                e[0], e[1], e[2]
+            );
         }
     }
 }
 
 #[test]
-#[ignore]
-fn probe_errors() {
-    let inputs = Inputs::huang1999();
-    for step in [1e-3, 5e-4, 2.5e-4, 1.25e-4] {
-        let r = reference_with(&inputs, step);
-        let d = r.pattern().duration();
-        let n = 200_003;
-        let mut worst = (0.0_f64, 0.0, 0usize);
-        let mut hist = [0usize; 6];
-        for j in 0..n {
-            let t = d * (j as f64 + 0.5) / n as f64;
-            let (s, x) = (r.eval(t), r.eval_exact(t));
-            for i in 3..9 {
-                let e = (s.a[i] - x.a[i]).abs();
-                if e > worst.0 { worst = (e, t, i); }
-                for (b, h) in hist.iter_mut().enumerate() { if e > 10f64.powi(-(b as i32)) { *h += 1; } }
+#[ignore = "measurement: the table's acceleration error and exact share per step and tolerance"]
+fn table_error_per_step_and_tolerance() {
+    let mut paper = Inputs::huang1999();
+    paper.walk = paper.walk.paper_timing();
+    for (walk, mut inputs) in [("default", Inputs::huang1999()), ("paper timing", paper)] {
+        for tol in [f64::INFINITY, 0.1, 0.01, 0.001] {
+            inputs.reference.table_accel_tol = tol;
+            for step in [1e-3, 5e-4, 2.5e-4] {
+                let r = reference_with(&inputs, step);
+                let e = table_error(&r, 200_003);
+                let share = r.table().expect("table").exact_share();
+                println!(
+                    "| {walk} | {step:.2e} | {tol:e} | {:.1} % | {:.2e} | {:.2e} | {:.2e} |",
+                    100.0 * share,
+                    e[0],
+                    e[1],
+                    e[2]
+                );
             }
-        }
-        println!("step {step:e}: worst a err {:.3e} at t {:.5} joint {}; counts > 1,0.1,..1e-5: {hist:?}", worst.0, worst.1, worst.2);
-        let t0 = worst.1;
-        for j in -10..=10 {
-            let t = t0 + j as f64 * 1e-4;
-            let x = r.eval_exact(t);
-            println!("   t {t:.5} a {:.5} v {:.6}", x.a[worst.2], x.v[worst.2]);
         }
     }
 }

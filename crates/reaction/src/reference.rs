@@ -61,6 +61,11 @@ pub struct ReferenceSettings {
     /// `0` evaluates the pattern, the corrections and the legs' inverse kinematics at every
     /// call (default 0).
     pub table_step: f64,
+    /// [rad/s^2, m/s^2] The table's cells whose quintics would miss a jerk jump of the
+    /// reference (the pattern's spline knots) by more than about this acceleration fall back
+    /// to the exact evaluation ([`crate::ReferenceTable::build`]), positive, `inf` for none
+    /// (default 0.01).
+    pub table_accel_tol: f64,
 }
 
 impl Default for ReferenceSettings {
@@ -73,6 +78,7 @@ impl Default for ReferenceSettings {
             smoothing: 0.005,
             compensate: true,
             table_step: 0.0,
+            table_accel_tol: 0.01,
         }
     }
 }
@@ -123,6 +129,13 @@ impl ReferenceSettings {
                 "table_step",
                 self.table_step,
                 "0 (exact) or finite and in [1e-5, 5e-3] s",
+            ));
+        }
+        if !(self.table_accel_tol > 0.0) {
+            return Err(ReactionError::invalid(
+                "table_accel_tol",
+                self.table_accel_tol,
+                "positive (inf: no exact cells) rad/s^2",
             ));
         }
         Ok(())
@@ -223,7 +236,7 @@ impl GroundReference {
             table: None,
         };
         if !settings.compensate {
-            reference.tabulate(settings.table_step);
+            reference.tabulate(settings.table_step, settings.table_accel_tol);
             return Ok(reference);
         }
         let duration = pattern.duration();
@@ -332,15 +345,18 @@ impl GroundReference {
             .collect::<Result<Vec<_>, _>>()?;
         reference.corrections = Some(splines);
         reference.deepest = deepest;
-        reference.tabulate(settings.table_step);
+        reference.tabulate(settings.table_step, settings.table_accel_tol);
         Ok(reference)
     }
 
     /// Builds the table of the exact reference with grid step `step` [s] over the walk
     /// (none for `step == 0`).
-    fn tabulate(&mut self, step: f64) {
-        self.table = (step > 0.0)
-            .then(|| ReferenceTable::build(step, self.pattern.duration(), |t| self.eval_exact(t)));
+    fn tabulate(&mut self, step: f64, accel_tol: f64) {
+        self.table = (step > 0.0).then(|| {
+            ReferenceTable::build(step, self.pattern.duration(), accel_tol, |t| {
+                self.eval_exact(t)
+            })
+        });
     }
 
     /// The tabulated reference, if the settings asked for one.
@@ -481,7 +497,10 @@ impl GroundReference {
 
     /// The six joints of [`GroundReference::eval`] as a motion driver's target.
     pub fn joint_target(&self, t: f64) -> JointTarget {
-        let s = self.eval(t);
+        if let Some(j) = self.table.as_ref().and_then(|tab| tab.eval_joints(t)) {
+            return j;
+        }
+        let s = self.eval_exact(t);
         let j = walkspec_model::joint_part;
         JointTarget {
             q: j(&s.q),
@@ -671,6 +690,35 @@ mod tests {
         }
         assert_eq!(depth_for(&law, 0.0, 1e-3, h), 0.0);
         assert_eq!(depth_for(&law, -5.0, 1e-3, h), 0.0);
+    }
+
+    #[test]
+    fn table_settings_are_checked() {
+        let ok = ReferenceSettings::default();
+        for (step, tol) in [(0.0, 0.01), (1e-5, 0.01), (5e-3, f64::INFINITY), (1e-3, 1e-9)] {
+            let s = ReferenceSettings {
+                table_step: step,
+                table_accel_tol: tol,
+                ..ok
+            };
+            assert!(s.validate().is_ok(), "{step} {tol}");
+        }
+        for step in [-1e-3, 9e-6, 5.1e-3, f64::NAN, f64::INFINITY] {
+            let s = ReferenceSettings {
+                table_step: step,
+                ..ok
+            };
+            let e = s.validate().unwrap_err().to_string();
+            assert!(e.contains("table_step") && e.contains("[1e-5, 5e-3]"), "{e}");
+        }
+        for tol in [0.0, -1.0, f64::NAN] {
+            let s = ReferenceSettings {
+                table_accel_tol: tol,
+                ..ok
+            };
+            let e = s.validate().unwrap_err().to_string();
+            assert!(e.contains("table_accel_tol"), "{e}");
+        }
     }
 
     #[test]

@@ -12,6 +12,7 @@
 //! acceleration; a jump of the jerk `J` inside a cell (a cubic spline's knot) leaves an
 //! acceleration error of order `J h / 10` there.
 
+use walkspec_dynamics::JointTarget;
 use walkspec_model::{NQ, NV};
 
 use crate::reference::ReferenceState;
@@ -26,20 +27,50 @@ pub struct ReferenceTable {
     inv_step: f64,
     /// The exact states at `t_k = k h`, `k = 0..=n` (`n h` at or just beyond the span).
     nodes: Vec<ReferenceState>,
+    /// Per cell `[t_k, t_k + h]`: whether it is left to the exact reference (a jerk jump
+    /// inside or next to it, see [`ReferenceTable::build`]).
+    exact: Vec<bool>,
 }
 
 impl ReferenceTable {
     /// The table of `exact` on the nodes `k step` [s], `k = 0..=ceil(span / step)`, so the
     /// nodes cover `[0, span]` [s]. `step` and `span` must be finite and positive (the
     /// caller validates them: [`crate::ReferenceSettings::validate`]).
-    pub fn build(step: f64, span: f64, mut exact: impl FnMut(f64) -> ReferenceState) -> Self {
+    ///
+    /// Cells where the interpolation would miss a jerk jump are left to `exact`: at every
+    /// inner node the two neighbouring quintics' jerks are compared (for a smooth reference
+    /// they agree to `O(h^3)`; a jump `J` of the reference's jerk inside a cell shows as a
+    /// mismatch of order `J` and leaves an acceleration error of about `J h / 20`); where a
+    /// coordinate's mismatch times `h / 20` exceeds `accel_tol` [m/s^2 or rad/s^2] both
+    /// cells of that node fall back to the exact reference. `accel_tol = inf` keeps every
+    /// cell interpolated.
+    pub fn build(
+        step: f64,
+        span: f64,
+        accel_tol: f64,
+        mut exact: impl FnMut(f64) -> ReferenceState,
+    ) -> Self {
         debug_assert!(step > 0.0 && span > 0.0 && step.is_finite() && span.is_finite());
         let n = ((span / step) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
-        let nodes = (0..=n).map(|k| exact(k as f64 * step)).collect();
+        let nodes: Vec<ReferenceState> = (0..=n).map(|k| exact(k as f64 * step)).collect();
+        let mut flags = vec![false; n];
+        let limit = 20.0 * accel_tol / step;
+        for m in 1..n {
+            let jump = (0..NQ).any(|i| {
+                let left = end_jerks(&nodes[m - 1], &nodes[m], i, step).1;
+                let right = end_jerks(&nodes[m], &nodes[m + 1], i, step).0;
+                (left - right).abs() > limit
+            });
+            if jump {
+                flags[m - 1] = true;
+                flags[m] = true;
+            }
+        }
         ReferenceTable {
             step,
             inv_step: 1.0 / step,
             nodes,
+            exact: flags,
         }
     }
 
@@ -53,45 +84,104 @@ impl ReferenceTable {
         (self.nodes.len() - 1) as f64 * self.step
     }
 
-    /// The interpolated state at `t` [s], or `None` outside `[0, end]` (the caller falls back
-    /// to the exact reference there).
+    /// [-] The share of the cells left to the exact reference.
+    pub fn exact_share(&self) -> f64 {
+        self.exact.iter().filter(|&&e| e).count() as f64 / self.exact.len() as f64
+    }
+
+    /// The cell of `t` [s] and the position `u` in it [-], or `None` outside `[0, end]` or in
+    /// a cell left to the exact reference.
     #[inline]
-    pub fn eval(&self, t: f64) -> Option<ReferenceState> {
+    fn cell(&self, t: f64) -> Option<(usize, f64)> {
         let cells = self.nodes.len() - 1;
         let x = t * self.inv_step;
         if !(x >= 0.0 && x <= cells as f64) {
             return None;
         }
-        let h = self.step;
         let mut k = (x as usize).min(cells - 1);
         // `t / h` may round below a node's index: start the next cell exactly at its node
         // (so a node's state is returned bit for bit).
-        if k + 1 < cells && t >= (k + 1) as f64 * h {
+        if k + 1 < cells && t >= (k + 1) as f64 * self.step {
             k += 1;
         }
-        let u = (t - k as f64 * h) * self.inv_step;
-        let (n0, n1) = (&self.nodes[k], &self.nodes[k + 1]);
-        let b = Basis::at(u);
-        let (ih, ih2) = (self.inv_step, self.inv_step * self.inv_step);
+        if self.exact[k] {
+            return None;
+        }
+        Some((k, (t - k as f64 * self.step) * self.inv_step))
+    }
+
+    /// The interpolated state at `t` [s], or `None` outside `[0, end]` or in a cell left to
+    /// the exact reference (the caller evaluates the exact reference there).
+    #[inline]
+    pub fn eval(&self, t: f64) -> Option<ReferenceState> {
+        let (k, u) = self.cell(t)?;
         let mut s = ReferenceState {
             q: [0.0; NQ],
             v: [0.0; NV],
             a: [0.0; NV],
         };
-        for i in 0..NQ {
+        self.interpolate(k, u, 0, NQ, |i, q, v, a| {
+            s.q[i] = q;
+            s.v[i] = v;
+            s.a[i] = a;
+        });
+        Some(s)
+    }
+
+    /// The joints' part of [`ReferenceTable::eval`] (coordinates 3 to 8) [rad, rad/s,
+    /// rad/s^2], as a motion driver's target.
+    #[inline]
+    pub fn eval_joints(&self, t: f64) -> Option<JointTarget> {
+        let (k, u) = self.cell(t)?;
+        let mut j = JointTarget::default();
+        self.interpolate(k, u, 3, NQ, |i, q, v, a| {
+            j.q[i - 3] = q;
+            j.v[i - 3] = v;
+            j.a[i - 3] = a;
+        });
+        Some(j)
+    }
+
+    /// The quintic of cell `k` at `u` for the coordinates `lo..hi`, handed to `out(i, q, v,
+    /// a)`.
+    #[inline]
+    fn interpolate(
+        &self,
+        k: usize,
+        u: f64,
+        lo: usize,
+        hi: usize,
+        mut out: impl FnMut(usize, f64, f64, f64),
+    ) {
+        let h = self.step;
+        let (n0, n1) = (&self.nodes[k], &self.nodes[k + 1]);
+        let b = Basis::at(u);
+        let (ih, ih2) = (self.inv_step, self.inv_step * self.inv_step);
+        for i in lo..hi {
             let (y0, d0, c0) = (n0.q[i], n0.v[i], n0.a[i]);
             let (y1, d1, c1) = (n1.q[i], n1.v[i], n1.a[i]);
             let dy = y1 - y0;
-            s.q[i] = y0
+            let q = y0
                 + dy * b.p[3]
                 + h * (d0 * b.p[1] + d1 * b.p[4])
                 + h * h * (c0 * b.p[2] + c1 * b.p[5]);
-            s.v[i] = d0 * b.d[1] + d1 * b.d[4] + dy * b.d[3] * ih + h * (c0 * b.d[2] + c1 * b.d[5]);
-            s.a[i] =
+            let v = d0 * b.d[1] + d1 * b.d[4] + dy * b.d[3] * ih + h * (c0 * b.d[2] + c1 * b.d[5]);
+            let a =
                 c0 * b.c[2] + c1 * b.c[5] + dy * b.c[3] * ih2 + (d0 * b.c[1] + d1 * b.c[4]) * ih;
+            out(i, q, v, a);
         }
-        Some(s)
     }
+}
+
+/// The jerks [unit/s^3] at the start and the end of the quintic of coordinate `i` on the cell
+/// from `n0` to `n1` (step `h` [s]): `d3/dt3` of the basis at `u = 0` and `u = 1`.
+fn end_jerks(n0: &ReferenceState, n1: &ReferenceState, i: usize, h: f64) -> (f64, f64) {
+    let (y0, d0, c0) = (n0.q[i], n0.v[i], n0.a[i]);
+    let (y1, d1, c1) = (n1.q[i], n1.v[i], n1.a[i]);
+    let dy = 60.0 * (y1 - y0) / (h * h * h);
+    let start = dy - (36.0 * d0 + 24.0 * d1) / (h * h) + (-9.0 * c0 + 3.0 * c1) / h;
+    let end = dy - (24.0 * d0 + 36.0 * d1) / (h * h) + (-3.0 * c0 + 9.0 * c1) / h;
+    (start, end)
 }
 
 /// The quintic Hermite basis on `u` in `[0, 1]` and its first and second derivatives in `u`:
@@ -175,7 +265,7 @@ mod tests {
     fn a_quintic_is_reproduced_and_nodes_are_exact() {
         let coef = [0.3, -1.2, 2.0, 5.0, -4.0, 1.5];
         let h = 1e-3;
-        let table = ReferenceTable::build(h, 0.1, |t| poly_state(&coef, t));
+        let table = ReferenceTable::build(h, 0.1, f64::INFINITY, |t| poly_state(&coef, t));
         assert!((table.end() - 0.1).abs() < 1e-15, "{}", table.end());
         for j in 0..=1000 {
             let t = j as f64 * 1e-4 + 3.7e-6 * ((j % 7) as f64);
@@ -218,7 +308,8 @@ mod tests {
         let bound_q = 1.5 * w6 * h.powi(6) / 46080.0;
         let bound_v = 1.5 * 0.048 * w6 * h.powi(5) / 720.0;
         let bound_a = 1.5 * 0.375 * w6 * h.powi(4) / 720.0;
-        let table = ReferenceTable::build(h, 1.0, f);
+        let table = ReferenceTable::build(h, 1.0, 1e-3, f);
+        assert_eq!(table.exact_share(), 0.0);
         let (mut eq, mut ev, mut ea) = (0.0_f64, 0.0_f64, 0.0_f64);
         for j in 0..100_000 {
             let t = (j as f64 + 0.37) * 1e-5;
@@ -232,5 +323,45 @@ mod tests {
         assert!(ea < bound_a, "{ea} vs {bound_a}");
         // And the bounds are not loose: the measured errors are within a factor 3 of them.
         assert!(eq > bound_q / 4.5 && ev > bound_v / 4.5 && ea > bound_a / 4.5);
+    }
+
+    /// A jerk jump `J` inside a cell (`J max(0, t - s)^3 / 6`, the knot of a cubic spline):
+    /// interpolated through, the acceleration misses by about `J h / 20` there (asserted
+    /// within [1/3, 1.5] of it) and nowhere else; with a tolerance, the jump's cells fall
+    /// back to the exact function (`None`) and the rest stays exact to rounding.
+    #[test]
+    fn a_jerk_jump_is_found_and_left_to_the_exact_reference() {
+        let (jump, knot, h) = (1e4_f64, 0.0503_f64, 1e-3_f64);
+        let f = |t: f64| {
+            let d = (t - knot).max(0.0);
+            ReferenceState {
+                q: [jump * d * d * d / 6.0; NQ],
+                v: [jump * d * d / 2.0; NV],
+                a: [jump * d; NV],
+            }
+        };
+        let through = ReferenceTable::build(h, 0.1, f64::INFINITY, f);
+        assert_eq!(through.exact_share(), 0.0);
+        let mut worst = 0.0_f64;
+        for j in 0..10_000 {
+            let t = (j as f64 + 0.5) * 1e-5;
+            let e = (through.eval(t).expect("inside").a[4] - f(t).a[4]).abs();
+            if (t - knot).abs() > h {
+                assert!(e < 1e-9, "{t}: {e}");
+            }
+            worst = worst.max(e);
+        }
+        let expected = jump * h / 20.0;
+        assert!(worst < 1.5 * expected && worst > expected / 3.0, "{worst} vs {expected}");
+        let table = ReferenceTable::build(h, 0.1, 0.01, f);
+        // The knot's cell and its neighbours (the mismatch shows at both its nodes).
+        assert!((table.exact_share() - 3.0 / 100.0).abs() < 1e-12, "{}", table.exact_share());
+        for j in 0..10_000 {
+            let t = (j as f64 + 0.5) * 1e-5;
+            match table.eval(t) {
+                Some(s) => assert!((s.a[4] - f(t).a[4]).abs() < 1e-9, "{t}"),
+                None => assert!((t - knot).abs() < 2.0 * h, "{t}"),
+            }
+        }
     }
 }
