@@ -11,12 +11,13 @@ use walkspec_dynamics::SimParams;
 use walkspec_pipeline::{Inputs, Results, WALKED, run, walked_values};
 use walkspec_reaction::GroundReference;
 
-fn reference_with(inputs: &Inputs, step: f64) -> GroundReference {
+fn reference_with(inputs: &Inputs, step: f64, tol: f64) -> GroundReference {
     let pattern = walkspec_gait::plan(&inputs.robot, &inputs.walk).expect("plans");
     let model = walkspec_dynamics::Model::new(&inputs.robot);
     let mut data = walkspec_dynamics::Data::new(&model);
     let settings = walkspec_reaction::ReferenceSettings {
         table_step: step,
+        table_accel_tol: tol,
         ..inputs.reference
     };
     GroundReference::new(&model, &mut data, &inputs.ground, &pattern, &settings).expect("ref")
@@ -39,7 +40,7 @@ fn table_error(r: &GroundReference, n: usize) -> [f64; 3] {
     e
 }
 
-/// At every node the table is the exact reference to rounding; between nodes its joints are
+/// At every node the table is the exact reference (bit for bit); between nodes its joints are
 /// within bounds set by the grid step: the reference is C2 but its jerk jumps at the
 /// pattern's spline knots (the swing ankle's jerk jumps by up to ~6e4 rad/s^3, e.g. from
 /// -3.6e4 to +2.0e4 rad/s^3 at t = 3.4175 s) and at the ankle corrections' B-spline knots;
@@ -51,34 +52,33 @@ fn table_error(r: &GroundReference, n: usize) -> [f64; 3] {
 #[test]
 fn the_table_is_exact_at_nodes_and_close_between() {
     let inputs = Inputs::huang1999();
-    let r = reference_with(&inputs, 1e-3);
+    let r = reference_with(&inputs, 1e-3, f64::INFINITY);
     let table = r.table().expect("a table");
     assert!(table.end() >= r.pattern().duration());
     for k in (0..(r.pattern().duration() / 1e-3) as usize).step_by(7) {
         let t = k as f64 * 1e-3;
-        let (s, x) = (r.eval(t), r.eval_exact(t));
-        for i in 0..9 {
-            assert!(
-                (s.q[i] - x.q[i]).abs() <= 1e-15 * x.q[i].abs().max(1.0),
-                "q {t} {i}"
-            );
-            assert!(
-                (s.v[i] - x.v[i]).abs() <= 1e-12 * x.v[i].abs().max(1.0),
-                "v {t} {i}"
-            );
-            assert!(
-                (s.a[i] - x.a[i]).abs() <= 1e-9 * x.a[i].abs().max(1.0),
-                "a {t} {i}"
-            );
-        }
+        assert_eq!(r.eval(t), r.eval_exact(t), "node {k}");
     }
     let e1 = table_error(&r, 20_011);
     assert!(
         e1[0] < 2e-7 && e1[1] < 1e-3 && e1[2] < 4.0,
         "h = 1 ms: {e1:?}"
     );
-    let e4 = table_error(&reference_with(&inputs, 2.5e-4), 20_011);
+    let e4 = table_error(&reference_with(&inputs, 2.5e-4, f64::INFINITY), 20_011);
     assert!(e4[2] < 0.5 * e1[2], "h = 0.25 ms: {e4:?} vs {e1:?}");
+    // With the exact fallback (tolerance 0.01 rad/s^2, the jumps' cells left to the exact
+    // reference: 10 % of them at 1 ms) the acceleration error is a few times the tolerance
+    // (the detector estimates `J h / 20` from the quintics' end-jerk mismatch; measured 3.5
+    // times over 2e5 times on this walk and on the paper-timing walk): bound 5 times, and
+    // the smooth rest is O(h^4)-small in the position and rate.
+    let f = reference_with(&inputs, 1e-3, 0.01);
+    let share = f.table().expect("a table").exact_share();
+    assert!(share > 0.02 && share < 0.2, "{share}");
+    let ef = table_error(&f, 20_011);
+    assert!(
+        ef[0] < 1e-8 && ef[1] < 2e-5 && ef[2] < 0.05,
+        "h = 1 ms, tol 0.01: {ef:?}"
+    );
     // Outside the walk the reference is the exact one (at rest).
     let d = r.pattern().duration();
     for t in [-0.01, table.end() + 1e-3] {
@@ -93,7 +93,7 @@ fn the_table_is_exact_at_nodes_and_close_between() {
 fn without_compensation_the_table_follows_the_pattern() {
     let mut inputs = Inputs::huang1999();
     inputs.reference.compensate = false;
-    let r = reference_with(&inputs, 1e-3);
+    let r = reference_with(&inputs, 1e-3, f64::INFINITY);
     let e = table_error(&r, 10_007);
     assert!(e[0] < 2e-7 && e[1] < 1e-3 && e[2] < 4.0, "{e:?}");
     let d = r.pattern().duration();
@@ -103,6 +103,71 @@ fn without_compensation_the_table_follows_the_pattern() {
         for i in 3..9 {
             assert!((s.q[i] - p.q[i]).abs() < 1e-12, "{t} {i}");
         }
+    }
+}
+
+/// Standing still the reference is constant (over the first 0.3 s of the walk's 0.5 s
+/// `stand`; the ankle corrections' least-squares fit starts to move ~0.15 s before the hip
+/// does, and wiggles by ~1e-9 rad/s^2 at t = 0): the table's quintics reproduce it to
+/// rounding, and the motion-driven simulation of that stand with the table gives the exact
+/// reference's steps and torques (to 1e-8 N m of ~80 N m: the rounding-level differences
+/// of the reference, through the stiff contact).
+#[test]
+fn standing_the_table_changes_nothing() {
+    let inputs = Inputs::huang1999();
+    let exact = reference_with(&inputs, 0.0, 0.01);
+    let table = reference_with(&inputs, 1e-3, f64::INFINITY);
+    assert!(exact.table().is_none());
+    let stand = 0.6 * inputs.walk.stand;
+    for j in 0..4001 {
+        let t = stand * j as f64 / 4001.0;
+        let (s, x) = (table.eval(t), exact.eval(t));
+        for i in 0..9 {
+            assert!((s.q[i] - x.q[i]).abs() < 1e-14, "q {t} {i}");
+            assert!((s.v[i] - x.v[i]).abs() < 1e-11, "v {t} {i}");
+            assert!((s.a[i] - x.a[i]).abs() < 1e-8, "a {t} {i}");
+        }
+    }
+    let ground = inputs.sim_ground().expect("ground");
+    let run = |r: &GroundReference| {
+        let mut sim = walkspec_dynamics::Simulator::new(&inputs.robot, ground, inputs.sim)
+            .expect("simulator");
+        let q0 = r.eval(0.0).q;
+        let mut out = walkspec_dynamics::SimOutput::default();
+        sim.run_motion_driven(
+            0.0,
+            [q0[0], q0[1], q0[2]],
+            [0.0; 3],
+            stand,
+            |t, target| *target = r.joint_target(t),
+            &mut out,
+        )
+        .expect("stands");
+        out
+    };
+    let (a, b) = (run(&exact), run(&table));
+    assert_eq!(a.len(), b.len());
+    assert_eq!(a.stats.rhs_evals, b.stats.rhs_evals);
+    for (x, y) in a.tau.iter().zip(&b.tau) {
+        for j in 0..6 {
+            assert!((x[j] - y[j]).abs() < 1e-8, "{x:?} {y:?}");
+        }
+    }
+}
+
+/// The default setting is the exact reference: `eval` is `eval_exact`, bit for bit.
+#[test]
+fn by_default_the_reference_is_exact() {
+    let inputs = Inputs::huang1999();
+    assert_eq!(inputs.reference.table_step, 0.0);
+    let r = reference_with(&inputs, inputs.reference.table_step, 0.01);
+    assert!(r.table().is_none());
+    let d = r.pattern().duration();
+    for j in 0..503 {
+        let t = d * j as f64 / 503.0;
+        assert_eq!(r.eval(t), r.eval_exact(t));
+        let x = r.eval_exact(t);
+        assert_eq!(r.joint_target(t).q, walkspec_model::joint_part(&x.q));
     }
 }
 
@@ -247,7 +312,7 @@ fn table_error_per_step_and_tolerance() {
         for tol in [f64::INFINITY, 0.1, 0.01, 0.001] {
             inputs.reference.table_accel_tol = tol;
             for step in [1e-3, 5e-4, 2.5e-4] {
-                let r = reference_with(&inputs, step);
+                let r = reference_with(&inputs, step, tol);
                 let e = table_error(&r, 200_003);
                 let share = r.table().expect("table").exact_share();
                 println!(
