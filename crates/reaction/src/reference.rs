@@ -695,7 +695,12 @@ mod tests {
     #[test]
     fn table_settings_are_checked() {
         let ok = ReferenceSettings::default();
-        for (step, tol) in [(0.0, 0.01), (1e-5, 0.01), (5e-3, f64::INFINITY), (1e-3, 1e-9)] {
+        for (step, tol) in [
+            (0.0, 0.01),
+            (1e-5, 0.01),
+            (5e-3, f64::INFINITY),
+            (1e-3, 1e-9),
+        ] {
             let s = ReferenceSettings {
                 table_step: step,
                 table_accel_tol: tol,
@@ -709,7 +714,10 @@ mod tests {
                 ..ok
             };
             let e = s.validate().unwrap_err().to_string();
-            assert!(e.contains("table_step") && e.contains("[1e-5, 5e-3]"), "{e}");
+            assert!(
+                e.contains("table_step") && e.contains("[1e-5, 5e-3]"),
+                "{e}"
+            );
         }
         for tol in [0.0, -1.0, f64::NAN] {
             let s = ReferenceSettings {

@@ -352,10 +352,17 @@ mod tests {
             worst = worst.max(e);
         }
         let expected = jump * h / 20.0;
-        assert!(worst < 1.5 * expected && worst > expected / 3.0, "{worst} vs {expected}");
+        assert!(
+            worst < 1.5 * expected && worst > expected / 3.0,
+            "{worst} vs {expected}"
+        );
         let table = ReferenceTable::build(h, 0.1, 0.01, f);
         // The knot's cell and its neighbours (the mismatch shows at both its nodes).
-        assert!((table.exact_share() - 3.0 / 100.0).abs() < 1e-12, "{}", table.exact_share());
+        assert!(
+            (table.exact_share() - 3.0 / 100.0).abs() < 1e-12,
+            "{}",
+            table.exact_share()
+        );
         for j in 0..10_000 {
             let t = (j as f64 + 0.5) * 1e-5;
             match table.eval(t) {
