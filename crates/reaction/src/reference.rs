@@ -131,7 +131,7 @@ impl ReferenceSettings {
                 "0 (exact) or finite and in [1e-5, 5e-3] s",
             ));
         }
-        if !(self.table_accel_tol > 0.0) {
+        if self.table_accel_tol.is_nan() || self.table_accel_tol <= 0.0 {
             return Err(ReactionError::invalid(
                 "table_accel_tol",
                 self.table_accel_tol,
