@@ -25,11 +25,11 @@ const CONFIGS: [(f64, f64); 8] = [
     (1e-3, f64::INFINITY),
     (5e-4, f64::INFINITY),
     (2.5e-4, f64::INFINITY),
-    (1e-3, 0.01),
-    (5e-4, 0.01),
-    (2.5e-4, 0.01),
-    (1e-3, 1e-3),
-    (5e-4, 1e-3),
+    (1e-3, 0.05),
+    (5e-4, 0.05),
+    (2.5e-4, 0.05),
+    (1e-3, 5e-3),
+    (5e-4, 5e-3),
 ];
 
 fn reference_with(inputs: &Inputs, step: f64, tol: f64) -> GroundReference {
@@ -193,7 +193,7 @@ fn table_error_per_step_and_tolerance() {
     let mut paper = Inputs::huang1999();
     paper.walk = paper.walk.paper_timing();
     for (walk, mut inputs) in [("default", Inputs::huang1999()), ("paper timing", paper)] {
-        for tol in [f64::INFINITY, 0.1, 0.01, 0.001] {
+        for tol in [f64::INFINITY, 0.5, 0.05, 0.005] {
             inputs.reference.table_accel_tol = tol;
             for step in [1e-3, 5e-4, 2.5e-4] {
                 let r = reference_with(&inputs, step, tol);

@@ -62,18 +62,18 @@ fn the_table_is_exact_at_nodes_and_close_between() {
     );
     let e4 = table_error(&reference_with(&inputs, 2.5e-4, f64::INFINITY), 20_011);
     assert!(e4[2] < 0.5 * e1[2], "h = 0.25 ms: {e4:?} vs {e1:?}");
-    // With the exact fallback (tolerance 0.01 rad/s^2, the jumps' cells left to the exact
-    // reference: 10 % of them at 1 ms) the acceleration error is a few times the tolerance
-    // (the detector estimates `J h / 20` from the quintics' end-jerk mismatch; measured 3.5
-    // times over 2e5 times on this walk and on the paper-timing walk): bound 5 times, and
-    // the smooth rest is O(h^4)-small in the position and rate.
-    let f = reference_with(&inputs, 1e-3, 0.01);
+    // With the exact fallback (tolerance 0.05 rad/s^2, the jumps' cells left to the exact
+    // reference: 10 % of them at 1 ms) the acceleration error is within the tolerance (the
+    // detector bounds one jump's error by `h / 4` times the quintics' end-jerk mismatch;
+    // measured 0.035 over 2e5 times on this walk and on the paper-timing walk), and the
+    // smooth rest is O(h^4)-small in the position and rate.
+    let f = reference_with(&inputs, 1e-3, 0.05);
     let share = f.table().expect("a table").exact_share();
     assert!(share > 0.02 && share < 0.2, "{share}");
     let ef = table_error(&f, 20_011);
     assert!(
         ef[0] < 1e-8 && ef[1] < 2e-5 && ef[2] < 0.05,
-        "h = 1 ms, tol 0.01: {ef:?}"
+        "h = 1 ms, tol 0.05: {ef:?}"
     );
     // Outside the walk the reference is the exact one (at rest).
     let d = r.pattern().duration();
@@ -111,7 +111,7 @@ fn without_compensation_the_table_follows_the_pattern() {
 #[test]
 fn standing_the_table_changes_nothing() {
     let inputs = Inputs::huang1999();
-    let exact = reference_with(&inputs, 0.0, 0.01);
+    let exact = reference_with(&inputs, 0.0, 0.05);
     let table = reference_with(&inputs, 1e-3, f64::INFINITY);
     assert!(exact.table().is_none());
     let stand = 0.6 * inputs.walk.stand;
@@ -156,7 +156,7 @@ fn standing_the_table_changes_nothing() {
 fn by_default_the_reference_is_exact() {
     let inputs = Inputs::huang1999();
     assert_eq!(inputs.reference.table_step, 0.0);
-    let r = reference_with(&inputs, inputs.reference.table_step, 0.01);
+    let r = reference_with(&inputs, inputs.reference.table_step, 0.05);
     assert!(r.table().is_none());
     let d = r.pattern().duration();
     for j in 0..503 {

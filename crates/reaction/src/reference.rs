@@ -61,10 +61,10 @@ pub struct ReferenceSettings {
     /// `0` evaluates the pattern, the corrections and the legs' inverse kinematics at every
     /// call (default 0).
     pub table_step: f64,
-    /// [rad/s^2, m/s^2] The table's cells whose quintics would miss a jerk jump of the
-    /// reference (the pattern's spline knots) by more than about this acceleration fall back
-    /// to the exact evaluation ([`crate::ReferenceTable::build`]), positive, `inf` for none
-    /// (default 0.01).
+    /// [rad/s^2, m/s^2] The table's cells whose quintics could miss a jerk jump of the
+    /// reference (the pattern's spline knots) by more than this acceleration fall back to the
+    /// exact evaluation ([`crate::ReferenceTable::build`]), positive, `inf` for none
+    /// (default 0.05).
     pub table_accel_tol: f64,
 }
 
@@ -78,7 +78,7 @@ impl Default for ReferenceSettings {
             smoothing: 0.005,
             compensate: true,
             table_step: 0.0,
-            table_accel_tol: 0.01,
+            table_accel_tol: 0.05,
         }
     }
 }

@@ -10,7 +10,8 @@
 //! with the position, as the exact reference's are). Where the reference is smooth over a
 //! cell the error is `O(h^6)` in the position, `O(h^5)` in the rate and `O(h^4)` in the
 //! acceleration; a jump of the jerk `J` inside a cell (a cubic spline's knot) leaves an
-//! acceleration error of order `J h / 10` there.
+//! acceleration error up to `J h / 16` there, so such cells are found at build time and left
+//! to the exact reference ([`ReferenceTable::build`]).
 
 use walkspec_dynamics::JointTarget;
 use walkspec_model::{NQ, NV};
@@ -39,11 +40,13 @@ impl ReferenceTable {
     ///
     /// Cells where the interpolation would miss a jerk jump are left to `exact`: at every
     /// inner node the two neighbouring quintics' jerks are compared (for a smooth reference
-    /// they agree to `O(h^3)`; a jump `J` of the reference's jerk inside a cell shows as a
-    /// mismatch of order `J` and leaves an acceleration error of about `J h / 20`); where a
-    /// coordinate's mismatch times `h / 20` exceeds `accel_tol` [m/s^2 or rad/s^2] both
-    /// cells of that node fall back to the exact reference. `accel_tol = inf` keeps every
-    /// cell interpolated.
+    /// they agree to `O(h^3)`). A jump `J` of the reference's jerk at `s h` inside a cell
+    /// leaves an acceleration error of at most `J h / 16` (at `s = 1/2`; it vanishes as the
+    /// jump nears a node) and shows as mismatches `m_0`, `m_1` at the cell's two nodes with
+    /// that error at most `h max(m_0, m_1) / 4` (over every `s`). So a cell is left to the
+    /// exact reference where a coordinate's mismatch at either of its nodes exceeds
+    /// `4 accel_tol / h`: an interpolated cell's acceleration error from one jump is at most
+    /// `accel_tol` [m/s^2 or rad/s^2]. `accel_tol = inf` keeps every cell interpolated.
     pub fn build(
         step: f64,
         span: f64,
@@ -54,7 +57,7 @@ impl ReferenceTable {
         let n = ((span / step) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
         let nodes: Vec<ReferenceState> = (0..=n).map(|k| exact(k as f64 * step)).collect();
         let mut flags = vec![false; n];
-        let limit = 20.0 * accel_tol / step;
+        let limit = 4.0 * accel_tol / step;
         for m in 1..n {
             let jump = (0..NQ).any(|i| {
                 let left = end_jerks(&nodes[m - 1], &nodes[m], i, step).1;
@@ -308,7 +311,7 @@ mod tests {
         let bound_q = 1.5 * w6 * h.powi(6) / 46080.0;
         let bound_v = 1.5 * 0.048 * w6 * h.powi(5) / 720.0;
         let bound_a = 1.5 * 0.375 * w6 * h.powi(4) / 720.0;
-        let table = ReferenceTable::build(h, 1.0, 1e-3, f);
+        let table = ReferenceTable::build(h, 1.0, 5e-3, f);
         assert_eq!(table.exact_share(), 0.0);
         let (mut eq, mut ev, mut ea) = (0.0_f64, 0.0_f64, 0.0_f64);
         for j in 0..100_000 {
@@ -325,10 +328,11 @@ mod tests {
         assert!(eq > bound_q / 4.5 && ev > bound_v / 4.5 && ea > bound_a / 4.5);
     }
 
-    /// A jerk jump `J` inside a cell (`J max(0, t - s)^3 / 6`, the knot of a cubic spline):
-    /// interpolated through, the acceleration misses by about `J h / 20` there (asserted
-    /// within [1/3, 1.5] of it) and nowhere else; with a tolerance, the jump's cells fall
-    /// back to the exact function (`None`) and the rest stays exact to rounding.
+    /// A jerk jump `J` inside a cell (`J max(0, t - s)^3 / 6`, the knot of a cubic spline, at
+    /// 0.3 of its cell): interpolated through, the acceleration misses by at most `J h / 16`
+    /// there (0.042 J h at this position: asserted within [1/2, 1] of the bound) and nowhere
+    /// else; with a tolerance, the jump's cells fall back to the exact function (`None`) and
+    /// the rest stays exact to rounding.
     #[test]
     fn a_jerk_jump_is_found_and_left_to_the_exact_reference() {
         let (jump, knot, h) = (1e4_f64, 0.0503_f64, 1e-3_f64);
@@ -351,12 +355,18 @@ mod tests {
             }
             worst = worst.max(e);
         }
-        let expected = jump * h / 20.0;
-        assert!(
-            worst < 1.5 * expected && worst > expected / 3.0,
-            "{worst} vs {expected}"
-        );
-        let table = ReferenceTable::build(h, 0.1, 0.01, f);
+        let bound = jump * h / 16.0;
+        assert!(worst < bound && worst > bound / 2.0, "{worst} vs {bound}");
+        // The detector's bound for this cell, `h max(m_0, m_1) / 4` with the larger mismatch
+        // 0.35 J (at the cell's start; python over s: 0.35 at s = 0.3), is 0.875 rad/s^2:
+        // a tolerance above it keeps the cell (whose error is within it), one below leaves it
+        // to the exact function.
+        let kept = ReferenceTable::build(h, 0.1, 0.9, f);
+        assert_eq!(kept.exact_share(), 0.0);
+        assert!(worst < 0.9);
+        let left = ReferenceTable::build(h, 0.1, 0.85, f);
+        assert!(left.exact_share() > 0.0);
+        let table = ReferenceTable::build(h, 0.1, 0.05, f);
         // The knot's cell and its neighbours (the mismatch shows at both its nodes).
         assert!(
             (table.exact_share() - 3.0 / 100.0).abs() < 1e-12,
