@@ -236,7 +236,7 @@ impl GroundReference {
             table: None,
         };
         if !settings.compensate {
-            reference.tabulate(settings.table_step, settings.table_accel_tol);
+            reference.tabulate(settings.table_step, settings.table_accel_tol)?;
             return Ok(reference);
         }
         let duration = pattern.duration();
@@ -345,18 +345,24 @@ impl GroundReference {
             .collect::<Result<Vec<_>, _>>()?;
         reference.corrections = Some(splines);
         reference.deepest = deepest;
-        reference.tabulate(settings.table_step, settings.table_accel_tol);
+        reference.tabulate(settings.table_step, settings.table_accel_tol)?;
         Ok(reference)
     }
 
     /// Builds the table of the exact reference with grid step `step` [s] over the walk
     /// (none for `step == 0`).
-    fn tabulate(&mut self, step: f64, accel_tol: f64) {
-        self.table = (step > 0.0).then(|| {
-            ReferenceTable::build(step, self.pattern.duration(), accel_tol, |t| {
-                self.eval_exact(t)
-            })
-        });
+    fn tabulate(&mut self, step: f64, accel_tol: f64) -> Result<(), ReactionError> {
+        self.table = if step > 0.0 {
+            Some(ReferenceTable::build(
+                step,
+                self.pattern.duration(),
+                accel_tol,
+                |t| self.eval_exact(t),
+            )?)
+        } else {
+            None
+        };
+        Ok(())
     }
 
     /// The tabulated reference, if the settings asked for one.

@@ -16,7 +16,12 @@
 use walkspec_dynamics::JointTarget;
 use walkspec_model::{NQ, NV};
 
+use crate::ReactionError;
 use crate::reference::ReferenceState;
+
+/// The most nodes a table may have (about 2 GB of states; a 100 s walk at the smallest
+/// step, 1e-5 s, has 1e7).
+pub const MAX_NODES: usize = 10_000_000;
 
 /// The tabulated reference (see the module docs). Built once per reference; evaluating it
 /// does not allocate.
@@ -35,8 +40,10 @@ pub struct ReferenceTable {
 
 impl ReferenceTable {
     /// The table of `exact` on the nodes `k step` [s], `k = 0..=ceil(span / step)`, so the
-    /// nodes cover `[0, span]` [s]. `step` and `span` must be finite and positive (the
-    /// caller validates them: [`crate::ReferenceSettings::validate`]).
+    /// nodes cover `[0, span]` [s].
+    ///
+    /// Errors (named field, value, range): `step` not finite and positive, `span` not finite
+    /// and positive, more than [`MAX_NODES`] nodes, `accel_tol` not positive.
     ///
     /// Cells where the interpolation would miss a jerk jump are left to `exact`: at every
     /// inner node the two neighbouring quintics' jerks are compared (for a smooth reference
@@ -52,9 +59,40 @@ impl ReferenceTable {
         span: f64,
         accel_tol: f64,
         mut exact: impl FnMut(f64) -> ReferenceState,
-    ) -> Self {
-        debug_assert!(step > 0.0 && span > 0.0 && step.is_finite() && span.is_finite());
-        let n = ((span / step) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+    ) -> Result<Self, ReactionError> {
+        if !(step.is_finite() && step > 0.0) {
+            return Err(ReactionError::invalid(
+                "table_step",
+                step,
+                "finite and positive s",
+            ));
+        }
+        if !(span.is_finite() && span > 0.0) {
+            return Err(ReactionError::invalid(
+                "span",
+                span,
+                "finite and positive s",
+            ));
+        }
+        if accel_tol.is_nan() || accel_tol <= 0.0 {
+            return Err(ReactionError::invalid(
+                "table_accel_tol",
+                accel_tol,
+                "positive (inf: no exact cells) rad/s^2",
+            ));
+        }
+        let cells = ((span / step) * (1.0 - 1e-12)).ceil().max(1.0);
+        if cells >= MAX_NODES as f64 {
+            return Err(ReactionError::invalid(
+                "table_step",
+                step,
+                format!(
+                    "at least span / {MAX_NODES} = {} s for a span of {span} s",
+                    span / MAX_NODES as f64
+                ),
+            ));
+        }
+        let n = cells as usize;
         let nodes: Vec<ReferenceState> = (0..=n).map(|k| exact(k as f64 * step)).collect();
         let mut flags = vec![false; n];
         let limit = 4.0 * accel_tol / step;
@@ -69,12 +107,12 @@ impl ReferenceTable {
                 flags[m] = true;
             }
         }
-        ReferenceTable {
+        Ok(ReferenceTable {
             step,
             inv_step: 1.0 / step,
             nodes,
             exact: flags,
-        }
+        })
     }
 
     /// [s] The grid step.
@@ -268,7 +306,7 @@ mod tests {
     fn a_quintic_is_reproduced_and_nodes_are_exact() {
         let coef = [0.3, -1.2, 2.0, 5.0, -4.0, 1.5];
         let h = 1e-3;
-        let table = ReferenceTable::build(h, 0.1, f64::INFINITY, |t| poly_state(&coef, t));
+        let table = ReferenceTable::build(h, 0.1, f64::INFINITY, |t| poly_state(&coef, t)).unwrap();
         assert!((table.end() - 0.1).abs() < 1e-15, "{}", table.end());
         for j in 0..=1000 {
             let t = j as f64 * 1e-4 + 3.7e-6 * ((j % 7) as f64);
@@ -311,7 +349,7 @@ mod tests {
         let bound_q = 1.5 * w6 * h.powi(6) / 46080.0;
         let bound_v = 1.5 * 0.048 * w6 * h.powi(5) / 720.0;
         let bound_a = 1.5 * 0.375 * w6 * h.powi(4) / 720.0;
-        let table = ReferenceTable::build(h, 1.0, 5e-3, f);
+        let table = ReferenceTable::build(h, 1.0, 5e-3, f).unwrap();
         assert_eq!(table.exact_share(), 0.0);
         let (mut eq, mut ev, mut ea) = (0.0_f64, 0.0_f64, 0.0_f64);
         for j in 0..100_000 {
@@ -344,7 +382,7 @@ mod tests {
                 a: [jump * d; NV],
             }
         };
-        let through = ReferenceTable::build(h, 0.1, f64::INFINITY, f);
+        let through = ReferenceTable::build(h, 0.1, f64::INFINITY, f).unwrap();
         assert_eq!(through.exact_share(), 0.0);
         let mut worst = 0.0_f64;
         for j in 0..10_000 {
@@ -361,12 +399,12 @@ mod tests {
         // 0.35 J (at the cell's start; python over s: 0.35 at s = 0.3), is 0.875 rad/s^2:
         // a tolerance above it keeps the cell (whose error is within it), one below leaves it
         // to the exact function.
-        let kept = ReferenceTable::build(h, 0.1, 0.9, f);
+        let kept = ReferenceTable::build(h, 0.1, 0.9, f).unwrap();
         assert_eq!(kept.exact_share(), 0.0);
         assert!(worst < 0.9);
-        let left = ReferenceTable::build(h, 0.1, 0.85, f);
+        let left = ReferenceTable::build(h, 0.1, 0.85, f).unwrap();
         assert!(left.exact_share() > 0.0);
-        let table = ReferenceTable::build(h, 0.1, 0.05, f);
+        let table = ReferenceTable::build(h, 0.1, 0.05, f).unwrap();
         // The knot's cell and its neighbours (the mismatch shows at both its nodes).
         assert!(
             (table.exact_share() - 3.0 / 100.0).abs() < 1e-12,
@@ -380,5 +418,32 @@ mod tests {
                 None => assert!((t - knot).abs() < 2.0 * h, "{t}"),
             }
         }
+    }
+
+    /// Bad input is an error naming the field, never a panic or a huge allocation.
+    #[test]
+    fn bad_input_is_an_error() {
+        let f = |_t: f64| ReferenceState {
+            q: [0.0; NQ],
+            v: [0.0; NV],
+            a: [0.0; NV],
+        };
+        for (step, span, tol, field) in [
+            (0.0, 1.0, 1.0, "table_step"),
+            (-1e-3, 1.0, 1.0, "table_step"),
+            (f64::NAN, 1.0, 1.0, "table_step"),
+            (1e-3, f64::INFINITY, 1.0, "span"),
+            (1e-3, 0.0, 1.0, "span"),
+            (1e-3, 1.0, 0.0, "table_accel_tol"),
+            (1e-3, 1.0, f64::NAN, "table_accel_tol"),
+            (1e-9, 1e3, 1.0, "table_step"),
+        ] {
+            let e = ReferenceTable::build(step, span, tol, f)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(field), "{step} {span} {tol}: {e}");
+        }
+        let t = ReferenceTable::build(1e-3, 1e-4, 1.0, f).unwrap();
+        assert_eq!(t.end(), 1e-3);
     }
 }
