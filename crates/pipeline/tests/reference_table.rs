@@ -37,10 +37,11 @@ fn table_error(r: &GroundReference, n: usize) -> [f64; 3] {
 }
 
 /// At every node the table is the exact reference (bit for bit); between nodes its joints are
-/// within bounds set by the grid step: the reference is C2 but its jerk jumps at the
-/// pattern's spline knots (the swing ankle's jerk jumps by up to ~6e4 rad/s^3, e.g. from
-/// -3.6e4 to +2.0e4 rad/s^3 at t = 3.4175 s) and at the ankle corrections' B-spline knots;
-/// a jump `J` inside a cell leaves an acceleration error of about `J h / 20` (3 rad/s^2 at
+/// within bounds set by the grid step: the reference is C2 but its jerk jumps at the ankle
+/// corrections' B-spline knots (every 5 ms; the ankle's jerk jumps by up to ~6e4 rad/s^3
+/// around the load ramps, e.g. from -3.6e4 to +2.0e4 rad/s^3 at t = 3.4175 s) and, by less,
+/// at the pattern's spline knots; a jump `J` inside a cell leaves an acceleration error of
+/// about `J h / 20` (3 rad/s^2 at
 /// h = 1 ms, measured 2.9 over 2e5 times, 1.3 over the 2e4 here), a rate error `~J h^2 / 50`
 /// and a position error `~J h^3 / 500`: the bounds 2e-7 rad, 1e-3 rad/s and 4 rad/s^2. A
 /// step of a quarter of that shrinks the acceleration's error at least twice (first order

@@ -62,7 +62,8 @@ pub struct ReferenceSettings {
     /// call (default 0).
     pub table_step: f64,
     /// [rad/s^2, m/s^2] The table's cells whose quintics could miss a jerk jump of the
-    /// reference (the pattern's spline knots) by more than this acceleration fall back to the
+    /// reference (the corrections' B-spline knots, the pattern's spline knots) by more than
+    /// this acceleration fall back to the
     /// exact evaluation ([`crate::ReferenceTable::build`]), positive, `inf` for none
     /// (default 0.05).
     pub table_accel_tol: f64,
