@@ -2,7 +2,8 @@
 //! (the tables of docs/performance.md, section "Tabulated joint reference"):
 //! `cargo run --release -p walkspec-pipeline --example reference_table`.
 //!
-//! For the default walk and the paper-timing walk: the tight reference (exact reference,
+//! For the default walk, the paper-timing walk and the terrain fixtures (stairs up and down,
+//! a 10-degree ramp): the tight reference (exact reference,
 //! Dormand-Prince rtol 1e-10, atol 1e-12, dt_min 1e-13, as `crates/dynamics/tests/
 //! sim_accuracy.rs`), the exact reference at the default tolerance against it (the
 //! integrator's own error), and per table setting (grid step [s], tolerance of the exact
@@ -31,6 +32,37 @@ const CONFIGS: [(f64, f64); 8] = [
     (1e-3, 5e-3),
     (5e-4, 5e-3),
 ];
+
+/// The walks measured: the default, the paper timing, and the terrain fixtures of
+/// `fixtures/walks/` that load (a missing or unreadable one is skipped with a note).
+fn walks() -> Vec<(String, Inputs)> {
+    let mut paper = Inputs::huang1999();
+    paper.walk = paper.walk.paper_timing();
+    let mut out = vec![
+        ("default".to_string(), Inputs::huang1999()),
+        ("paper timing".to_string(), paper),
+    ];
+    for name in ["stairs_up", "stairs_down", "ramp_10deg"] {
+        let path = format!(
+            "{}/../../fixtures/walks/{name}.ron",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        match std::fs::read_to_string(&path)
+            .map_err(|e| e.to_string())
+            .and_then(|t| walkspec_gait::WalkParams::from_ron_str(&t).map_err(|e| e.to_string()))
+        {
+            Ok(walk) => out.push((
+                name.to_string(),
+                Inputs {
+                    walk,
+                    ..Inputs::huang1999()
+                },
+            )),
+            Err(e) => eprintln!("skipped {path}: {e}"),
+        }
+    }
+    out
+}
 
 fn reference_with(inputs: &Inputs, step: f64, tol: f64) -> GroundReference {
     let pattern = walkspec_gait::plan(&inputs.robot, &inputs.walk).expect("plans");
@@ -130,10 +162,7 @@ fn figures_against_exact_and_tight() {
     println!(
         "| walk | reference | against | spec figure | WALKED figure | max tau [N m] | rms tau [N m] | RHS | ms |"
     );
-    let default = Inputs::huang1999();
-    let mut paper = Inputs::huang1999();
-    paper.walk = paper.walk.paper_timing();
-    for (walk, inputs) in [("default", default), ("paper timing", paper)] {
+    for (walk, inputs) in walks() {
         let mut tight = inputs.clone();
         tight.sim = SimParams {
             rtol: 1e-10,
@@ -190,9 +219,7 @@ fn table_error_per_step_and_tolerance() {
     println!(
         "| walk | step [s] | tolerance [rad/s^2] | exact cells | q [rad] | v [rad/s] | a [rad/s^2] |"
     );
-    let mut paper = Inputs::huang1999();
-    paper.walk = paper.walk.paper_timing();
-    for (walk, mut inputs) in [("default", Inputs::huang1999()), ("paper timing", paper)] {
+    for (walk, mut inputs) in walks() {
         for tol in [f64::INFINITY, 0.5, 0.05, 0.005] {
             inputs.reference.table_accel_tol = tol;
             for step in [1e-3, 5e-4, 2.5e-4] {
