@@ -25,6 +25,7 @@ use walkspec_spline::UniformBSpline;
 use crate::ReactionError;
 use crate::distribute::{Reaction, distribute};
 use crate::schedule::{ContactSchedule, POINTS};
+use crate::table::ReferenceTable;
 
 /// Settings of a [`GroundReference`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,6 +56,17 @@ pub struct ReferenceSettings {
     /// Whether the feet are lowered by the ground's penetration (default `true`); `false`
     /// gives the pattern's own joint motion (for comparison).
     pub compensate: bool,
+    /// [s] Grid step of the tabulated reference ([`crate::ReferenceTable`]: the exact
+    /// reference at `k table_step`, quintic Hermite between), `0` or in `[1e-5, 5e-3]`;
+    /// `0` evaluates the pattern, the corrections and the legs' inverse kinematics at every
+    /// call (default 0).
+    pub table_step: f64,
+    /// [rad/s^2, m/s^2] The table's cells whose quintics could miss a jerk jump of the
+    /// reference (the corrections' B-spline knots, the pattern's spline knots) by more than
+    /// this acceleration fall back to the
+    /// exact evaluation ([`crate::ReferenceTable::build`]), positive, `inf` for none
+    /// (default 0.05).
+    pub table_accel_tol: f64,
 }
 
 impl Default for ReferenceSettings {
@@ -66,6 +78,8 @@ impl Default for ReferenceSettings {
             rate: 500.0,
             smoothing: 0.005,
             compensate: true,
+            table_step: 0.0,
+            table_accel_tol: 0.05,
         }
     }
 }
@@ -109,6 +123,22 @@ impl ReferenceSettings {
                 format!("finite and in [2 / rate = {min}, 0.1] s"),
             ));
         }
+        if !(self.table_step == 0.0
+            || (self.table_step.is_finite() && (1e-5..=5e-3).contains(&self.table_step)))
+        {
+            return Err(ReactionError::invalid(
+                "table_step",
+                self.table_step,
+                "0 (exact) or finite and in [1e-5, 5e-3] s",
+            ));
+        }
+        if self.table_accel_tol.is_nan() || self.table_accel_tol <= 0.0 {
+            return Err(ReactionError::invalid(
+                "table_accel_tol",
+                self.table_accel_tol,
+                "positive (inf: no exact cells) rad/s^2",
+            ));
+        }
         Ok(())
     }
 }
@@ -137,6 +167,8 @@ pub struct GroundReference {
     deepest: f64,
     /// [-] The ground law's exponent at rest (the sharing rule's springs).
     exponent: f64,
+    /// The tabulated reference over the walk (`settings.table_step > 0`).
+    table: Option<ReferenceTable>,
 }
 
 /// World offset `R(th) p` [m] of a foot-frame point `p`.
@@ -202,8 +234,10 @@ impl GroundReference {
             corrections: None,
             deepest: 0.0,
             exponent,
+            table: None,
         };
         if !settings.compensate {
+            reference.tabulate(settings.table_step, settings.table_accel_tol)?;
             return Ok(reference);
         }
         let duration = pattern.duration();
@@ -312,7 +346,29 @@ impl GroundReference {
             .collect::<Result<Vec<_>, _>>()?;
         reference.corrections = Some(splines);
         reference.deepest = deepest;
+        reference.tabulate(settings.table_step, settings.table_accel_tol)?;
         Ok(reference)
+    }
+
+    /// Builds the table of the exact reference with grid step `step` [s] over the walk
+    /// (none for `step == 0`).
+    fn tabulate(&mut self, step: f64, accel_tol: f64) -> Result<(), ReactionError> {
+        self.table = if step > 0.0 {
+            Some(ReferenceTable::build(
+                step,
+                self.pattern.duration(),
+                accel_tol,
+                |t| self.eval_exact(t),
+            )?)
+        } else {
+            None
+        };
+        Ok(())
+    }
+
+    /// The tabulated reference, if the settings asked for one.
+    pub fn table(&self) -> Option<&ReferenceTable> {
+        self.table.as_ref()
     }
 
     /// The pattern the reference follows.
@@ -385,10 +441,20 @@ impl GroundReference {
         out
     }
 
-    /// The reference state at `t` [s]: the planned hip and the joints by the legs' inverse
-    /// kinematics to the lowered ankles. A leg that cannot reach its lowered ankle (a knee
-    /// within the penetration of straight) is pulled to just within reach.
+    /// The reference state at `t` [s]: the table's interpolation where there is a table
+    /// (`settings.table_step > 0`, within its span), else [`GroundReference::eval_exact`].
+    #[inline]
     pub fn eval(&self, t: f64) -> ReferenceState {
+        match self.table.as_ref().and_then(|tab| tab.eval(t)) {
+            Some(s) => s,
+            None => self.eval_exact(t),
+        }
+    }
+
+    /// The exact reference state at `t` [s]: the planned hip and the joints by the legs'
+    /// inverse kinematics to the lowered ankles. A leg that cannot reach its lowered ankle (a
+    /// knee within the penetration of straight) is pulled to just within reach.
+    pub fn eval_exact(&self, t: f64) -> ReferenceState {
         let body = self.pattern.body(t);
         let ankles = self.lowered(t, body.ankles);
         let biped = self.pattern.biped();
@@ -438,7 +504,10 @@ impl GroundReference {
 
     /// The six joints of [`GroundReference::eval`] as a motion driver's target.
     pub fn joint_target(&self, t: f64) -> JointTarget {
-        let s = self.eval(t);
+        if let Some(j) = self.table.as_ref().and_then(|tab| tab.eval_joints(t)) {
+            return j;
+        }
+        let s = self.eval_exact(t);
         let j = walkspec_model::joint_part;
         JointTarget {
             q: j(&s.q),
@@ -628,6 +697,43 @@ mod tests {
         }
         assert_eq!(depth_for(&law, 0.0, 1e-3, h), 0.0);
         assert_eq!(depth_for(&law, -5.0, 1e-3, h), 0.0);
+    }
+
+    #[test]
+    fn table_settings_are_checked() {
+        let ok = ReferenceSettings::default();
+        for (step, tol) in [
+            (0.0, 0.01),
+            (1e-5, 0.01),
+            (5e-3, f64::INFINITY),
+            (1e-3, 1e-9),
+        ] {
+            let s = ReferenceSettings {
+                table_step: step,
+                table_accel_tol: tol,
+                ..ok
+            };
+            assert!(s.validate().is_ok(), "{step} {tol}");
+        }
+        for step in [-1e-3, 9e-6, 5.1e-3, f64::NAN, f64::INFINITY] {
+            let s = ReferenceSettings {
+                table_step: step,
+                ..ok
+            };
+            let e = s.validate().unwrap_err().to_string();
+            assert!(
+                e.contains("table_step") && e.contains("[1e-5, 5e-3]"),
+                "{e}"
+            );
+        }
+        for tol in [0.0, -1.0, f64::NAN] {
+            let s = ReferenceSettings {
+                table_accel_tol: tol,
+                ..ok
+            };
+            let e = s.validate().unwrap_err().to_string();
+            assert!(e.contains("table_accel_tol"), "{e}");
+        }
     }
 
     #[test]
