@@ -152,12 +152,14 @@ fn standing_the_table_changes_nothing() {
     }
 }
 
-/// The default setting is the exact reference: `eval` is `eval_exact`, bit for bit.
+/// The default setting is the 1 ms table with the exact fallback; with `table_step` 0 the
+/// reference is exact: `eval` is `eval_exact`, bit for bit.
 #[test]
-fn by_default_the_reference_is_exact() {
+fn by_default_the_reference_is_tabulated_and_zero_step_is_exact() {
     let inputs = Inputs::huang1999();
-    assert_eq!(inputs.reference.table_step, 0.0);
-    let r = reference_with(&inputs, inputs.reference.table_step, 0.05);
+    assert_eq!(inputs.reference.table_step, 1e-3);
+    assert_eq!(inputs.reference.table_accel_tol, 0.05);
+    let r = reference_with(&inputs, 0.0, 0.05);
     assert!(r.table().is_none());
     let d = r.pattern().duration();
     for j in 0..503 {
@@ -166,4 +168,6 @@ fn by_default_the_reference_is_exact() {
         let x = r.eval_exact(t);
         assert_eq!(r.joint_target(t).q, walkspec_model::joint_part(&x.q));
     }
+    let r = reference_with(&inputs, inputs.reference.table_step, 0.05);
+    assert!(r.table().is_some());
 }

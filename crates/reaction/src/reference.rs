@@ -59,7 +59,9 @@ pub struct ReferenceSettings {
     /// [s] Grid step of the tabulated reference ([`crate::ReferenceTable`]: the exact
     /// reference at `k table_step`, quintic Hermite between), `0` or in `[1e-5, 5e-3]`;
     /// `0` evaluates the pattern, the corrections and the legs' inverse kinematics at every
-    /// call (default 0).
+    /// call (default 1e-3: 16 % fewer instructions in a 6-step pipeline, its figures within
+    /// 1e-6 relative of the exact reference's, a thousandth of the integrator's own error;
+    /// `docs/performance.md`).
     pub table_step: f64,
     /// [rad/s^2, m/s^2] The table's cells whose quintics could miss a jerk jump of the
     /// reference (the corrections' B-spline knots, the pattern's spline knots) by more than
@@ -78,7 +80,7 @@ impl Default for ReferenceSettings {
             rate: 500.0,
             smoothing: 0.005,
             compensate: true,
-            table_step: 0.0,
+            table_step: 1e-3,
             table_accel_tol: 0.05,
         }
     }
