@@ -152,7 +152,7 @@ fn estimate_over(
     for k in first..=last {
         let t = (k as f64 / rate).min(duration);
         let s = pattern.eval(t);
-        let r = reference.reaction(&ws.model, &mut ws.data, t);
+        let r = reference.reaction_at(&ws.model, &mut ws.data, t, &s);
         let tau = *rnea_with_contacts(&ws.model, &mut ws.data, &s.q, &s.v, &s.a, &r.forces);
         let tj = joint_part(&tau);
         t_out.push(t);

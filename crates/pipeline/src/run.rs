@@ -9,7 +9,7 @@ use walkspec_reaction::GroundReference;
 use crate::error::{PipelineError, Stage};
 use crate::estimate::{Estimate, estimate_into};
 use crate::specs::Specs;
-use crate::tracking::{BaseDeviation, Tracking, base_deviation};
+use crate::tracking::{BaseDeviation, Tracking};
 use crate::workspace::{Inputs, Workspace, build_reference, simulate_reference, start_state};
 
 /// Every intermediate and result of one pipeline run.
@@ -87,9 +87,8 @@ pub fn run_pattern(
         ws.torque.push(simulation.tau[k]);
     }
     let specs = ws.specs(steady_window, whole_window, step_period, Stage::Specs)?;
-    let base_deviation = base_deviation(&pattern, &simulation);
     let estimate = estimate_into(ws, inputs, &reference)?;
-    let tracking = Tracking::measure(ws, inputs, &reference, &simulation);
+    let (tracking, base_deviation) = Tracking::measure(ws, inputs, &reference, &simulation);
     Ok(Results {
         pattern,
         reference,

@@ -3,7 +3,7 @@
 //! dynamics of the plan.
 
 use walkspec_dynamics::{SimOutput, rnea_with_contacts};
-use walkspec_gait::{ContactEvent, Pattern, Phase};
+use walkspec_gait::{ContactEvent, Phase};
 use walkspec_model::{Side, link_states};
 use walkspec_reaction::GroundReference;
 use walkspec_zmp::{zmp_on_line_from_states, zmp_x};
@@ -288,13 +288,15 @@ impl Tracking {
         ]
     }
 
-    /// Measures the simulation `sim` of `reference` (see the module docs).
+    /// Measures the simulation `sim` of `reference` (see the module docs), with the base's
+    /// deviation from the planned hip: one pass over the output samples, the pattern
+    /// evaluated once per sample for the base, the centre of pressure and the torques.
     pub(crate) fn measure(
         ws: &mut Workspace,
         inputs: &Inputs,
         reference: &GroundReference,
         sim: &SimOutput,
-    ) -> Tracking {
+    ) -> (Tracking, BaseDeviation) {
         let pattern = reference.pattern();
         let biped = &inputs.robot;
         let threshold = CONTACT_THRESHOLD * biped.total_mass() * biped.gravity;
@@ -318,12 +320,13 @@ impl Tracking {
                 // ends (touch-down).
                 let place = event.step + if starts { 2 } else { 0 };
                 let n = ground.normal_at(place as f64 * ds);
+                // The samples within the window: `t - event.time` grows with `t` (the
+                // output times increase), so they are one run.
+                let first = sim.t.partition_point(|&t| t - event.time < -EVENT_WINDOW);
+                let end = sim.t.partition_point(|&t| t - event.time <= EVENT_WINDOW);
                 let mut seen: Option<f64> = None;
-                for k in 1..sim.len() {
+                for k in first.max(1)..end {
                     let t = sim.t[k];
-                    if (t - event.time).abs() > EVENT_WINDOW {
-                        continue;
-                    }
                     let (was, is) = (
                         normal(k - 1, point, n) > threshold,
                         normal(k, point, n) > threshold,
@@ -338,6 +341,13 @@ impl Tracking {
                 EventSeen { event, point, seen }
             })
             .collect();
+        let mut base = BaseDeviation {
+            x: 0.0,
+            z: 0.0,
+            pitch: 0.0,
+            final_x: 0.0,
+            pitch_time: 0.0,
+        };
         // Centre of pressure in single support, away from phase changes.
         let mut cop = CopTracking {
             samples: 0,
@@ -346,44 +356,55 @@ impl Tracking {
         };
         let single = |p: Phase| matches!(p, Phase::SingleLeft | Phase::SingleRight);
         let h = inputs.ground.height;
-        for (k, &t) in sim.t.iter().enumerate() {
-            let s = pattern.eval(t);
-            if !single(s.phase)
-                || pattern.eval(t - COP_CLEARANCE).phase != s.phase
-                || pattern.eval(t + COP_CLEARANCE).phase != s.phase
-            {
-                continue;
-            }
-            let zmp = if ground.terrain.is_empty() {
-                zmp_x(biped, &s.q, &s.v, &s.a, h)
-            } else {
-                // On terrain: on the plane under the stance foot (the centre of pressure of
-                // normal forces on one plane is where their resultant crosses it).
-                let stance = usize::from(s.phase == Phase::SingleLeft);
-                let ax = pattern.body(t).ankles[stance].pos.x;
-                let (p, slope) = ground.plane_at(ax);
-                let states = link_states(biped, &s.q, &s.v, &s.a);
-                zmp_on_line_from_states(biped, &states, p, [slope.cos(), slope.sin()]).map(|c| c[0])
-            };
-            let (Some(c), Ok(z)) = (sim.cop_x[k], zmp) else {
-                continue;
-            };
-            let d = (c - z).abs();
-            cop.samples += 1;
-            cop.worst = cop.worst.max(d);
-            if d <= COP_TOLERANCE {
-                cop.within += 1;
-            }
-        }
         // Torques against the plan's inverse dynamics at the same times.
         let (ws0, we) = pattern.steady_window();
         let mut acc = [[0.0f64; 6]; 6]; // single sim, single est, whole sim, whole est, rms sim, rms est
         let mut steady = 0usize;
         for (k, &t) in sim.t.iter().enumerate() {
             let s = pattern.eval(t);
-            let r = reference.reaction(&ws.model, &mut ws.data, t);
-            let tau = *rnea_with_contacts(&ws.model, &mut ws.data, &s.q, &s.v, &s.a, &r.forces);
+            // The simulated base against the planned hip.
+            let q = &sim.q[k];
+            let dx = q[0] - s.q[0];
+            base.x = base.x.max(dx.abs());
+            base.z = base.z.max((q[1] - s.q[1]).abs());
+            let dp = (q[2] - s.q[2]).abs();
+            if dp > base.pitch {
+                base.pitch = dp;
+                base.pitch_time = t;
+            }
+            base.final_x = dx;
+            // The centre of pressure (the phases 20 ms away need only the pattern's
+            // timeline: `body`, without the legs' inverse kinematics).
             let in_single = single(s.phase);
+            if in_single
+                && pattern.body(t - COP_CLEARANCE).phase == s.phase
+                && pattern.body(t + COP_CLEARANCE).phase == s.phase
+            {
+                let zmp = if ground.terrain.is_empty() {
+                    zmp_x(biped, &s.q, &s.v, &s.a, h)
+                } else {
+                    // On terrain: on the plane under the stance foot (the centre of
+                    // pressure of normal forces on one plane is where their resultant
+                    // crosses it).
+                    let stance = usize::from(s.phase == Phase::SingleLeft);
+                    let ax = pattern.body(t).ankles[stance].pos.x;
+                    let (p, slope) = ground.plane_at(ax);
+                    let states = link_states(biped, &s.q, &s.v, &s.a);
+                    zmp_on_line_from_states(biped, &states, p, [slope.cos(), slope.sin()])
+                        .map(|c| c[0])
+                };
+                if let (Some(c), Ok(z)) = (sim.cop_x[k], zmp) {
+                    let d = (c - z).abs();
+                    cop.samples += 1;
+                    cop.worst = cop.worst.max(d);
+                    if d <= COP_TOLERANCE {
+                        cop.within += 1;
+                    }
+                }
+            }
+            // The torques.
+            let r = reference.reaction_at(&ws.model, &mut ws.data, t, &s);
+            let tau = *rnea_with_contacts(&ws.model, &mut ws.data, &s.q, &s.v, &s.a, &r.forces);
             let in_steady = t >= ws0 && t < we;
             if in_steady {
                 steady += 1;
@@ -408,37 +429,14 @@ impl Tracking {
             whole_peak: (acc[2][j], acc[3][j]),
             steady_rms: ((acc[4][j] / m).sqrt(), (acc[5][j] / m).sqrt()),
         });
-        Tracking {
+        let tracking = Tracking {
             contact_threshold: threshold,
             events,
             cop,
             torques,
-        }
+        };
+        (tracking, base)
     }
-}
-
-pub(crate) fn base_deviation(pattern: &Pattern, sim: &SimOutput) -> BaseDeviation {
-    let mut d = BaseDeviation {
-        x: 0.0,
-        z: 0.0,
-        pitch: 0.0,
-        final_x: 0.0,
-        pitch_time: 0.0,
-    };
-    for (k, &t) in sim.t.iter().enumerate() {
-        let plan = pattern.eval(t).q;
-        let q = &sim.q[k];
-        let dx = q[0] - plan[0];
-        d.x = d.x.max(dx.abs());
-        d.z = d.z.max((q[1] - plan[1]).abs());
-        let dp = (q[2] - plan[2]).abs();
-        if dp > d.pitch {
-            d.pitch = dp;
-            d.pitch_time = t;
-        }
-        d.final_x = dx;
-    }
-    d
 }
 
 #[cfg(test)]

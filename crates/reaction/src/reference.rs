@@ -17,7 +17,7 @@
 //! inverse kinematics analytically.
 
 use walkspec_dynamics::{Data, Ground, JointTarget, Model, NormalLaw};
-use walkspec_gait::{FootContact, Pattern};
+use walkspec_gait::{FootContact, Pattern, PatternState};
 use walkspec_model::{Biped, Motion2, Pose2, leg_ik, within_reach};
 use walkspec_model::{NQ, NV};
 use walkspec_spline::UniformBSpline;
@@ -392,7 +392,19 @@ impl GroundReference {
     /// The planned ground reaction at `t` [s]: the pattern's motion's wrench shared over the
     /// contact points by the schedule's weights.
     pub fn reaction(&self, model: &Model, data: &mut Data, t: f64) -> Reaction {
-        let s = self.pattern.eval(t);
+        self.reaction_at(model, data, t, &self.pattern.eval(t))
+    }
+
+    /// [`GroundReference::reaction`] at `t` [s] for the pattern's state there, `s =
+    /// pattern().eval(t)`, which the caller has already evaluated (the same bits, without
+    /// evaluating the pattern again).
+    pub fn reaction_at(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        t: f64,
+        s: &PatternState,
+    ) -> Reaction {
         distribute(
             model,
             data,
