@@ -16,7 +16,7 @@
 //! so the reference is C2 and its joint speeds and accelerations come from the legs'
 //! inverse kinematics analytically.
 
-use walkspec_dynamics::{Data, Ground, JointTarget, Model, NormalLaw};
+use walkspec_dynamics::{Data, Ground, JointTarget, Model, NormalLaw, NormalLawConfig};
 use walkspec_gait::{FootContact, Pattern, PatternState};
 use walkspec_model::{Biped, Motion2, Pose2, leg_ik, within_reach};
 use walkspec_model::{NQ, NV};
@@ -625,27 +625,167 @@ const MAX_LIFT: f64 = 5e-4;
 /// below 1e-14 m.
 const DEPTH_ITERATIONS: usize = 50;
 
+/// [-] Relative force margin of [`depth_for`]'s known sides: a depth whose computed force
+/// is below `force (1 - SIDE_MARGIN)` has every shallower depth's force below `force`, one
+/// above `force (1 + SIDE_MARGIN)` every deeper depth's at or above it. The normal laws'
+/// computed forces grow with the depth up to their rounding ([`monotone_to_rounding`]), a
+/// relative 2e-14 or less, a fiftieth of this.
+const SIDE_MARGIN: f64 = 1e-12;
+
+/// Secant steps of [`Sides::find`] at most; it usually needs three to five.
+const SIDE_STEPS: usize = 16;
+
+/// What [`depth_for`]'s bisection knows without evaluating the law: every depth [m] at or
+/// below `below` carries less than the force, every depth at or above `above` at least it.
+struct Sides {
+    below: f64,
+    above: f64,
+}
+
+impl Sides {
+    /// Whether the law `n` carries less than `force` [N] at depth `d` [m] (evaluated only
+    /// between the known sides).
+    #[inline]
+    fn carries_less(&self, n: impl Fn(f64) -> f64, d: f64, force: f64) -> bool {
+        if d <= self.below {
+            true
+        } else if d >= self.above {
+            false
+        } else {
+            n(d) < force
+        }
+    }
+
+    /// Notes the force `f` [N] computed at depth `d` [m].
+    #[inline]
+    fn note(&mut self, d: f64, f: f64, force: f64) {
+        if f < force * (1.0 - SIDE_MARGIN) {
+            self.below = self.below.max(d);
+        } else if f > force * (1.0 + SIDE_MARGIN) {
+            self.above = self.above.min(d);
+        }
+    }
+
+    /// The sides close around the root of `n(d) = force` in `(0, hi]` [m] (`n(hi) = f_hi`
+    /// >= force, `n ~ d^p` at rest): from the static depth `stat`, a step along the law at
+    /// rest (`d (force / n(d))^(1/p)`), then secant steps (inside the bracket the evaluations
+    /// so far give, else its middle) until the force is met to a relative 1e-14; the sides
+    /// are two depths either side of that root that the secant's slope says carry
+    /// `force (1 -/+ 2 SIDE_MARGIN)`.
+    fn find(n: impl Fn(f64) -> f64, force: f64, p: f64, stat: f64, hi: f64, f_hi: f64) -> Sides {
+        let mut sides = Sides {
+            below: f64::NEG_INFINITY,
+            above: f64::INFINITY,
+        };
+        sides.note(hi, f_hi, force);
+        // The bracket: n(a) < force <= n(b) (n(0) = 0: no depth, no force).
+        let (mut a, mut b) = (0.0f64, hi);
+        let mut x = stat.min(hi);
+        let mut last: Option<(f64, f64)> = None;
+        let mut slope = f64::NAN;
+        for _ in 0..SIDE_STEPS {
+            let fx = n(x);
+            sides.note(x, fx, force);
+            if fx < force {
+                a = a.max(x);
+            } else {
+                b = b.min(x);
+            }
+            if let Some((xp, fp)) = last {
+                slope = (fx - fp) / (x - xp);
+            }
+            if (fx - force).abs() <= 1e-14 * force || b - a <= 1e-15 * b {
+                break;
+            }
+            let next = match last {
+                None => x * (force / fx).powf(1.0 / p),
+                Some(_) => x - (fx - force) / slope,
+            };
+            last = Some((x, fx));
+            x = if next > a && next < b {
+                next
+            } else {
+                0.5 * (a + b)
+            };
+        }
+        let offset = if slope.is_finite() && slope > 0.0 {
+            (2.0 * SIDE_MARGIN * force / slope).max(1e-15 * x)
+        } else {
+            3.0 * SIDE_MARGIN * x
+        };
+        for y in [x - offset, x + offset] {
+            if y > sides.below && y < sides.above {
+                sides.note(y, n(y), force);
+            }
+        }
+        sides
+    }
+}
+
+/// Whether the computed force of `law` at the end of a step is monotone in the depth up to
+/// a relative 2e-14, a fiftieth of [`SIDE_MARGIN`] (so [`Sides`] decide a bisection's
+/// midpoints exactly as evaluating the law there would):
+/// - the spring-damper's `K d + D (d - prev) / h` with `K, D >= 0`: every operation rounds
+///   monotonically, so it is monotone exactly;
+/// - Hertz's `K (1 + c g(rate)) d sqrt(d)` likewise, but for the `tanh` of the damping shape
+///   `g`, within a few ulps (~4e-16) of the exact, monotone one: that moves the force by a
+///   relative `(2 c ulps + 3 eps (1 + c)) / (1 - c)` at most (the shape is at least `1 - c`),
+///   below 2e-14 for a damping ratio `c <= 0.9` (a restitution of 0.23 or more; the default
+///   ground's is 0.4, `c = 0.72`, 4e-15). A nearly plastic ground (`c` near 1) has shapes
+///   near zero on rebound, where rounding is relatively larger: the plain bisection.
+fn monotone_to_rounding(law: &NormalLawConfig) -> bool {
+    match law {
+        NormalLawConfig::SpringDamper(l) => l.stiffness >= 0.0 && l.damping >= 0.0,
+        NormalLawConfig::Hertz(l) => {
+            let c = l.damping_ratio();
+            (0.0..=0.9).contains(&c) && l.stiffness() >= 0.0 && l.transition_velocity > 0.0
+        }
+    }
+}
+
 /// [m] The depth at the end of a step of `h` [s] from depth `prev` [m] at which the normal
 /// law carries `force` [N] with the depth rate `(depth - prev) / h` of that step (implicit
 /// Euler): the law's force grows with the depth at the step's end (the depth and its rate
 /// both grow), so the root is unique; bisection between 0 and a depth that surely carries
 /// the force. Where the law jumps (eq. 7's damping shape at `|rate| = v_t`) the root is the
 /// jump.
-fn depth_for(law: &impl NormalLaw, force: f64, prev: f64, h: f64) -> f64 {
+///
+/// The bisection's result is that of evaluating the law at each of its 50 midpoints, but
+/// where [`monotone_to_rounding`] holds it evaluates only the midpoints within a relative
+/// few 1e-12 of the root (about a dozen; with the secant steps that find the root first,
+/// [`Sides`], 18 evaluations instead of 51 on average): a midpoint farther from the root is
+/// decided by the side it lies on.
+fn depth_for(law: &NormalLawConfig, force: f64, prev: f64, h: f64) -> f64 {
+    depth_with(law, monotone_to_rounding(law), force, prev, h)
+}
+
+/// [`depth_for`] for any `law`, with [`Sides`] only if `monotone` (the caller's word that
+/// the law's computed force is monotone to a relative 2e-14, [`monotone_to_rounding`]).
+fn depth_with(law: &impl NormalLaw, monotone: bool, force: f64, prev: f64, h: f64) -> f64 {
     if force <= 0.0 {
         return 0.0;
     }
     let n = |d: f64| law.normal_force(d, (d - prev) / h);
     let mut lo = 0.0;
     // At or beyond `prev` the rate is >= 0, so the force is at least the static one.
-    let mut hi = prev.max(law.static_depth(force)) * (1.0 + 1e-12) + 1e-15;
-    if n(hi) < force {
+    let stat = law.static_depth(force);
+    let mut hi = prev.max(stat) * (1.0 + 1e-12) + 1e-15;
+    let f_hi = n(hi);
+    if f_hi < force {
         // Only a law whose force falls with a penetrating rate could get here.
         return hi;
     }
+    let sides = if monotone {
+        Sides::find(n, force, law.static_exponent(), stat, hi, f_hi)
+    } else {
+        Sides {
+            below: f64::NEG_INFINITY,
+            above: f64::INFINITY,
+        }
+    };
     for _ in 0..DEPTH_ITERATIONS {
         let mid = 0.5 * (lo + hi);
-        if n(mid) < force {
+        if sides.carries_less(n, mid, force) {
             lo = mid;
         } else {
             hi = mid;
@@ -688,7 +828,7 @@ mod tests {
     /// is the static depth; no force, no depth.
     #[test]
     fn depth_for_inverts_the_law_with_its_rate() {
-        let law = hertz();
+        let law = NormalLawConfig::Hertz(hertz());
         let h = 2e-3;
         for force in [1.0, 50.0, 300.0, 600.0] {
             let d_static = law.static_depth(force);
@@ -711,6 +851,152 @@ mod tests {
         }
         assert_eq!(depth_for(&law, 0.0, 1e-3, h), 0.0);
         assert_eq!(depth_for(&law, -5.0, 1e-3, h), 0.0);
+    }
+
+    /// `depth_for` as it was before [`Sides`]: the law evaluated at every midpoint.
+    fn plain_bisection(law: &impl NormalLaw, force: f64, prev: f64, h: f64) -> f64 {
+        if force <= 0.0 {
+            return 0.0;
+        }
+        let n = |d: f64| law.normal_force(d, (d - prev) / h);
+        let mut lo = 0.0;
+        let mut hi = prev.max(law.static_depth(force)) * (1.0 + 1e-12) + 1e-15;
+        if n(hi) < force {
+            return hi;
+        }
+        for _ in 0..DEPTH_ITERATIONS {
+            let mid = 0.5 * (lo + hi);
+            if n(mid) < force {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
+    /// A law that counts its evaluations.
+    struct Counted<L> {
+        law: L,
+        calls: std::cell::Cell<usize>,
+    }
+
+    impl<L: NormalLaw> NormalLaw for Counted<L> {
+        fn normal_force(&self, depth: f64, depth_rate: f64) -> f64 {
+            self.calls.set(self.calls.get() + 1);
+            self.law.normal_force(depth, depth_rate)
+        }
+        fn static_depth(&self, force: f64) -> f64 {
+            self.law.static_depth(force)
+        }
+        fn static_exponent(&self) -> f64 {
+            self.law.static_exponent()
+        }
+    }
+
+    /// xorshift64*: a deterministic uniform in [0, 1).
+    fn uniform(state: &mut u64) -> f64 {
+        *state ^= *state >> 12;
+        *state ^= *state << 25;
+        *state ^= *state >> 27;
+        (state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// With the known sides the bisection takes the plain one's path, bit for bit, over
+    /// 20,000 random steps per law (forces 1 mN to 2 kN, previous depths zero, static or
+    /// 0.01 to 100 times the static depth, steps of 0.1, 2 and 20 ms): the default Hertz
+    /// ground, one with a tiny transition velocity (most rates beyond it, many roots on the
+    /// shape's jump), one at the largest damping ratio the sides are used for (0.9), the
+    /// spring-damper with and without damping. For the default ground it evaluates the law
+    /// less than half as often (the plain bisection: 51 times a call).
+    #[test]
+    fn depth_sides_give_the_plain_bisection_bit_for_bit() {
+        let laws = [
+            NormalLawConfig::Hertz(hertz()),
+            NormalLawConfig::Hertz(Hertz {
+                transition_velocity: 1e-4,
+                ..hertz()
+            }),
+            NormalLawConfig::Hertz(Hertz {
+                restitution: 0.23,
+                ..hertz()
+            }),
+            NormalLawConfig::SpringDamper(walkspec_dynamics::SpringDamper {
+                stiffness: 2e5,
+                damping: 2e3,
+            }),
+            NormalLawConfig::SpringDamper(walkspec_dynamics::SpringDamper {
+                stiffness: 2e5,
+                damping: 0.0,
+            }),
+        ];
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        for (i, law) in laws.iter().enumerate() {
+            assert!(monotone_to_rounding(law), "law {i}");
+            let counted = Counted {
+                law: *law,
+                calls: std::cell::Cell::new(0),
+            };
+            let cases = 20_000;
+            for _ in 0..cases {
+                let force = 1e-3 * 10f64.powf(6.3 * uniform(&mut state));
+                let stat = law.static_depth(force);
+                let prev = match (4.0 * uniform(&mut state)) as usize {
+                    0 => 0.0,
+                    1 => stat,
+                    _ => stat * 10f64.powf(4.0 * uniform(&mut state) - 2.0),
+                };
+                let h = [1e-4, 2e-3, 2e-2][(3.0 * uniform(&mut state)) as usize];
+                let want = plain_bisection(law, force, prev, h);
+                let got = depth_with(&counted, true, force, prev, h);
+                assert_eq!(
+                    got.to_bits(),
+                    want.to_bits(),
+                    "law {i}: force {force} prev {prev} h {h}: {got} vs {want}"
+                );
+            }
+            let per_call = counted.calls.get() as f64 / cases as f64;
+            if i == 0 {
+                assert!(per_call < 20.0, "{per_call} evaluations a call");
+            }
+        }
+    }
+
+    /// A root on the jump of Hertz's damping shape (at a depth rate of `v_t`: the force
+    /// jumps from `tanh(2.5)` to the full damping): the plain bisection's result, on the jump.
+    #[test]
+    fn depth_sides_find_a_root_on_the_shape_jump() {
+        let law = hertz();
+        let config = NormalLawConfig::Hertz(law);
+        let (prev, h) = (1e-4, 2e-3);
+        let jump = prev + law.transition_velocity * h;
+        let k = law.stiffness() * jump * jump.sqrt();
+        let c = law.damping_ratio();
+        for u in [0.01, 0.5, 0.99] {
+            let force = k * (1.0 + c * (2.5f64.tanh() + u * (1.0 - 2.5f64.tanh())));
+            let d = depth_for(&config, force, prev, h);
+            assert_eq!(d.to_bits(), plain_bisection(&law, force, prev, h).to_bits());
+            assert!((d - jump).abs() < 1e-15 * jump, "{d} vs {jump}");
+        }
+    }
+
+    /// The sides are used only where the computed force is monotone to rounding: not for a
+    /// nearly plastic Hertz ground (damping ratio above 0.9), nor a negative damping.
+    #[test]
+    fn depth_sides_only_for_laws_monotone_to_rounding() {
+        assert!(monotone_to_rounding(&NormalLawConfig::Hertz(hertz())));
+        for restitution in [0.0, 0.2] {
+            let law = NormalLawConfig::Hertz(Hertz {
+                restitution,
+                ..hertz()
+            });
+            assert!(!monotone_to_rounding(&law), "{restitution}");
+        }
+        let pulling = NormalLawConfig::SpringDamper(walkspec_dynamics::SpringDamper {
+            stiffness: 2e5,
+            damping: -1.0,
+        });
+        assert!(!monotone_to_rounding(&pulling));
     }
 
     #[test]
