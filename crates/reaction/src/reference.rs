@@ -336,17 +336,23 @@ impl GroundReference {
         let t_start = -(pad as f64) * dt;
         let intervals = ((t_fit[t_fit.len() - 1] - t_start) / settings.smoothing).ceil() as usize;
         let h = (t_fit[t_fit.len() - 1] - t_start) / intervals as f64;
-        let splines = values
-            .iter()
-            .map(|v| {
-                let mut y = Vec::with_capacity(t_fit.len());
-                y.extend(std::iter::repeat_n(v[0], pad));
-                y.extend_from_slice(v);
-                y.extend(std::iter::repeat_n(v[v.len() - 1], pad));
-                UniformBSpline::fit(t_start, h, intervals, &t_fit, &y)
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        reference.corrections = Some(splines);
+        let y: [Vec<f64>; 6] = std::array::from_fn(|j| {
+            let v = &values[j];
+            let mut y = Vec::with_capacity(t_fit.len());
+            y.extend(std::iter::repeat_n(v[0], pad));
+            y.extend_from_slice(v);
+            y.extend(std::iter::repeat_n(v[v.len() - 1], pad));
+            y
+        });
+        // The six fits share their times: one factorisation (the same bits as six fits).
+        let splines = UniformBSpline::fit_many(
+            t_start,
+            h,
+            intervals,
+            &t_fit,
+            y.each_ref().map(Vec::as_slice),
+        )?;
+        reference.corrections = Some(Vec::from(splines));
         reference.deepest = deepest;
         reference.tabulate(settings.table_step, settings.table_accel_tol)?;
         Ok(reference)

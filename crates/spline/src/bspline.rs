@@ -66,6 +66,23 @@ impl UniformBSpline {
         times: &[f64],
         values: &[f64],
     ) -> Result<UniformBSpline, SplineError> {
+        let [s] = Self::fit_many(t0, h, intervals, times, [values])?;
+        Ok(s)
+    }
+
+    /// [`UniformBSpline::fit`] of `K` series of values at the same `times`: the basis
+    /// functions, the normal equations' matrix and its factorisation are computed once for
+    /// all of them, with the same bits as `K` calls of `fit`.
+    ///
+    /// Errors: those of `fit`, the input's first (the series in order), then an overflow of
+    /// the first series that overflows.
+    pub fn fit_many<const K: usize>(
+        t0: f64,
+        h: f64,
+        intervals: usize,
+        times: &[f64],
+        values: [&[f64]; K],
+    ) -> Result<[UniformBSpline; K], SplineError> {
         if intervals == 0 {
             return Err(SplineError::TooFewKnots { found: 1 });
         }
@@ -78,29 +95,32 @@ impl UniformBSpline {
                 });
             }
         }
-        if times.len() != values.len() {
-            return Err(SplineError::LengthMismatch {
-                array: "values",
-                expected: times.len(),
-                found: values.len(),
-                per: "time",
-            });
-        }
-        for (array, a) in [("times", times), ("values", values)] {
-            if let Some((index, &value)) = a.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-                return Err(SplineError::NonFinite {
-                    array,
-                    index,
-                    value,
+        for values in values {
+            if times.len() != values.len() {
+                return Err(SplineError::LengthMismatch {
+                    array: "values",
+                    expected: times.len(),
+                    found: values.len(),
+                    per: "time",
                 });
+            }
+            for (array, a) in [("times", times), ("values", values)] {
+                if let Some((index, &value)) = a.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                    return Err(SplineError::NonFinite {
+                        array,
+                        index,
+                        value,
+                    });
+                }
             }
         }
         let m = intervals + 3;
-        // Banded normal equations: g[j][d] = G(j, j + d), d = 0..=3.
+        // Banded normal equations: g[j][d] = G(j, j + d), d = 0..=3; one right-hand side per
+        // series.
         let mut g = vec![[0.0f64; 4]; m];
-        let mut rhs = vec![0.0f64; m];
+        let mut rhs = vec![[0.0f64; K]; m];
         let span = intervals as f64;
-        for (&t, &y) in times.iter().zip(values) {
+        for (n, &t) in times.iter().enumerate() {
             let u = (t - t0) / h;
             if !(0.0..=span).contains(&u) {
                 continue;
@@ -112,7 +132,9 @@ impl UniformBSpline {
                 *bk = beta(u - (i as f64 + k as f64 - 1.0)).0;
             }
             for a in 0..4 {
-                rhs[i + a] += b[a] * y;
+                for (r, y) in rhs[i + a].iter_mut().zip(values) {
+                    *r += b[a] * y[n];
+                }
                 for c in a..4 {
                     g[i + a][c - a] += b[a] * b[c];
                 }
@@ -144,33 +166,44 @@ impl UniformBSpline {
                 l[j][r] = v / d;
             }
         }
-        // Forward then backward substitution.
+        // Forward then backward substitution, each series alike.
         let mut z = rhs;
         for j in 0..m {
-            let mut v = z[j];
-            for k in 1..4.min(j + 1) {
-                v -= l[j - k][k] * z[j - k];
+            for s in 0..K {
+                let mut v = z[j][s];
+                for k in 1..4.min(j + 1) {
+                    v -= l[j - k][k] * z[j - k][s];
+                }
+                z[j][s] = v / l[j][0];
             }
-            z[j] = v / l[j][0];
         }
         for j in (0..m).rev() {
-            let mut v = z[j];
-            for k in 1..4 {
-                if j + k < m {
-                    v -= l[j][k] * z[j + k];
+            for s in 0..K {
+                let mut v = z[j][s];
+                for k in 1..4 {
+                    if j + k < m {
+                        v -= l[j][k] * z[j + k][s];
+                    }
                 }
+                z[j][s] = v / l[j][0];
             }
-            z[j] = v / l[j][0];
         }
-        if let Some((index, &value)) = z.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(SplineError::Overflow { index, value });
+        for s in 0..K {
+            if let Some((index, value)) = z
+                .iter()
+                .map(|row| row[s])
+                .enumerate()
+                .find(|(_, v)| !v.is_finite())
+            {
+                return Err(SplineError::Overflow { index, value });
+            }
         }
-        Ok(UniformBSpline {
+        Ok(std::array::from_fn(|s| UniformBSpline {
             t0,
             h,
             n: intervals,
-            coef: z,
-        })
+            coef: z.iter().map(|row| row[s]).collect(),
+        }))
     }
 
     /// `(s, s', s'')` at `t` [t]; outside the span the end value with zero derivatives.
@@ -364,6 +397,38 @@ mod tests {
         assert!(worst < 2.0 * 2.0 / h && worst > 0.5 / h, "{worst}");
         // Away from the kink the fit follows the data.
         assert!((s.value(0.5) - 0.5).abs() < 1e-3 && (s.value(1.6) - 0.6).abs() < 1e-3);
+    }
+
+    /// `fit_many` is `fit` of each series bit for bit (one with a kink, one smooth, one
+    /// constant; samples beyond the span ignored alike), and names the first bad series'
+    /// error.
+    #[test]
+    fn fit_many_is_fit_bit_for_bit() {
+        let t: Vec<f64> = (0..=900).map(|k| k as f64 * 0.0023 - 0.05).collect();
+        let kink: Vec<f64> = t.iter().map(|&x| (x - 0.7).abs()).collect();
+        let smooth: Vec<f64> = t.iter().map(|&x| (3.0 * x).sin()).collect();
+        let flat = vec![0.25; t.len()];
+        let many =
+            UniformBSpline::fit_many(0.0, 0.05, 40, &t, [&kink, &smooth, &flat]).expect("fits");
+        for (m, y) in many.iter().zip([&kink, &smooth, &flat]) {
+            let one = UniformBSpline::fit(0.0, 0.05, 40, &t, y).expect("fits");
+            assert_eq!(m, &one);
+            let bits = |v: Vec<f64>| v.into_iter().map(f64::to_bits).collect::<Vec<_>>();
+            assert_eq!(bits(m.coef.clone()), bits(one.coef));
+        }
+        let short = &smooth[1..];
+        match UniformBSpline::fit_many(0.0, 0.05, 40, &t, [&kink, short]) {
+            Err(SplineError::LengthMismatch { found, .. }) => assert_eq!(found, t.len() - 1),
+            other => panic!("{other:?}"),
+        }
+        let mut bad = flat.clone();
+        bad[17] = f64::NAN;
+        match UniformBSpline::fit_many(0.0, 0.05, 40, &t, [&kink, &smooth, &bad]) {
+            Err(SplineError::NonFinite { array, index, .. }) => {
+                assert_eq!((array, index), ("values", 17));
+            }
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]
