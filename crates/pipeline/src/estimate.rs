@@ -4,7 +4,7 @@
 
 use crate::specs::Specs;
 use walkspec_dynamics::rnea_with_contacts;
-use walkspec_gait::Pattern;
+use walkspec_gait::{Pattern, PatternState};
 use walkspec_model::{NJ, NQ, NV, joint_part};
 use walkspec_reaction::{GroundReference, ReferenceSettings, distribute};
 
@@ -106,7 +106,7 @@ fn estimate_in(
     };
     let reference = GroundReference::new(&ws.model, &mut ws.data, &ws.ground, pattern, &settings)
         .map_err(PipelineError::reaction(Stage::Estimate))?;
-    estimate_over(ws, inputs, &reference, window)
+    estimate_over(ws, inputs, &reference, window, &[])
 }
 
 pub(crate) fn estimate_into(
@@ -114,7 +114,47 @@ pub(crate) fn estimate_into(
     inputs: &Inputs,
     reference: &GroundReference,
 ) -> Result<Estimate, PipelineError> {
-    estimate_over(ws, inputs, reference, None)
+    estimate_over(ws, inputs, reference, None, &[])
+}
+
+/// [`estimate_into`] with the samples another pass already computed at the same times
+/// (`known[k]`: sample `k`, the same bits as computing it here).
+pub(crate) fn estimate_known(
+    ws: &mut Workspace,
+    inputs: &Inputs,
+    reference: &GroundReference,
+    known: &[Option<KnownSample>],
+) -> Result<Estimate, PipelineError> {
+    estimate_over(ws, inputs, reference, None, known)
+}
+
+/// One sample of the estimate, computed by another pass at the sample's time.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct KnownSample {
+    /// [s] The time (exactly the estimate's `k / sample_rate`, capped at the duration).
+    pub(crate) t: f64,
+    /// The pattern's state there.
+    pub(crate) state: PatternState,
+    /// [N] The planned reaction's forces there.
+    pub(crate) forces: [[f64; 2]; 4],
+    /// [N, N, N m, N m x6] `rnea_with_contacts` of the state with those forces.
+    pub(crate) tau: [f64; NV],
+}
+
+/// [s] The time of the estimate's sample `k` at `rate` [Hz] over `duration` [s].
+#[inline]
+pub(crate) fn sample_time(k: usize, rate: f64, duration: f64) -> f64 {
+    (k as f64 / rate).min(duration)
+}
+
+/// The number of the estimate's samples at `rate` [Hz] over `duration` [s] (0 for a rate
+/// that is not finite and positive).
+pub(crate) fn sample_count(rate: f64, duration: f64) -> usize {
+    if !(rate.is_finite() && rate > 0.0) {
+        return 0;
+    }
+    // Round-off guard: the last sample is kept when k / rate lands within 1e-9 s of the end.
+    ((duration * rate) + 1e-9).floor() as usize + 1
 }
 
 fn estimate_over(
@@ -122,6 +162,7 @@ fn estimate_over(
     inputs: &Inputs,
     reference: &GroundReference,
     window: Option<(f64, f64)>,
+    known: &[Option<KnownSample>],
 ) -> Result<Estimate, PipelineError> {
     let pattern = reference.pattern();
     let duration = pattern.duration();
@@ -133,8 +174,7 @@ fn estimate_over(
             "finite and > 0 Hz",
         ));
     }
-    // Round-off guard: the last sample is kept when k / rate lands within 1e-9 s of the end.
-    let n = ((duration * rate) + 1e-9).floor() as usize + 1;
+    let n = sample_count(rate, duration);
     let mut t_out = Vec::with_capacity(n);
     let mut tau_out = Vec::with_capacity(n);
     let mut forces_out = Vec::with_capacity(n);
@@ -150,14 +190,20 @@ fn estimate_over(
         }
     };
     for k in first..=last {
-        let t = (k as f64 / rate).min(duration);
-        let s = pattern.eval(t);
-        let r = reference.reaction_at(&ws.model, &mut ws.data, t, &s);
-        let tau = *rnea_with_contacts(&ws.model, &mut ws.data, &s.q, &s.v, &s.a, &r.forces);
+        let t = sample_time(k, rate, duration);
+        let (s, forces, tau) = match known.get(k).copied().flatten() {
+            Some(row) if row.t.to_bits() == t.to_bits() => (row.state, row.forces, row.tau),
+            _ => {
+                let s = pattern.eval(t);
+                let r = reference.reaction_at(&ws.model, &mut ws.data, t, &s);
+                let tau = *rnea_with_contacts(&ws.model, &mut ws.data, &s.q, &s.v, &s.a, &r.forces);
+                (s, r.forces, tau)
+            }
+        };
         let tj = joint_part(&tau);
         t_out.push(t);
         tau_out.push(tj);
-        forces_out.push(r.forces);
+        forces_out.push(forces);
         residual_out.push([tau[0], tau[1], tau[2]]);
         ws.t.push(t);
         ws.angle.push(joint_part(&s.q));

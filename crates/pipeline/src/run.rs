@@ -7,7 +7,7 @@ use walkspec_model::{NQ, joint_part};
 use walkspec_reaction::GroundReference;
 
 use crate::error::{PipelineError, Stage};
-use crate::estimate::{Estimate, estimate_into};
+use crate::estimate::{Estimate, estimate_known};
 use crate::specs::Specs;
 use crate::tracking::{BaseDeviation, Tracking};
 use crate::workspace::{Inputs, Workspace, build_reference, simulate_reference, start_state};
@@ -87,8 +87,12 @@ pub fn run_pattern(
         ws.torque.push(simulation.tau[k]);
     }
     let specs = ws.specs(steady_window, whole_window, step_period, Stage::Specs)?;
-    let estimate = estimate_into(ws, inputs, &reference)?;
-    let (tracking, base_deviation) = Tracking::measure(ws, inputs, &reference, &simulation);
+    // The tracking's inverse dynamics at the output times include most of the estimate's
+    // samples (those at the same times, bit for bit): measured first, they are not redone.
+    let mut known = Vec::new();
+    let (tracking, base_deviation) =
+        Tracking::measure(ws, inputs, &reference, &simulation, &mut known);
+    let estimate = estimate_known(ws, inputs, &reference, &known)?;
     Ok(Results {
         pattern,
         reference,

@@ -8,6 +8,7 @@ use walkspec_model::{Side, link_states};
 use walkspec_reaction::GroundReference;
 use walkspec_zmp::{zmp_on_line_from_states, zmp_x};
 
+use crate::estimate::{KnownSample, sample_count, sample_time};
 use crate::workspace::{Inputs, Workspace};
 
 /// [-] A contact point is seen in contact while its normal force exceeds this fraction of
@@ -291,11 +292,14 @@ impl Tracking {
     /// Measures the simulation `sim` of `reference` (see the module docs), with the base's
     /// deviation from the planned hip: one pass over the output samples, the pattern
     /// evaluated once per sample for the base, the centre of pressure and the torques.
+    /// The torques' inverse dynamics are the estimate's: at an output time that is exactly
+    /// one of the estimate's sample times, that sample is kept in `known` (by its index).
     pub(crate) fn measure(
         ws: &mut Workspace,
         inputs: &Inputs,
         reference: &GroundReference,
         sim: &SimOutput,
+        known: &mut Vec<Option<KnownSample>>,
     ) -> (Tracking, BaseDeviation) {
         let pattern = reference.pattern();
         let biped = &inputs.robot;
@@ -360,6 +364,9 @@ impl Tracking {
         let (ws0, we) = pattern.steady_window();
         let mut acc = [[0.0f64; 6]; 6]; // single sim, single est, whole sim, whole est, rms sim, rms est
         let mut steady = 0usize;
+        let (rate, duration) = (inputs.walk.sample_rate, pattern.duration());
+        known.clear();
+        known.resize(sample_count(rate, duration), None);
         for (k, &t) in sim.t.iter().enumerate() {
             let s = pattern.eval(t);
             // The simulated base against the planned hip.
@@ -405,6 +412,19 @@ impl Tracking {
             // The torques.
             let r = reference.reaction_at(&ws.model, &mut ws.data, t, &s);
             let tau = *rnea_with_contacts(&ws.model, &mut ws.data, &s.q, &s.v, &s.a, &r.forces);
+            // The estimate's sample nearest `t`, if it is at `t` exactly.
+            let i = (t * rate).round();
+            if i >= 0.0 && (i as usize) < known.len() {
+                let i = i as usize;
+                if sample_time(i, rate, duration).to_bits() == t.to_bits() {
+                    known[i] = Some(KnownSample {
+                        t,
+                        state: s,
+                        forces: r.forces,
+                        tau,
+                    });
+                }
+            }
             let in_steady = t >= ws0 && t < we;
             if in_steady {
                 steady += 1;
@@ -442,6 +462,27 @@ impl Tracking {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The run's estimate reuses the tracking's inverse dynamics at the output times that
+    /// are its sample times: it is the estimate computed alone, bit for bit, and most of its
+    /// samples are reused (all but those where `k * 0.001` and `k / 5 / 200` round apart).
+    #[test]
+    fn the_runs_estimate_is_the_estimate_computed_alone() {
+        let inputs = Inputs::huang1999();
+        let mut ws = Workspace::new(&inputs);
+        let r = crate::run_with(&mut ws, &inputs).expect("runs");
+        let alone =
+            crate::estimate::estimate_into(&mut ws, &inputs, &r.reference).expect("estimates");
+        let run = r.estimate.as_ref().expect("filled by run");
+        assert_eq!(run, &alone);
+        let bits = |v: &[[f64; 6]]| v.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&run.tau), bits(&alone.tau));
+        let mut known = Vec::new();
+        Tracking::measure(&mut ws, &inputs, &r.reference, &r.simulation, &mut known);
+        let reused = known.iter().filter(|k| k.is_some()).count();
+        assert_eq!(known.len(), alone.t.len());
+        assert!(reused * 10 >= known.len() * 8, "{reused} of {}", known.len());
+    }
 
     #[test]
     fn walked_figures_show_three_digits_and_hold_by_their_direction() {
