@@ -481,7 +481,11 @@ mod tests {
         Tracking::measure(&mut ws, &inputs, &r.reference, &r.simulation, &mut known);
         let reused = known.iter().filter(|k| k.is_some()).count();
         assert_eq!(known.len(), alone.t.len());
-        assert!(reused * 10 >= known.len() * 8, "{reused} of {}", known.len());
+        assert!(
+            reused * 10 >= known.len() * 8,
+            "{reused} of {}",
+            known.len()
+        );
     }
 
     #[test]

@@ -672,8 +672,8 @@ impl Sides {
         }
     }
 
-    /// The sides close around the root of `n(d) = force` in `(0, hi]` [m] (`n(hi) = f_hi`
-    /// >= force, `n ~ d^p` at rest): from the static depth `stat`, a step along the law at
+    /// The sides close around the root of `n(d) = force` in `(0, hi]` [m] (`f_hi = n(hi)`,
+    /// at least `force`; `n ~ d^p` at rest): from the static depth `stat`, a step along the law at
     /// rest (`d (force / n(d))^(1/p)`), then secant steps (inside the bracket the evaluations
     /// so far give, else its middle) until the force is met to a relative 1e-14; the sides
     /// are two depths either side of that root that the secant's slope says carry

@@ -169,24 +169,26 @@ impl UniformBSpline {
         // Forward then backward substitution, each series alike.
         let mut z = rhs;
         for j in 0..m {
-            for s in 0..K {
-                let mut v = z[j][s];
+            let mut row = z[j];
+            for (s, v) in row.iter_mut().enumerate() {
                 for k in 1..4.min(j + 1) {
-                    v -= l[j - k][k] * z[j - k][s];
+                    *v -= l[j - k][k] * z[j - k][s];
                 }
-                z[j][s] = v / l[j][0];
+                *v /= l[j][0];
             }
+            z[j] = row;
         }
         for j in (0..m).rev() {
-            for s in 0..K {
-                let mut v = z[j][s];
+            let mut row = z[j];
+            for (s, v) in row.iter_mut().enumerate() {
                 for k in 1..4 {
                     if j + k < m {
-                        v -= l[j][k] * z[j + k][s];
+                        *v -= l[j][k] * z[j + k][s];
                     }
                 }
-                z[j][s] = v / l[j][0];
+                *v /= l[j][0];
             }
+            z[j] = row;
         }
         for s in 0..K {
             if let Some((index, value)) = z
