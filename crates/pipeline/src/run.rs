@@ -7,9 +7,9 @@ use walkspec_model::{NQ, joint_part};
 use walkspec_reaction::GroundReference;
 
 use crate::error::{PipelineError, Stage};
-use crate::estimate::{Estimate, estimate_into};
+use crate::estimate::{Estimate, estimate_known};
 use crate::specs::Specs;
-use crate::tracking::{BaseDeviation, Tracking, base_deviation};
+use crate::tracking::{BaseDeviation, Tracking};
 use crate::workspace::{Inputs, Workspace, build_reference, simulate_reference, start_state};
 
 /// Every intermediate and result of one pipeline run.
@@ -87,9 +87,12 @@ pub fn run_pattern(
         ws.torque.push(simulation.tau[k]);
     }
     let specs = ws.specs(steady_window, whole_window, step_period, Stage::Specs)?;
-    let base_deviation = base_deviation(&pattern, &simulation);
-    let estimate = estimate_into(ws, inputs, &reference)?;
-    let tracking = Tracking::measure(ws, inputs, &reference, &simulation);
+    // The tracking's inverse dynamics at the output times include most of the estimate's
+    // samples (those at the same times, bit for bit): measured first, they are not redone.
+    let mut known = Vec::new();
+    let (tracking, base_deviation) =
+        Tracking::measure(ws, inputs, &reference, &simulation, &mut known);
+    let estimate = estimate_known(ws, inputs, &reference, &known)?;
     Ok(Results {
         pattern,
         reference,
