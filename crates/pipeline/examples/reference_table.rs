@@ -19,7 +19,10 @@ use std::time::Instant;
 
 use walkspec_dynamics::SimParams;
 use walkspec_pipeline::{Inputs, Results, WALKED, run, walked_values};
-use walkspec_reaction::GroundReference;
+#[path = "../tests/common/table.rs"]
+mod table;
+
+use table::{reference_with, table_error};
 
 /// (grid step [s], acceleration tolerance of the exact fallback [rad/s^2]) measured.
 const CONFIGS: [(f64, f64); 8] = [
@@ -62,35 +65,6 @@ fn walks() -> Vec<(String, Inputs)> {
         }
     }
     out
-}
-
-fn reference_with(inputs: &Inputs, step: f64, tol: f64) -> GroundReference {
-    let pattern = walkspec_gait::plan(&inputs.robot, &inputs.walk).expect("plans");
-    let model = walkspec_dynamics::Model::new(&inputs.robot);
-    let mut data = walkspec_dynamics::Data::new(&model);
-    let settings = walkspec_reaction::ReferenceSettings {
-        table_step: step,
-        table_accel_tol: tol,
-        ..inputs.reference
-    };
-    GroundReference::new(&model, &mut data, &inputs.ground, &pattern, &settings).expect("ref")
-}
-
-/// Largest (q, v, a) errors [rad, rad/s, rad/s^2] of the table's joints against the exact
-/// reference over `n` times spread over the walk.
-fn table_error(r: &GroundReference, n: usize) -> [f64; 3] {
-    let d = r.pattern().duration();
-    let mut e = [0.0_f64; 3];
-    for j in 0..n {
-        let t = d * (j as f64 + 0.5) / n as f64;
-        let (s, x) = (r.eval(t), r.eval_exact(t));
-        for i in 3..9 {
-            e[0] = e[0].max((s.q[i] - x.q[i]).abs());
-            e[1] = e[1].max((s.v[i] - x.v[i]).abs());
-            e[2] = e[2].max((s.a[i] - x.a[i]).abs());
-        }
-    }
-    e
 }
 
 fn figures(r: &Results) -> Vec<(String, f64)> {
