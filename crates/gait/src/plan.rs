@@ -4,7 +4,7 @@
 
 use walkspec_model::{
     Biped, LegChain, LinkState, ModelError, Motion2, NLINKS, NQ, Pose2, Side, leg_chain, leg_ik,
-    link_states, within_reach,
+    link_states, whole_body_state, within_reach,
 };
 use walkspec_spline::CubicSpline;
 use walkspec_zmp::{
@@ -258,41 +258,8 @@ pub(crate) fn kin_of(
 ) -> Result<Kin, (Side, ModelError)> {
     let r = leg_ik(biped, hip, right).map_err(|e| (Side::Right, e))?;
     let l = leg_ik(biped, hip, left).map_err(|e| (Side::Left, e))?;
-    Ok(Kin {
-        q: [
-            hip.pos.x,
-            hip.pos.z,
-            hip.pos.pitch,
-            r.angle[0],
-            r.angle[1],
-            r.angle[2],
-            l.angle[0],
-            l.angle[1],
-            l.angle[2],
-        ],
-        v: [
-            hip.vel.x,
-            hip.vel.z,
-            hip.vel.pitch,
-            r.speed[0],
-            r.speed[1],
-            r.speed[2],
-            l.speed[0],
-            l.speed[1],
-            l.speed[2],
-        ],
-        a: [
-            hip.acc.x,
-            hip.acc.z,
-            hip.acc.pitch,
-            r.accel[0],
-            r.accel[1],
-            r.accel[2],
-            l.accel[0],
-            l.accel[1],
-            l.accel[2],
-        ],
-    })
+    let (q, v, a) = whole_body_state(hip, &r, &l);
+    Ok(Kin { q, v, a })
 }
 
 /// The walk's hip once the search has fixed its coefficients: one curve for x and one for

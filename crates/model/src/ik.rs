@@ -334,38 +334,27 @@ pub fn whole_body_ik(
     check_finite(left_ankle, &WHOLE_NAMES[1])?;
     let r = solve(biped, hip, right_ankle, "right")?;
     let l = solve(biped, hip, left_ankle, "left")?;
-    let q = [
-        hip.pos.x,
-        hip.pos.z,
-        hip.pos.pitch,
-        r.angle[0],
-        r.angle[1],
-        r.angle[2],
-        l.angle[0],
-        l.angle[1],
-        l.angle[2],
-    ];
-    let v = [
-        hip.vel.x,
-        hip.vel.z,
-        hip.vel.pitch,
-        r.speed[0],
-        r.speed[1],
-        r.speed[2],
-        l.speed[0],
-        l.speed[1],
-        l.speed[2],
-    ];
-    let a = [
-        hip.acc.x,
-        hip.acc.z,
-        hip.acc.pitch,
-        r.accel[0],
-        r.accel[1],
-        r.accel[2],
-        l.accel[0],
-        l.accel[1],
-        l.accel[2],
-    ];
-    Ok((q, v, a))
+    Ok(whole_body_state(hip, &r, &l))
+}
+
+/// The whole robot's `(q, v, a)` in the order of [`NQ`] [m, rad and rates]: the hip motion
+/// (`[x_b, z_b, phi_b]` and their rates) followed by the right and the left leg's joints.
+#[allow(clippy::type_complexity)]
+#[inline]
+pub fn whole_body_state(
+    hip: &Motion2,
+    right: &LegJoints,
+    left: &LegJoints,
+) -> ([f64; NQ], [f64; NQ], [f64; NQ]) {
+    let join = |base: [f64; 3], r: [f64; 3], l: [f64; 3]| {
+        [
+            base[0], base[1], base[2], r[0], r[1], r[2], l[0], l[1], l[2],
+        ]
+    };
+    let (p, v, a) = (&hip.pos, &hip.vel, &hip.acc);
+    (
+        join([p.x, p.z, p.pitch], right.angle, left.angle),
+        join([v.x, v.z, v.pitch], right.speed, left.speed),
+        join([a.x, a.z, a.pitch], right.accel, left.accel),
+    )
 }

@@ -44,7 +44,10 @@ mod urdf_xml;
 
 pub use biped::{Biped, Foot, Link};
 pub use error::ModelError;
-pub use ik::{LegChain, LegJoints, Motion2, Pose2, leg_chain, leg_ik, whole_body_ik, within_reach};
+pub use ik::{
+    LegChain, LegJoints, Motion2, Pose2, leg_chain, leg_ik, whole_body_ik, whole_body_state,
+    within_reach,
+};
 pub use joints::{JointKind, JointName};
 pub use kinematics::{
     FootPoint, LinkState, NLINKS, PointState, Side, ankle_motion, center_of_mass,

@@ -18,7 +18,7 @@
 
 use walkspec_dynamics::{Data, Ground, JointTarget, Model, NormalLaw, NormalLawConfig};
 use walkspec_gait::{FootContact, Pattern, PatternState};
-use walkspec_model::{Biped, Motion2, Pose2, leg_ik, within_reach};
+use walkspec_model::{Biped, LegJoints, Motion2, Pose2, leg_ik, whole_body_state, within_reach};
 use walkspec_model::{NQ, NV};
 use walkspec_spline::UniformBSpline;
 
@@ -479,46 +479,8 @@ impl GroundReference {
         let ankles = self.lowered(t, body.ankles);
         let biped = self.pattern.biped();
         let hip = body.hip;
-        let mut q = [
-            hip.pos.x,
-            hip.pos.z,
-            hip.pos.pitch,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-        ];
-        let mut v = [
-            hip.vel.x,
-            hip.vel.z,
-            hip.vel.pitch,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-        ];
-        let mut a = [
-            hip.acc.x,
-            hip.acc.z,
-            hip.acc.pitch,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-        ];
-        for (foot, ankle) in ankles.iter().enumerate() {
-            let j = leg(biped, &hip, ankle);
-            let o = 3 + 3 * foot;
-            q[o..o + 3].copy_from_slice(&j.0);
-            v[o..o + 3].copy_from_slice(&j.1);
-            a[o..o + 3].copy_from_slice(&j.2);
-        }
+        let [r, l] = ankles.map(|ankle| leg(biped, &hip, &ankle));
+        let (q, v, a) = whole_body_state(&hip, &r, &l);
         ReferenceState { q, v, a }
     }
 
@@ -803,15 +765,12 @@ fn depth_with(law: &impl NormalLaw, monotone: bool, force: f64, prev: f64, h: f6
 /// Joint angles, speeds and accelerations of one leg, the ankle pulled to 1 um within reach
 /// if need be (keeping its speed and acceleration); all zero should even that fail (a hip
 /// or ankle motion that is not finite).
-fn leg(biped: &Biped, hip: &Motion2, ankle: &Motion2) -> ([f64; 3], [f64; 3], [f64; 3]) {
+fn leg(biped: &Biped, hip: &Motion2, ankle: &Motion2) -> LegJoints {
     if let Ok(j) = leg_ik(biped, hip, ankle) {
-        return (j.angle, j.speed, j.accel);
+        return j;
     }
     let m = within_reach(biped, hip, ankle);
-    match leg_ik(biped, hip, &m) {
-        Ok(j) => (j.angle, j.speed, j.accel),
-        Err(_) => ([0.0; 3], [0.0; 3], [0.0; 3]),
-    }
+    leg_ik(biped, hip, &m).unwrap_or_default()
 }
 
 #[cfg(test)]
