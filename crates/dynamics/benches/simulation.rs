@@ -5,35 +5,16 @@
 //! MuJoCo anchors (4 contacts, dt 1e-3): ~150,000 steps/s Euler (6.7 us), ~40,000 steps/s
 //! RK4 (25 us). Figures on the 2-core development machine are in docs/method/dynamics-sim.md.
 
-use std::f64::consts::PI;
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use walkspec_dynamics::{Ground, IntegratorKind, JointTarget, SimOutput, SimParams, Simulator};
 use walkspec_model::Biped;
 
-/// Walking-like joint motion: both legs swing in antiphase at the paper's T_c = 0.9 s
-/// (hip +/- 0.15 rad, knee 0 to 0.3 rad), the ankles keep the feet parallel to the trunk.
-fn walk_like(t: f64, j: &mut JointTarget) {
-    const A: f64 = 0.15;
-    let w = 2.0 * PI / 0.9;
-    for (leg, phase) in [(0usize, 0.0), (1, PI)] {
-        let (s, c) = (w * t + phase).sin_cos();
-        let h = [A * s, A * w * c, -A * w * w * s];
-        let k = [A * (1.0 - c), A * w * s, A * w * w * c];
-        for d in 0..3 {
-            let (q, a) = (h[d], k[d]);
-            let slot = match d {
-                0 => &mut j.q,
-                1 => &mut j.v,
-                _ => &mut j.a,
-            };
-            slot[3 * leg] = q;
-            slot[3 * leg + 1] = a;
-            slot[3 * leg + 2] = -(q + a);
-        }
-    }
-}
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use common::walk_like;
 
 fn hold(_t: f64, j: &mut JointTarget) {
     *j = JointTarget::default();
