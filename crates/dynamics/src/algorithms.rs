@@ -178,6 +178,20 @@ fn rnea_core(
 ) -> [f64; NV] {
     let pos = positions(model, q);
     let (vel, c) = velocities(&pos, v);
+    rnea_passes(model, &pos, &vel, &c, a, forces)
+}
+
+/// The acceleration, force and back passes of the recursive Newton-Euler algorithm from
+/// the position and velocity passes' results.
+#[inline(always)]
+fn rnea_passes(
+    model: &Model,
+    pos: &Pos,
+    vel: &[[f64; 3]; NB],
+    c: &[[f64; 3]; NB],
+    a: &[f64; NV],
+    forces: Option<&[[f64; 2]; 4]>,
+) -> [f64; NV] {
     let g = model.gravity;
     let mut acc = [[0.0; 3]; NB];
     acc[0] = [a[0] + c[0][0], a[1] + g + c[0][1], a[2]];
@@ -203,7 +217,7 @@ fn rnea_core(
     }
     if let Some(fs) = forces {
         for (k, fk) in fs.iter().enumerate() {
-            let r = contact_offset(model, &pos, k);
+            let r = contact_offset(model, pos, k);
             let fb = &mut f[CONTACT_BODY[k]];
             fb[0] -= fk[0];
             fb[1] -= fk[1];
@@ -536,7 +550,12 @@ pub fn momentum(model: &Model, q: &[f64; NQ], v: &[f64; NV]) -> ([f64; 2], f64) 
 /// rows and columns `(x_b, z_b, phi_b)`: `[[m, 0, m c_z], [0, m, -m c_x], [m c_z, -m c_x,
 /// I_hip]]` [kg, kg m, kg m^2], with `c` the centre of mass relative to the hip point.
 pub fn base_inertia(model: &Model, q: &[f64; NQ]) -> [[f64; 3]; 3] {
-    let pos = positions(model, q);
+    base_inertia_of(&positions(model, q))
+}
+
+/// [`base_inertia`] from the position pass.
+#[inline(always)]
+fn base_inertia_of(pos: &Pos) -> [[f64; 3]; 3] {
     let mut t = [0.0; 4];
     for i in 0..NB {
         for k in 0..4 {
@@ -556,14 +575,29 @@ pub fn contact_points<'a>(
 ) -> &'a [ContactPointState; 4] {
     let pos = positions(model, q);
     let (vel, c) = velocities(&pos, v);
+    data.contacts = contact_states(model, &pos, &vel, &c, q);
+    &data.contacts
+}
+
+/// The contact points' states from the position and velocity passes (`q` for the base's
+/// position).
+#[inline(always)]
+fn contact_states(
+    model: &Model,
+    pos: &Pos,
+    vel: &[[f64; 3]; NB],
+    c: &[[f64; 3]; NB],
+    q: &[f64; NQ],
+) -> [ContactPointState; 4] {
     // Spatial accelerations at zero generalized acceleration and without gravity.
     let mut acc = [[0.0; 3]; NB];
     acc[0] = c[0];
     for i in 1..NB {
         acc[i] = add3(&acc[PARENT[i]], &c[i]);
     }
+    let mut out = [ContactPointState::default(); 4];
     for k in 0..4 {
-        let r = contact_offset(model, &pos, k);
+        let r = contact_offset(model, pos, k);
         let b = CONTACT_BODY[k];
         let vb = vel[b];
         let ab = acc[b];
@@ -573,13 +607,59 @@ pub fn contact_points<'a>(
             ab[0] + ab[2] * r[1] + w * pv[1],
             ab[1] - ab[2] * r[0] - w * pv[0],
         ];
-        data.contacts[k] = ContactPointState {
+        out[k] = ContactPointState {
             pos: [q[0] + r[0], q[1] + r[1]],
             vel: pv,
             bias_acc: pa,
         };
     }
-    &data.contacts
+    out
+}
+
+/// The position and velocity passes at one state `(q, v)`, done once and shared by
+/// everything the motion-driven right-hand side asks at that state: the contact points,
+/// inverse dynamics (twice at an output sample) and the base inertia. Each gives the same
+/// bits as its stand-alone function ([`contact_points`], [`rnea_with_contacts`],
+/// [`base_inertia`]), which run the same passes themselves.
+#[derive(Clone, Copy)]
+pub(crate) struct LinkPasses {
+    pos: Pos,
+    vel: [[f64; 3]; NB],
+    c: [[f64; 3]; NB],
+    q: [f64; NQ],
+}
+
+impl LinkPasses {
+    /// The passes at `q` [m, m, rad x7], `v` [m/s, m/s, rad/s x7].
+    #[inline]
+    pub(crate) fn new(model: &Model, q: &[f64; NQ], v: &[f64; NV]) -> Self {
+        let pos = positions(model, q);
+        let (vel, c) = velocities(&pos, v);
+        LinkPasses { pos, vel, c, q: *q }
+    }
+
+    /// [`contact_points`] at this state.
+    #[inline]
+    pub(crate) fn contact_points(&self, model: &Model) -> [ContactPointState; 4] {
+        contact_states(model, &self.pos, &self.vel, &self.c, &self.q)
+    }
+
+    /// [`rnea_with_contacts`] at this state with accelerations `a`, contact forces `forces`.
+    #[inline]
+    pub(crate) fn rnea_with_contacts(
+        &self,
+        model: &Model,
+        a: &[f64; NV],
+        forces: &[[f64; 2]; 4],
+    ) -> [f64; NV] {
+        rnea_passes(model, &self.pos, &self.vel, &self.c, a, Some(forces))
+    }
+
+    /// [`base_inertia`] at this state.
+    #[inline]
+    pub(crate) fn base_inertia(&self) -> [[f64; 3]; 3] {
+        base_inertia_of(&self.pos)
+    }
 }
 
 /// Contact Jacobian `J_c(q)` (8 x 9): rows `(x, z)` of `[heel_R, toe_R, heel_L, toe_L]`, so a

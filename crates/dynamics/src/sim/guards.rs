@@ -40,6 +40,19 @@ impl Guards {
         q: &[f64; NQ],
         v: &[f64; NV],
     ) -> Result<(), DynamicsError> {
+        self.check_speeds(t, q, v)?;
+        let points = contact_points(model, data, q, v);
+        let positions = std::array::from_fn(|k| points[k].pos);
+        self.check_depths(ground, &positions, t, q, v)
+    }
+
+    /// The finiteness and speed guards of [`Guards::check`].
+    pub(super) fn check_speeds(
+        &self,
+        t: f64,
+        q: &[f64; NQ],
+        v: &[f64; NV],
+    ) -> Result<(), DynamicsError> {
         let diverged = |reason: String| diverged(t, q, v, reason);
         if let Some(i) = q.iter().chain(v).position(|x| !x.is_finite()) {
             let what = if i < 9 { "q" } else { "v" };
@@ -60,9 +73,22 @@ impl Guards {
                 self.max_angular_speed
             )));
         }
-        let points = contact_points(model, data, q, v);
-        for (k, p) in points.iter().enumerate() {
-            let d = ground.depth(p.pos);
+        Ok(())
+    }
+
+    /// The penetration guard of [`Guards::check`], from the contact points' world positions
+    /// `positions` [m] at the state `q`, `v` (for the diagnostic).
+    pub(super) fn check_depths(
+        &self,
+        ground: &Ground,
+        positions: &[[f64; 2]; 4],
+        t: f64,
+        q: &[f64; NQ],
+        v: &[f64; NV],
+    ) -> Result<(), DynamicsError> {
+        let diverged = |reason: String| diverged(t, q, v, reason);
+        for (k, &p) in positions.iter().enumerate() {
+            let d = ground.depth(p);
             if d > self.max_penetration {
                 return Err(diverged(format!(
                     "penetration of contact point {k} {d:.6} m beyond the guard {} m",

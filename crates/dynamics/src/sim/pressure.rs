@@ -3,7 +3,7 @@
 
 use crate::algorithms::contact_points;
 use crate::contact::{Ground, PointContact};
-use crate::data::Data;
+use crate::data::{ContactPointState, Data};
 use crate::model::Model;
 use walkspec_model::{NQ, NV};
 
@@ -24,7 +24,18 @@ pub(super) fn contacts(
     forces: &mut [[f64; 2]; 4],
     depth: &mut [f64; 4],
 ) -> (Option<f64>, f64) {
-    let points = contact_points(model, data, q, v);
+    let points = *contact_points(model, data, q, v);
+    contacts_at(ground, &points, forces, depth)
+}
+
+/// [`contacts`] from the contact points' states `points`.
+#[inline]
+pub(super) fn contacts_at(
+    ground: &Ground,
+    points: &[ContactPointState; 4],
+    forces: &mut [[f64; 2]; 4],
+    depth: &mut [f64; 4],
+) -> (Option<f64>, f64) {
     let mut total = 0.0;
     let mut moment = 0.0;
     for k in 0..4 {

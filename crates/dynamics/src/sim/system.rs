@@ -23,8 +23,8 @@ pub(super) const NX_TORQUE: usize = NQ + NV;
 use super::controller::{Controller, JointTarget};
 use super::guards::{Guards, diverged};
 use super::output::Sample;
-use super::pressure::contacts;
-use crate::algorithms::{aba_with_contacts, base_inertia, rnea_with_contacts};
+use super::pressure::{contacts, contacts_at};
+use crate::algorithms::{LinkPasses, aba_with_contacts};
 use crate::contact::Ground;
 use crate::data::Data;
 use crate::error::DynamicsError;
@@ -103,6 +103,20 @@ pub(super) struct MotionDriven<'a, J> {
     /// same time repeatedly (Dormand-Prince's last two stages, the guard after a step, the
     /// output sample), and the reference is a function of time alone.
     target_t: f64,
+    /// The last evaluated state `(t, x)` (bit patterns) and its contact points' world
+    /// positions [m]: the guard after an accepted step checks the state the step's last
+    /// stage was evaluated at, so its penetration check reuses them.
+    last: Option<([u64; 1 + NX_MOTION], [[f64; 2]; 4])>,
+}
+
+/// The bit patterns of `(t, x)`, to recognise a state evaluated before exactly.
+#[inline]
+fn state_key(t: f64, x: &[f64; NX_MOTION]) -> [u64; 1 + NX_MOTION] {
+    let mut k = [t.to_bits(); 1 + NX_MOTION];
+    for (k, x) in k[1..].iter_mut().zip(x) {
+        *k = x.to_bits();
+    }
+    k
 }
 
 impl<'a, J: FnMut(f64, &mut JointTarget)> MotionDriven<'a, J> {
@@ -112,6 +126,7 @@ impl<'a, J: FnMut(f64, &mut JointTarget)> MotionDriven<'a, J> {
             joints,
             target: JointTarget::default(),
             target_t: f64::NAN,
+            last: None,
         }
     }
 
@@ -134,20 +149,35 @@ impl<'a, J: FnMut(f64, &mut JointTarget)> MotionDriven<'a, J> {
     /// Full evaluation: base acceleration and, if `torques`, the drive torques. The flag is
     /// false when the base inertia could not be factorized (the base accelerations are then
     /// NaN, which the guards report as divergence).
+    ///
+    /// One position and velocity pass over the links serves the contact points, both inverse
+    /// dynamics and the base inertia ([`LinkPasses`]; the same bits as the stand-alone
+    /// functions).
     fn evaluate(&mut self, t: f64, x: &[f64; NX_MOTION], torques: bool) -> (Sample, bool) {
         let (q, v) = self.full_state(t, x);
-        let mut s = self.plant.contact_sample(t, q, v);
-        let Plant { model, data, .. } = &mut self.plant;
+        let model = self.plant.model;
+        let passes = LinkPasses::new(model, &q, &v);
+        let points = passes.contact_points(model);
+        self.last = Some((state_key(t, x), std::array::from_fn(|k| points[k].pos)));
+        let mut s = Sample {
+            t,
+            q,
+            v,
+            ..Sample::default()
+        };
+        let (cop, total) = contacts_at(self.plant.ground, &points, &mut s.forces, &mut s.depth);
+        s.cop_x = cop;
+        s.normal_force = total;
         let mut a = [0.0; NV];
         a[3..].copy_from_slice(&self.target.a);
         // rnea_with_contacts(q, v, [0, a_j], F)_b = rnea_b - (J^T F)_b.
-        let r = rnea_with_contacts(model, data, &q, &v, &a, &s.forces);
+        let r = passes.rnea_with_contacts(model, &a, &s.forces);
         let rb = [-r[0], -r[1], -r[2]];
-        let ab = base_acceleration(&base_inertia(model, &q), &rb);
+        let ab = base_acceleration(&passes.base_inertia(), &rb);
         a[..3].copy_from_slice(&ab.unwrap_or([f64::NAN; 3]));
         s.a = a;
         if torques {
-            let tau = rnea_with_contacts(model, data, &q, &v, &a, &s.forces);
+            let tau = passes.rnea_with_contacts(model, &a, &s.forces);
             s.tau.copy_from_slice(&tau[3..]);
         }
         (s, ab.is_some())
@@ -166,7 +196,15 @@ impl<J: FnMut(f64, &mut JointTarget)> OdeSystem<NX_MOTION> for MotionDriven<'_, 
 impl<J: FnMut(f64, &mut JointTarget)> DrivenSystem<NX_MOTION> for MotionDriven<'_, J> {
     fn check(&mut self, t: f64, x: &[f64; NX_MOTION]) -> Result<(), DynamicsError> {
         let (q, v) = self.full_state(t, x);
-        self.plant.check(t, &q, &v)
+        match self.last {
+            // The state of the last evaluation: its contact points are known.
+            Some((key, positions)) if key == state_key(t, x) => {
+                let Plant { ground, guards, .. } = &self.plant;
+                guards.check_speeds(t, &q, &v)?;
+                guards.check_depths(ground, &positions, t, &q, &v)
+            }
+            _ => self.plant.check(t, &q, &v),
+        }
     }
 
     fn sample(&mut self, t: f64, x: &[f64; NX_MOTION]) -> Result<Sample, DynamicsError> {
