@@ -474,7 +474,8 @@ impl Ground {
             let (sn, c) = s.sin_cos();
             return -(-sn * (pos[0] - p[0]) + c * (pos[1] - p[1]));
         }
-        let n = self.normal_direction();
+        let (s, c) = sin_cos_of_slope(self.slope);
+        let n = [-s, c];
         -(pos[0] * n[0] + (pos[1] - self.height) * n[1])
     }
 
@@ -486,7 +487,7 @@ impl Ground {
         } else {
             self.terrain.plane(pos[0])
         };
-        let (s, c) = slope.sin_cos();
+        let (s, c) = sin_cos_of_slope(slope);
         let n = [-s, c];
         let t = [c, s];
         let depth = -((pos[0] - origin[0]) * n[0] + (pos[1] - origin[1]) * n[1]);
@@ -513,6 +514,17 @@ impl Ground {
                 normal * n[1] + tangential * t[1],
             ],
         }
+    }
+}
+
+/// `slope.sin_cos()`, without the libm call on level ground (`+0.0`, where it is exactly
+/// `(0, 1)`): a contact is evaluated four times per right-hand side.
+#[inline(always)]
+fn sin_cos_of_slope(slope: f64) -> (f64, f64) {
+    if slope.to_bits() == 0 {
+        (0.0, 1.0)
+    } else {
+        slope.sin_cos()
     }
 }
 
