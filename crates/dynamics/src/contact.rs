@@ -131,11 +131,13 @@ pub struct Hertz {
 
 impl Hertz {
     /// [N/m^1.5] Hertz stiffness `K = 0.733 E sqrt(R)`.
+    #[inline]
     pub fn stiffness(&self) -> f64 {
         HERTZ_FACTOR * self.youngs_modulus * self.radius.sqrt()
     }
 
     /// [-] Damping ratio `c = (1 - C_r^2) / (1 + C_r^2)` in [0, 1].
+    #[inline]
     pub fn damping_ratio(&self) -> f64 {
         let r2 = self.restitution * self.restitution;
         (1.0 - r2) / (1.0 + r2)
@@ -143,6 +145,7 @@ impl Hertz {
 
     /// [-] The velocity shape `g(v_p)` of eq. 7: `tanh(2.5 v_p / v_t)` inside the transition
     /// band `|v_p| < v_t`, `sign(v_p)` beyond.
+    #[inline]
     pub fn velocity_shape(&self, v_p: f64) -> f64 {
         if v_p.abs() < self.transition_velocity {
             (2.5 * v_p / self.transition_velocity).tanh()
@@ -155,6 +158,7 @@ impl Hertz {
 }
 
 impl NormalLaw for Hertz {
+    #[inline]
     fn normal_force(&self, depth: f64, depth_rate: f64) -> f64 {
         if depth <= 0.0 {
             return 0.0;
