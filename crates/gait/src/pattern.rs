@@ -212,6 +212,12 @@ impl Pattern {
         }
     }
 
+    /// The walking phase at `t` [s]: [`Pattern::body`]'s `phase`, from the timeline alone
+    /// (no hip or ankle curve is evaluated).
+    pub fn phase(&self, t: f64) -> Phase {
+        self.plan.timeline.contacts(t).1
+    }
+
     /// [s] Total duration: standing, hip start, `steps` steps, hip stop, standing.
     pub fn duration(&self) -> f64 {
         self.plan.timeline.duration

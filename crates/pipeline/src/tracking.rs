@@ -381,11 +381,11 @@ impl Tracking {
             }
             base.final_x = dx;
             // The centre of pressure (the phases 20 ms away need only the pattern's
-            // timeline: `body`, without the legs' inverse kinematics).
+            // timeline).
             let in_single = single(s.phase);
             if in_single
-                && pattern.body(t - COP_CLEARANCE).phase == s.phase
-                && pattern.body(t + COP_CLEARANCE).phase == s.phase
+                && pattern.phase(t - COP_CLEARANCE) == s.phase
+                && pattern.phase(t + COP_CLEARANCE) == s.phase
             {
                 let zmp = if ground.terrain.is_empty() {
                     zmp_x(biped, &s.q, &s.v, &s.a, h)
