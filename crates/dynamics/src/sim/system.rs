@@ -103,10 +103,24 @@ pub(super) struct MotionDriven<'a, J> {
     /// same time repeatedly (Dormand-Prince's last two stages, the guard after a step, the
     /// output sample), and the reference is a function of time alone.
     target_t: f64,
-    /// The last evaluated state `(t, x)` (bit patterns) and its contact points' world
-    /// positions [m]: the guard after an accepted step checks the state the step's last
-    /// stage was evaluated at, so its penetration check reuses them.
-    last: Option<([u64; 1 + NX_MOTION], [[f64; 2]; 4])>,
+    /// The last evaluation, kept in place: an accepted step ends at the state its last
+    /// stage was evaluated at, and both the guard after it and the output sample there
+    /// (with cut steps, every sample) ask that state again.
+    last: LastEvaluation,
+}
+
+/// What [`MotionDriven::evaluate`] found at one state (drive torques not included).
+struct LastEvaluation {
+    /// The bit patterns of the state's `(t, x)`; `None` before the first evaluation.
+    key: Option<[u64; 1 + NX_MOTION]>,
+    /// The sample at that state, its torques zero.
+    sample: Sample,
+    /// The link passes at that state (for the drive torques).
+    passes: Option<LinkPasses>,
+    /// [m] World positions of the four contact points (for the penetration guard).
+    positions: [[f64; 2]; 4],
+    /// Whether the base inertia was factorized (else the base accelerations are NaN).
+    ok: bool,
 }
 
 /// The bit patterns of `(t, x)`, to recognise a state evaluated before exactly.
@@ -126,7 +140,13 @@ impl<'a, J: FnMut(f64, &mut JointTarget)> MotionDriven<'a, J> {
             joints,
             target: JointTarget::default(),
             target_t: f64::NAN,
-            last: None,
+            last: LastEvaluation {
+                key: None,
+                sample: Sample::default(),
+                passes: None,
+                positions: [[0.0; 2]; 4],
+                ok: false,
+            },
         }
     }
 
@@ -146,25 +166,30 @@ impl<'a, J: FnMut(f64, &mut JointTarget)> MotionDriven<'a, J> {
         (q, v)
     }
 
-    /// Full evaluation: base acceleration and, if `torques`, the drive torques. The flag is
-    /// false when the base inertia could not be factorized (the base accelerations are then
-    /// NaN, which the guards report as divergence).
+    /// Evaluates the state `x` at `t` [s] into `self.last`: the contact forces and the base
+    /// acceleration, without the drive torques (a state evaluated last is not evaluated
+    /// again).
     ///
-    /// One position and velocity pass over the links serves the contact points, both inverse
+    /// One position and velocity pass over the links serves the contact points, inverse
     /// dynamics and the base inertia ([`LinkPasses`]; the same bits as the stand-alone
     /// functions).
-    fn evaluate(&mut self, t: f64, x: &[f64; NX_MOTION], torques: bool) -> (Sample, bool) {
+    fn evaluate(&mut self, t: f64, x: &[f64; NX_MOTION]) {
+        let key = state_key(t, x);
+        if self.last.key == Some(key) {
+            return;
+        }
         let (q, v) = self.full_state(t, x);
         let model = self.plant.model;
         let passes = LinkPasses::new(model, &q, &v);
         let points = passes.contact_points(model);
-        self.last = Some((state_key(t, x), std::array::from_fn(|k| points[k].pos)));
-        let mut s = Sample {
-            t,
-            q,
-            v,
-            ..Sample::default()
-        };
+        let last = &mut self.last;
+        last.key = Some(key);
+        last.positions = std::array::from_fn(|k| points[k].pos);
+        let s = &mut last.sample;
+        s.t = t;
+        s.q = q;
+        s.v = v;
+        s.tau = [0.0; NJ];
         let (cop, total) = contacts_at(self.plant.ground, &points, &mut s.forces, &mut s.depth);
         s.cop_x = cop;
         s.normal_force = total;
@@ -176,47 +201,50 @@ impl<'a, J: FnMut(f64, &mut JointTarget)> MotionDriven<'a, J> {
         let ab = base_acceleration(&passes.base_inertia(), &rb);
         a[..3].copy_from_slice(&ab.unwrap_or([f64::NAN; 3]));
         s.a = a;
-        if torques {
-            let tau = passes.rnea_with_contacts(model, &a, &s.forces);
-            s.tau.copy_from_slice(&tau[3..]);
-        }
-        (s, ab.is_some())
+        last.passes = Some(passes);
+        last.ok = ab.is_some();
     }
 }
 
 impl<J: FnMut(f64, &mut JointTarget)> OdeSystem<NX_MOTION> for MotionDriven<'_, J> {
     #[inline]
     fn rhs(&mut self, t: f64, x: &[f64; NX_MOTION], dxdt: &mut [f64; NX_MOTION]) {
-        let (s, _) = self.evaluate(t, x, false);
+        self.evaluate(t, x);
         dxdt[..3].copy_from_slice(&x[3..]);
-        dxdt[3..].copy_from_slice(&s.a[..3]);
+        dxdt[3..].copy_from_slice(&self.last.sample.a[..3]);
     }
 }
 
 impl<J: FnMut(f64, &mut JointTarget)> DrivenSystem<NX_MOTION> for MotionDriven<'_, J> {
     fn check(&mut self, t: f64, x: &[f64; NX_MOTION]) -> Result<(), DynamicsError> {
         let (q, v) = self.full_state(t, x);
-        match self.last {
+        if self.last.key == Some(state_key(t, x)) {
             // The state of the last evaluation: its contact points are known.
-            Some((key, positions)) if key == state_key(t, x) => {
-                let Plant { ground, guards, .. } = &self.plant;
-                guards.check_speeds(t, &q, &v)?;
-                guards.check_depths(ground, &positions, t, &q, &v)
-            }
-            _ => self.plant.check(t, &q, &v),
+            let Plant { ground, guards, .. } = &self.plant;
+            guards.check_speeds(t, &q, &v)?;
+            guards.check_depths(ground, &self.last.positions, t, &q, &v)
+        } else {
+            self.plant.check(t, &q, &v)
         }
     }
 
     fn sample(&mut self, t: f64, x: &[f64; NX_MOTION]) -> Result<Sample, DynamicsError> {
-        match self.evaluate(t, x, true) {
-            (s, true) => Ok(s),
-            (s, false) => Err(diverged(
+        self.evaluate(t, x);
+        let last = &self.last;
+        let mut s = last.sample;
+        if !last.ok {
+            return Err(diverged(
                 t,
                 &s.q,
                 &s.v,
                 "the base inertia M_bb is not positive definite (Cholesky failed)".into(),
-            )),
+            ));
         }
+        if let Some(passes) = &last.passes {
+            let tau = passes.rnea_with_contacts(self.plant.model, &s.a, &s.forces);
+            s.tau.copy_from_slice(&tau[3..]);
+        }
+        Ok(s)
     }
 }
 
