@@ -280,6 +280,23 @@ pub fn rnea_with_contacts<'a>(
     &data.tau
 }
 
+/// [`rnea`] and [`contact_points`] at one state from one position and velocity pass over the
+/// links (as Pinocchio's `computeAllTerms` fills several quantities of `data` at once): the
+/// same bits as the two calls. Units as theirs.
+pub fn rnea_and_contact_points<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64; NQ],
+    v: &[f64; NV],
+    a: &[f64; NV],
+) -> (&'a [f64; NV], &'a [ContactPointState; 4]) {
+    let pos = positions(model, q);
+    let (vel, c) = velocities(&pos, v);
+    data.tau = rnea_passes(model, &pos, &vel, &c, a, None);
+    data.contacts = contact_states(model, &pos, &vel, &c, q);
+    (&data.tau, &data.contacts)
+}
+
 /// Coriolis, centrifugal and gravity forces `h(q, v) = rnea(q, v, 0)` [N, N, N m x7].
 pub fn nonlinear_effects<'a>(
     model: &Model,

@@ -88,7 +88,7 @@ mod sim;
 pub use algorithms::{
     aba, aba_with_contacts, base_inertia, center_of_mass, check_data, contact_jacobian,
     contact_points, crba, kinetic_energy, momentum, nonlinear_effects, potential_energy, rnea,
-    rnea_with_contacts,
+    rnea_and_contact_points, rnea_with_contacts,
 };
 pub use data::{ContactPointState, Data};
 pub use model::Model;

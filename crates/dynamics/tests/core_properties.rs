@@ -2,13 +2,14 @@
 //! columns of M from rnea, nonlinear effects, aba inverts rnea (with and without contact
 //! forces), M symmetric positive definite, energies and momentum against M, flight momentum
 //! rates, contact kinematics against finite differences, rnea_with_contacts = rnea - J^T F,
+//! rnea_and_contact_points = both calls,
 //! slice-length panics and NaN inputs.
 
 use nalgebra::{SMatrix, SVector};
 use walkspec_dynamics::{
     ContactPointState, Data, Model, aba, aba_with_contacts, base_inertia, center_of_mass,
     check_data, contact_jacobian, contact_points, crba, kinetic_energy, momentum,
-    nonlinear_effects, potential_energy, rnea, rnea_with_contacts,
+    nonlinear_effects, potential_energy, rnea, rnea_and_contact_points, rnea_with_contacts,
 };
 use walkspec_model::Biped;
 
@@ -309,6 +310,18 @@ fn rnea_with_contacts_is_rnea_minus_jt_f() {
             EXACT,
             max_abs(&tau).max(450.0),
         );
+    }
+}
+
+#[test]
+fn rnea_and_contact_points_is_both_calls_bit_for_bit() {
+    let (model, mut data) = setup();
+    for (q, v, a) in states(17) {
+        let tau = *rnea(&model, &mut data, &q, &v, &a);
+        let points = *contact_points(&model, &mut data, &q, &v);
+        let (t2, p2) = rnea_and_contact_points(&model, &mut data, &q, &v, &a);
+        assert_eq!(&tau, t2, "rnea at q = {q:?}");
+        assert_eq!(&points, p2, "contact points at q = {q:?}");
     }
 }
 

@@ -20,7 +20,7 @@
 //! everything goes on the nearest extreme point and the unbalanced moment is left as a
 //! residual.
 
-use walkspec_dynamics::{Data, Model, contact_points, rnea};
+use walkspec_dynamics::{Data, Model, rnea_and_contact_points};
 use walkspec_model::{NQ, NV};
 
 use crate::schedule::POINTS;
@@ -61,7 +61,8 @@ pub fn distribute(
     weights: [f64; POINTS],
     exponent: f64,
 ) -> Reaction {
-    let w = *rnea(model, data, q, v, a);
+    let (w, pts) = rnea_and_contact_points(model, data, q, v, a);
+    let (w, pts) = (*w, *pts);
     let required = [w[0], w[1], w[2]];
     let (fx, fz, my) = (w[0], w[1], w[2]);
     let mut out = Reaction {
@@ -73,7 +74,6 @@ pub fn distribute(
     if fz <= 0.0 || !weights.iter().any(|&x| x > 0.0) {
         return out;
     }
-    let pts = contact_points(model, data, q, v);
     // Moment arms [m]: the moments of the unit force at each point.
     let scale = fx.hypot(fz);
     let mut m = [0.0; POINTS];
