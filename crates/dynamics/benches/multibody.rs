@@ -9,7 +9,7 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use walkspec_dynamics::{
     Data, Model, aba, center_of_mass, contact_jacobian, contact_points, crba, nonlinear_effects,
-    rnea, rnea_with_contacts,
+    rnea, rnea_and_contact_points, rnea_with_contacts,
 };
 use walkspec_model::Biped;
 
@@ -234,6 +234,15 @@ fn bench(c: &mut Criterion) {
             k = (k + 1) & (N - 1);
             let x = &s[k];
             black_box(contact_points(&model, &mut data, black_box(&x.q), &x.v)[0].pos[1])
+        })
+    });
+    g.bench_function("rnea_and_contact_points", |b| {
+        b.iter(|| {
+            k = (k + 1) & (N - 1);
+            let x = &s[k];
+            let (tau, points) =
+                rnea_and_contact_points(&model, &mut data, black_box(&x.q), &x.v, &x.a);
+            black_box(tau[3] + points[0].pos[1])
         })
     });
     g.bench_function("sin_cos_x7", |b| {
