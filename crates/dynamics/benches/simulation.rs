@@ -14,7 +14,7 @@ use walkspec_model::Biped;
 #[path = "../tests/common/mod.rs"]
 mod common;
 
-use common::walk_like;
+use common::{walk_like, walk_like_start};
 
 fn hold(_t: f64, j: &mut JointTarget) {
     *j = JointTarget::default();
@@ -80,28 +80,17 @@ fn bench_runs(c: &mut Criterion) {
             black_box(out.len())
         })
     });
-    let mut q = [0.0; 9];
-    let mut j = JointTarget::default();
-    walk_like(0.0, &mut j);
-    q[3..].copy_from_slice(&j.q);
     for (kind, dt, name) in [
         (IntegratorKind::DormandPrince, 1e-3, "default"),
         (IntegratorKind::Rk4, 2.5e-4, "rk4_dt_2.5e-4"),
     ] {
         let mut sim = simulator(kind, dt);
-        let z = sim.static_base_height(&q).unwrap();
+        let base = walk_like_start(&mut sim);
         group.bench_function(format!("walk_like_0.9s/motion_driven/{name}"), |b| {
             b.iter(|| {
                 out.clear();
-                sim.run_motion_driven(
-                    0.0,
-                    [0.0, z, 0.0],
-                    [0.0; 3],
-                    black_box(0.9),
-                    walk_like,
-                    &mut out,
-                )
-                .unwrap();
+                sim.run_motion_driven(0.0, base, [0.0; 3], black_box(0.9), walk_like, &mut out)
+                    .unwrap();
                 black_box(out.len())
             })
         });

@@ -5,24 +5,18 @@
 
 use std::time::Instant;
 
-use walkspec_dynamics::{
-    DynamicsError, Ground, IntegratorKind, JointTarget, SimOutput, SimParams, Simulator,
-};
+use walkspec_dynamics::{DynamicsError, Ground, IntegratorKind, SimOutput, SimParams, Simulator};
 use walkspec_model::Biped;
 
 mod common;
-use common::walk_like;
+use common::{walk_like, walk_like_start};
 
 fn run(params: SimParams) -> (Result<(), DynamicsError>, SimOutput, f64) {
     let mut sim = Simulator::new(&Biped::huang1999(), Ground::huang1999(), params).unwrap();
-    let mut q = [0.0; 9];
-    let mut j = JointTarget::default();
-    walk_like(0.0, &mut j);
-    q[3..].copy_from_slice(&j.q);
-    let z = sim.static_base_height(&q).unwrap();
+    let base = walk_like_start(&mut sim);
     let mut out = SimOutput::default();
     let start = Instant::now();
-    let r = sim.run_motion_driven(0.0, [0.0, z, 0.0], [0.0; 3], 1.0, walk_like, &mut out);
+    let r = sim.run_motion_driven(0.0, base, [0.0; 3], 1.0, walk_like, &mut out);
     (r, out, start.elapsed().as_secs_f64() * 1e3)
 }
 

@@ -7,26 +7,22 @@
 
 use nalgebra::{Matrix3, Vector3};
 use walkspec_dynamics::{
-    Data, Ground, JointTarget, Model, SimOutput, SimParams, Simulator, base_inertia,
-    contact_points, rnea_with_contacts,
+    Data, Ground, Model, SimOutput, SimParams, Simulator, base_inertia, contact_points,
+    rnea_with_contacts,
 };
 use walkspec_model::Biped;
 
 mod common;
-use common::walk_like;
+use common::{walk_like, walk_like_start};
 
 #[test]
 fn every_sample_is_the_stand_alone_functions_bit_for_bit() {
     let biped = Biped::huang1999();
     let ground = Ground::huang1999();
     let mut sim = Simulator::new(&biped, ground, SimParams::default()).unwrap();
-    let mut q = [0.0; 9];
-    let mut j = JointTarget::default();
-    walk_like(0.0, &mut j);
-    q[3..].copy_from_slice(&j.q);
-    let z = sim.static_base_height(&q).unwrap();
+    let base = walk_like_start(&mut sim);
     let mut out = SimOutput::default();
-    sim.run_motion_driven(0.0, [0.0, z, 0.0], [0.0; 3], 1.0, walk_like, &mut out)
+    sim.run_motion_driven(0.0, base, [0.0; 3], 1.0, walk_like, &mut out)
         .expect("walks");
     assert!(out.len() > 900, "{} samples", out.len());
     let model = Model::new(&biped);

@@ -9,7 +9,7 @@ use walkspec_dynamics::{Ground, JointTarget, SimOutput, SimParams, Simulator};
 use walkspec_model::Biped;
 
 mod common;
-use common::walk_like;
+use common::{walk_like, walk_like_start};
 
 #[test]
 fn the_reference_is_asked_once_per_distinct_time() {
@@ -19,18 +19,14 @@ fn the_reference_is_asked_once_per_distinct_time() {
         SimParams::default(),
     )
     .unwrap();
-    let mut q = [0.0; 9];
-    let mut j = JointTarget::default();
-    walk_like(0.0, &mut j);
-    q[3..].copy_from_slice(&j.q);
-    let z = sim.static_base_height(&q).unwrap();
+    let base = walk_like_start(&mut sim);
     let times = RefCell::new(Vec::new());
     let counting = |t: f64, j: &mut JointTarget| {
         times.borrow_mut().push(t);
         walk_like(t, j);
     };
     let mut out = SimOutput::default();
-    sim.run_motion_driven(0.0, [0.0, z, 0.0], [0.0; 3], 1.0, counting, &mut out)
+    sim.run_motion_driven(0.0, base, [0.0; 3], 1.0, counting, &mut out)
         .expect("walks");
     let times = times.into_inner();
     assert!(

@@ -2,7 +2,7 @@
 
 use std::f64::consts::PI;
 
-use walkspec_dynamics::JointTarget;
+use walkspec_dynamics::{JointTarget, Simulator};
 
 /// Walking-like joint motion: both legs swing in antiphase at the paper's T_c = 0.9 s (hip
 /// +/- 0.15 rad, knee 0 to 0.3 rad), the ankles keep the feet parallel to the trunk. The feet
@@ -18,4 +18,14 @@ pub(crate) fn walk_like(t: f64, j: &mut JointTarget) {
         j.v[3 * leg..3 * leg + 3].copy_from_slice(&[h[1], k[1], -(h[1] + k[1])]);
         j.a[3 * leg..3 * leg + 3].copy_from_slice(&[h[2], k[2], -(h[2] + k[2])]);
     }
+}
+
+/// The base coordinates `[x_b, z_b, phi_b]` [m, m, rad] that start [`walk_like`] at rest on
+/// `sim`'s ground: its joints at `t = 0`, the base at their static height.
+pub(crate) fn walk_like_start(sim: &mut Simulator) -> [f64; 3] {
+    let mut q = [0.0; 9];
+    let mut j = JointTarget::default();
+    walk_like(0.0, &mut j);
+    q[3..].copy_from_slice(&j.q);
+    [0.0, sim.static_base_height(&q).unwrap(), 0.0]
 }
