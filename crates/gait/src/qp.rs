@@ -64,12 +64,12 @@ pub(crate) fn solve_qp<const N: usize>(
     // The longest step in (0, 1] along (ds, dlam) keeping s, lambda >= (1 - frac) of theirs.
     let max_step = |s: &[f64], lam: &[f64], ds: &[f64], dlam: &[f64], frac: f64| {
         let mut alpha: f64 = 1.0;
-        for i in 0..s.len() {
-            if ds[i] < 0.0 {
-                alpha = alpha.min(-frac * s[i] / ds[i]);
+        for (((&s, &lam), &ds), &dlam) in s.iter().zip(lam).zip(ds).zip(dlam) {
+            if ds < 0.0 {
+                alpha = alpha.min(-frac * s / ds);
             }
-            if dlam[i] < 0.0 {
-                alpha = alpha.min(-frac * lam[i] / dlam[i]);
+            if dlam < 0.0 {
+                alpha = alpha.min(-frac * lam / dlam);
             }
         }
         alpha
@@ -78,10 +78,10 @@ pub(crate) fn solve_qp<const N: usize>(
         // Minimise f = y^T Q y / 2 - lin . y: dual residual r_d = Q y - lin - A^T lambda.
         let mut rd = q * y - lin;
         let mut n = *q;
-        for (i, c) in cons.iter().enumerate() {
+        for ((c, &l), &si) in cons.iter().zip(lam.iter()).zip(s.iter()) {
             let a = SVector::<f64, N>::from_row_slice(&c.0);
-            rd -= lam[i] * a;
-            add_outer_lower(&mut n, lam[i] / s[i], &c.0);
+            rd -= l * a;
+            add_outer_lower(&mut n, l / si, &c.0);
         }
         let mu = s.iter().zip(lam.iter()).map(|(a, b)| a * b).sum::<f64>() / m as f64;
         if mu < QP_TOL && rd.amax() < QP_TOL {
@@ -118,9 +118,11 @@ pub(crate) fn solve_qp<const N: usize>(
         );
         let alpha = max_step(s, lam, ds, dlam, 0.99);
         y += alpha * dy;
-        for i in 0..m {
-            s[i] += alpha * ds[i];
-            lam[i] += alpha * dlam[i];
+        for (si, &d) in s.iter_mut().zip(ds.iter()) {
+            *si += alpha * d;
+        }
+        for (li, &d) in lam.iter_mut().zip(dlam.iter()) {
+            *li += alpha * d;
         }
     }
     Some(y)
