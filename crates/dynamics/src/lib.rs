@@ -28,7 +28,9 @@
 //! - [`center_of_mass`] (needs the workspace), and the workspace-free [`kinetic_energy`],
 //!   [`potential_energy`], [`momentum`] and [`base_inertia`] (the 3x3 base block of `M`);
 //! - contact-point kinematics [`contact_points`] and the contact Jacobian
-//!   [`contact_jacobian`] (`D(q)` is its transpose).
+//!   [`contact_jacobian`] (`D(q)` is its transpose);
+//! - [`rnea_and_contact_points`]: both from one pass over the links (the same bits as the two
+//!   calls).
 //!
 //! Coordinates (the project's contract, `docs/method.md`):
 //! `q = [x_b, z_b, phi_b, hip_R, knee_R, ankle_R, hip_L, knee_L, ankle_L]` [m, m, rad x7],
