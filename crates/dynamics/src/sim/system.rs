@@ -103,20 +103,22 @@ pub(super) struct MotionDriven<'a, J> {
     /// same time repeatedly (Dormand-Prince's last two stages, the guard after a step, the
     /// output sample), and the reference is a function of time alone.
     target_t: f64,
-    /// The last evaluation, kept in place: an accepted step ends at the state its last
-    /// stage was evaluated at, and both the guard after it and the output sample there
-    /// (with cut steps, every sample) ask that state again.
+    /// The last evaluation, kept in place (written over, not rebuilt: it is on the hot
+    /// path): an accepted step ends at the state its last stage was evaluated at, and both
+    /// the guard after it and the output sample there (with cut steps, every sample) ask
+    /// that state again.
     last: LastEvaluation,
 }
 
 /// What [`MotionDriven::evaluate`] found at one state (drive torques not included).
 struct LastEvaluation {
-    /// The bit patterns of the state's `(t, x)`; `None` before the first evaluation.
+    /// The bit patterns of the state's `(t, x)`; `None` before the first evaluation (the
+    /// other fields then hold nothing evaluated).
     key: Option<[u64; 1 + NX_MOTION]>,
     /// The sample at that state, its torques zero.
     sample: Sample,
     /// The link passes at that state (for the drive torques).
-    passes: Option<LinkPasses>,
+    passes: LinkPasses,
     /// [m] World positions of the four contact points (for the penetration guard).
     positions: [[f64; 2]; 4],
     /// Whether the base inertia was factorized (else the base accelerations are NaN).
@@ -136,17 +138,17 @@ fn state_key(t: f64, x: &[f64; NX_MOTION]) -> [u64; 1 + NX_MOTION] {
 impl<'a, J: FnMut(f64, &mut JointTarget)> MotionDriven<'a, J> {
     pub(super) fn new(plant: Plant<'a>, joints: &'a mut J) -> Self {
         MotionDriven {
-            plant,
             joints,
             target: JointTarget::default(),
             target_t: f64::NAN,
             last: LastEvaluation {
                 key: None,
                 sample: Sample::default(),
-                passes: None,
+                passes: LinkPasses::new(plant.model, &[0.0; NQ], &[0.0; NV]),
                 positions: [[0.0; 2]; 4],
                 ok: false,
             },
+            plant,
         }
     }
 
@@ -173,17 +175,17 @@ impl<'a, J: FnMut(f64, &mut JointTarget)> MotionDriven<'a, J> {
     /// One position and velocity pass over the links serves the contact points, inverse
     /// dynamics and the base inertia ([`LinkPasses`]; the same bits as the stand-alone
     /// functions).
-    fn evaluate(&mut self, t: f64, x: &[f64; NX_MOTION]) {
+    fn evaluate(&mut self, t: f64, x: &[f64; NX_MOTION]) -> &LastEvaluation {
         let key = state_key(t, x);
         if self.last.key == Some(key) {
-            return;
+            return &self.last;
         }
         let (q, v) = self.full_state(t, x);
         let model = self.plant.model;
-        let passes = LinkPasses::new(model, &q, &v);
-        let points = passes.contact_points(model);
         let last = &mut self.last;
         last.key = Some(key);
+        last.passes = LinkPasses::new(model, &q, &v);
+        let points = last.passes.contact_points(model);
         last.positions = std::array::from_fn(|k| points[k].pos);
         let s = &mut last.sample;
         s.t = t;
@@ -196,22 +198,22 @@ impl<'a, J: FnMut(f64, &mut JointTarget)> MotionDriven<'a, J> {
         let mut a = [0.0; NV];
         a[3..].copy_from_slice(&self.target.a);
         // rnea_with_contacts(q, v, [0, a_j], F)_b = rnea_b - (J^T F)_b.
-        let r = passes.rnea_with_contacts(model, &a, &s.forces);
+        let r = last.passes.rnea_with_contacts(model, &a, &s.forces);
         let rb = [-r[0], -r[1], -r[2]];
-        let ab = base_acceleration(&passes.base_inertia(), &rb);
+        let ab = base_acceleration(&last.passes.base_inertia(), &rb);
         a[..3].copy_from_slice(&ab.unwrap_or([f64::NAN; 3]));
         s.a = a;
-        last.passes = Some(passes);
         last.ok = ab.is_some();
+        last
     }
 }
 
 impl<J: FnMut(f64, &mut JointTarget)> OdeSystem<NX_MOTION> for MotionDriven<'_, J> {
     #[inline]
     fn rhs(&mut self, t: f64, x: &[f64; NX_MOTION], dxdt: &mut [f64; NX_MOTION]) {
-        self.evaluate(t, x);
+        let a = self.evaluate(t, x).sample.a;
         dxdt[..3].copy_from_slice(&x[3..]);
-        dxdt[3..].copy_from_slice(&self.last.sample.a[..3]);
+        dxdt[3..].copy_from_slice(&a[..3]);
     }
 }
 
@@ -229,8 +231,8 @@ impl<J: FnMut(f64, &mut JointTarget)> DrivenSystem<NX_MOTION> for MotionDriven<'
     }
 
     fn sample(&mut self, t: f64, x: &[f64; NX_MOTION]) -> Result<Sample, DynamicsError> {
-        self.evaluate(t, x);
-        let last = &self.last;
+        let model = self.plant.model;
+        let last = self.evaluate(t, x);
         let mut s = last.sample;
         if !last.ok {
             return Err(diverged(
@@ -240,10 +242,8 @@ impl<J: FnMut(f64, &mut JointTarget)> DrivenSystem<NX_MOTION> for MotionDriven<'
                 "the base inertia M_bb is not positive definite (Cholesky failed)".into(),
             ));
         }
-        if let Some(passes) = &last.passes {
-            let tau = passes.rnea_with_contacts(self.plant.model, &s.a, &s.forces);
-            s.tau.copy_from_slice(&tau[3..]);
-        }
+        let tau = last.passes.rnea_with_contacts(model, &s.a, &s.forces);
+        s.tau.copy_from_slice(&tau[3..]);
         Ok(s)
     }
 }
