@@ -176,6 +176,7 @@ fn rnea_core(
     a: &[f64; NV],
     forces: Option<&[[f64; 2]; 4]>,
 ) -> [f64; NV] {
+    // The passes without `LinkPasses`' copy of `q` (rnea is the hottest kernel).
     let pos = positions(model, q);
     let (vel, c) = velocities(&pos, v);
     rnea_passes(model, &pos, &vel, &c, a, forces)
@@ -290,10 +291,9 @@ pub fn rnea_and_contact_points<'a>(
     v: &[f64; NV],
     a: &[f64; NV],
 ) -> (&'a [f64; NV], &'a [ContactPointState; 4]) {
-    let pos = positions(model, q);
-    let (vel, c) = velocities(&pos, v);
-    data.tau = rnea_passes(model, &pos, &vel, &c, a, None);
-    data.contacts = contact_states(model, &pos, &vel, &c, q);
+    let passes = LinkPasses::new(model, q, v);
+    data.tau = passes.inverse_dynamics(model, a, None);
+    data.contacts = passes.contact_points(model);
     (&data.tau, &data.contacts)
 }
 
@@ -590,9 +590,7 @@ pub fn contact_points<'a>(
     q: &[f64; NQ],
     v: &[f64; NV],
 ) -> &'a [ContactPointState; 4] {
-    let pos = positions(model, q);
-    let (vel, c) = velocities(&pos, v);
-    data.contacts = contact_states(model, &pos, &vel, &c, q);
+    data.contacts = LinkPasses::new(model, q, v).contact_points(model);
     &data.contacts
 }
 
@@ -634,10 +632,10 @@ fn contact_states(
 }
 
 /// The position and velocity passes at one state `(q, v)`, done once and shared by
-/// everything the motion-driven right-hand side asks at that state: the contact points,
-/// inverse dynamics (twice at an output sample) and the base inertia. Each gives the same
-/// bits as its stand-alone function ([`contact_points`], [`rnea_with_contacts`],
-/// [`base_inertia`]), which run the same passes themselves.
+/// everything asked at that state: the contact points, inverse dynamics (the motion-driven
+/// right-hand side's twice at an output sample) and the base inertia. [`contact_points`] and
+/// [`rnea_and_contact_points`] are these passes and the methods; [`rnea`] and
+/// [`rnea_with_contacts`] run the same passes without the copy of `q`.
 #[derive(Clone, Copy)]
 pub(crate) struct LinkPasses {
     pos: Pos,
@@ -648,7 +646,7 @@ pub(crate) struct LinkPasses {
 
 impl LinkPasses {
     /// The passes at `q` [m, m, rad x7], `v` [m/s, m/s, rad/s x7].
-    #[inline]
+    #[inline(always)]
     pub(crate) fn new(model: &Model, q: &[f64; NQ], v: &[f64; NV]) -> Self {
         let pos = positions(model, q);
         let (vel, c) = velocities(&pos, v);
@@ -656,7 +654,7 @@ impl LinkPasses {
     }
 
     /// [`contact_points`] at this state.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn contact_points(&self, model: &Model) -> [ContactPointState; 4] {
         contact_states(model, &self.pos, &self.vel, &self.c, &self.q)
     }
@@ -669,7 +667,19 @@ impl LinkPasses {
         a: &[f64; NV],
         forces: &[[f64; 2]; 4],
     ) -> [f64; NV] {
-        rnea_passes(model, &self.pos, &self.vel, &self.c, a, Some(forces))
+        self.inverse_dynamics(model, a, Some(forces))
+    }
+
+    /// Inverse dynamics at this state with accelerations `a`, less the contact `forces` if
+    /// any ([`rnea`], [`rnea_with_contacts`]).
+    #[inline(always)]
+    fn inverse_dynamics(
+        &self,
+        model: &Model,
+        a: &[f64; NV],
+        forces: Option<&[[f64; 2]; 4]>,
+    ) -> [f64; NV] {
+        rnea_passes(model, &self.pos, &self.vel, &self.c, a, forces)
     }
 
     /// [`base_inertia`] at this state.
