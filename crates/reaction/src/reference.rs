@@ -25,7 +25,7 @@ use walkspec_spline::UniformBSpline;
 use crate::ReactionError;
 use crate::distribute::{Reaction, distribute};
 use crate::schedule::{ContactSchedule, POINTS};
-use crate::table::ReferenceTable;
+use crate::table::{ReferenceTable, check_accel_tol};
 
 /// Settings of a [`GroundReference`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -134,14 +134,7 @@ impl ReferenceSettings {
                 "0 (exact) or finite and in [1e-5, 5e-3] s",
             ));
         }
-        if self.table_accel_tol.is_nan() || self.table_accel_tol <= 0.0 {
-            return Err(ReactionError::invalid(
-                "table_accel_tol",
-                self.table_accel_tol,
-                "positive (inf: no exact cells) rad/s^2",
-            ));
-        }
-        Ok(())
+        check_accel_tol(self.table_accel_tol)
     }
 }
 
@@ -251,6 +244,8 @@ impl GroundReference {
         let mut values: Vec<Vec<f64>> = (0..6).map(|_| Vec::with_capacity(n + 1)).collect();
         let mut deepest: f64 = 0.0;
         let mut depth = [0.0; POINTS];
+        // Whether depth_for may use its known sides: a property of the law, once.
+        let monotone = monotone_to_rounding(&ground.normal);
         // On terrain: per sample and foot, the tangent [-] and the slip speed [m/s] the
         // friction law needs for the planned tangential load (NaN: unloaded).
         let terrain = !ground.terrain.is_empty();
@@ -276,7 +271,7 @@ impl GroundReference {
                     // The walk starts at rest: the static depth.
                     ground.normal.static_depth(fn_)
                 } else {
-                    depth_for(&ground.normal, fn_, d.max(0.0), dt)
+                    depth_for(&ground.normal, monotone, fn_, d.max(0.0), dt)
                 };
             }
             deepest = depth.iter().copied().fold(deepest, f64::max);
@@ -722,14 +717,10 @@ fn monotone_to_rounding(law: &NormalLawConfig) -> bool {
 /// where [`monotone_to_rounding`] holds it evaluates only the midpoints within a relative
 /// few 1e-12 of the root (about a dozen; with the secant steps that find the root first,
 /// [`Sides`], 18 evaluations instead of 51 on average): a midpoint farther from the root is
-/// decided by the side it lies on.
-fn depth_for(law: &NormalLawConfig, force: f64, prev: f64, h: f64) -> f64 {
-    depth_with(law, monotone_to_rounding(law), force, prev, h)
-}
-
-/// [`depth_for`] for any `law`, with [`Sides`] only if `monotone` (the caller's word that
-/// the law's computed force is monotone to a relative 2e-14, [`monotone_to_rounding`]).
-fn depth_with(law: &impl NormalLaw, monotone: bool, force: f64, prev: f64, h: f64) -> f64 {
+/// decided by the side it lies on. [`Sides`] are used only if `monotone`: the caller's word
+/// that the law's computed force is monotone to a relative 2e-14, [`monotone_to_rounding`]
+/// (a property of the law, decided once per reference, not per call).
+fn depth_for(law: &impl NormalLaw, monotone: bool, force: f64, prev: f64, h: f64) -> f64 {
     if force <= 0.0 {
         return 0.0;
     }
@@ -776,6 +767,12 @@ fn leg(biped: &Biped, hip: &Motion2, ankle: &Motion2) -> LegJoints {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// [`depth_for`] with the law's own [`monotone_to_rounding`], as the reference's build
+    /// calls it.
+    fn depth_for_law(law: &NormalLawConfig, force: f64, prev: f64, h: f64) -> f64 {
+        depth_for(law, monotone_to_rounding(law), force, prev, h)
+    }
     use walkspec_dynamics::Hertz;
 
     fn hertz() -> Hertz {
@@ -798,11 +795,11 @@ mod tests {
         for force in [1.0, 50.0, 300.0, 600.0] {
             let d_static = law.static_depth(force);
             // From rest at that depth: rate zero, the static depth.
-            let d = depth_for(&law, force, d_static, h);
+            let d = depth_for_law(&law, force, d_static, h);
             assert!((d - d_static).abs() < 1e-12, "{d} vs {d_static}");
             // Loading from shallower: the damping carries part, so less depth is needed.
             for prev in [0.0, 0.5 * d_static] {
-                let d = depth_for(&law, force, prev, h);
+                let d = depth_for_law(&law, force, prev, h);
                 let back = law.normal_force(d, (d - prev) / h);
                 assert!((back - force).abs() < 1e-9 * force, "{force}: {back}");
                 assert!(d <= d_static && d >= prev, "{prev} {d} {d_static}");
@@ -810,12 +807,12 @@ mod tests {
             // Unloading from deeper: less damping support, more depth than the static one
             // would need at the slower rate... but never beyond the previous depth.
             let prev = 2.0 * d_static;
-            let d = depth_for(&law, force, prev, h);
+            let d = depth_for_law(&law, force, prev, h);
             let back = law.normal_force(d, (d - prev) / h);
             assert!((back - force).abs() < 1e-9 * force || d == 0.0, "{back}");
         }
-        assert_eq!(depth_for(&law, 0.0, 1e-3, h), 0.0);
-        assert_eq!(depth_for(&law, -5.0, 1e-3, h), 0.0);
+        assert_eq!(depth_for_law(&law, 0.0, 1e-3, h), 0.0);
+        assert_eq!(depth_for_law(&law, -5.0, 1e-3, h), 0.0);
     }
 
     /// `depth_for` as it was before [`Sides`]: the law evaluated at every midpoint.
@@ -913,7 +910,7 @@ mod tests {
                 };
                 let h = [1e-4, 2e-3, 2e-2][(3.0 * uniform(&mut state)) as usize];
                 let want = plain_bisection(law, force, prev, h);
-                let got = depth_with(&counted, true, force, prev, h);
+                let got = depth_for(&counted, true, force, prev, h);
                 assert_eq!(
                     got.to_bits(),
                     want.to_bits(),
@@ -939,7 +936,7 @@ mod tests {
         let c = law.damping_ratio();
         for u in [0.01, 0.5, 0.99] {
             let force = k * (1.0 + c * (2.5f64.tanh() + u * (1.0 - 2.5f64.tanh())));
-            let d = depth_for(&config, force, prev, h);
+            let d = depth_for_law(&config, force, prev, h);
             assert_eq!(d.to_bits(), plain_bisection(&law, force, prev, h).to_bits());
             assert!((d - jump).abs() < 1e-15 * jump, "{d} vs {jump}");
         }

@@ -23,6 +23,18 @@ use crate::reference::ReferenceState;
 /// step, 1e-5 s, has 1e7).
 pub const MAX_NODES: usize = 10_000_000;
 
+/// Checks a table's `table_accel_tol` [rad/s^2]: positive, `inf` for no exact cells.
+pub(crate) fn check_accel_tol(accel_tol: f64) -> Result<(), ReactionError> {
+    if accel_tol.is_nan() || accel_tol <= 0.0 {
+        return Err(ReactionError::invalid(
+            "table_accel_tol",
+            accel_tol,
+            "positive (inf: no exact cells) rad/s^2",
+        ));
+    }
+    Ok(())
+}
+
 /// The tabulated reference (see the module docs). Built once per reference; evaluating it
 /// does not allocate.
 #[derive(Debug, Clone)]
@@ -74,13 +86,7 @@ impl ReferenceTable {
                 "finite and positive s",
             ));
         }
-        if accel_tol.is_nan() || accel_tol <= 0.0 {
-            return Err(ReactionError::invalid(
-                "table_accel_tol",
-                accel_tol,
-                "positive (inf: no exact cells) rad/s^2",
-            ));
-        }
+        check_accel_tol(accel_tol)?;
         let cells = ((span / step) * (1.0 - 1e-12)).ceil().max(1.0);
         if cells >= MAX_NODES as f64 {
             return Err(ReactionError::invalid(
