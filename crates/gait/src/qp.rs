@@ -30,8 +30,13 @@ const QP_MAX_ITER: usize = 60;
 /// by one Cholesky factorisation, for the affine direction and for the centred, corrected
 /// one, and takes one step length for primal and dual (fraction 0.99 to the boundary), so
 /// the iterates stay feasible. `None` if `y0` is not strictly feasible or the normal
-/// matrix is not positive definite. 10-25 iterations; no allocation once `qp` has grown
-/// to the problem's size.
+/// matrix at `y0` is not positive definite. If the normal matrix stops being positive
+/// definite later, the iterate reached is returned: it is strictly feasible, and the
+/// breakdown comes from the multipliers of degenerate active constraints growing without
+/// bound near the optimum (`lambda_i / s_i` of 1e18-1e22 with `s . lambda / m` below 1e-18
+/// was measured on the transitions' problems, where an absolute dual residual of
+/// [`QP_TOL`] is out of reach). 10-25 iterations; no allocation once `qp` has grown to the
+/// problem's size.
 pub(crate) fn solve_qp<const N: usize>(
     q: &SMatrix<f64, N, N>,
     lin: &SVector<f64, N>,
@@ -74,7 +79,7 @@ pub(crate) fn solve_qp<const N: usize>(
         }
         alpha
     };
-    for _ in 0..QP_MAX_ITER {
+    for iter in 0..QP_MAX_ITER {
         // Minimise f = y^T Q y / 2 - lin . y: dual residual r_d = Q y - lin - A^T lambda.
         let mut rd = q * y - lin;
         let mut n = *q;
@@ -87,7 +92,9 @@ pub(crate) fn solve_qp<const N: usize>(
         if mu < QP_TOL && rd.amax() < QP_TOL {
             break;
         }
-        let chol = n.cholesky()?;
+        let Some(chol) = n.cholesky() else {
+            return (iter > 0).then_some(y);
+        };
         // Predictor (affine scaling): drive every s_i lambda_i to zero.
         direction(
             cons,
@@ -250,5 +257,40 @@ mod tests {
         let mut y0 = SVector::<f64, NY>::zeros();
         y0[0] = 1.0;
         assert!(solve_qp(&q, &lin, y0, &mut qp).is_none());
+    }
+
+    /// A QP whose optimum leaves one direction to the small quadratic term alone (the
+    /// transitions' shape: margins pinned by constraints, the rest by the smoothness
+    /// weight): maximise `s (y0 + 1.0001 y1) - s 1e-3 (y0 - y1)^2 / 2` subject to
+    /// `y0 + y1 <= 1` and `|y_k| <= 10`. On the line `y0 + y1 = 1` the optimum is
+    /// `y0 = 0.475`, `y1 = 0.525` whatever the scale `s`. From `s = 1e2` on, the absolute
+    /// dual residual cannot reach `QP_TOL` in rounding, the active multiplier's `lambda / s`
+    /// grows until the normal matrix is no longer positive definite in floating point, and
+    /// the solver must return its (feasible, converged) iterate instead of failing.
+    #[test]
+    fn solve_qp_survives_the_breakdown_of_degenerate_scaled_problems() {
+        for scale in [1.0, 1e2, 1e4, 1e6, 1e8] {
+            let mut q = SMatrix::<f64, 2, 2>::zeros();
+            q[(0, 0)] = 1e-3 * scale;
+            q[(1, 1)] = 1e-3 * scale;
+            q[(0, 1)] = -1e-3 * scale;
+            q[(1, 0)] = -1e-3 * scale;
+            let lin = SVector::<f64, 2>::new(scale, 1.0001 * scale);
+            let mut qp = QpWork::default();
+            qp.cons.push(([-1.0, -1.0], 1.0));
+            for k in 0..2 {
+                let mut a = [0.0; 2];
+                a[k] = 1.0;
+                qp.cons.push((a, 10.0));
+                a[k] = -1.0;
+                qp.cons.push((a, 10.0));
+            }
+            let y = solve_qp(&q, &lin, SVector::zeros(), &mut qp)
+                .unwrap_or_else(|| panic!("scale {scale:e}: no solution"));
+            assert!(
+                (y[0] - 0.475).abs() < 1e-8 && (y[1] - 0.525).abs() < 1e-8,
+                "scale {scale:e}: y = {y:?}"
+            );
+        }
     }
 }
