@@ -189,6 +189,13 @@ impl<'a> Evaluator<'a> {
         }
     }
 
+    /// Whether the support interval of frame `i` differs from that of a neighbouring frame
+    /// (the last sample before or the first after a heel strike, a pivot or a lift-off).
+    pub(crate) fn support_changes_at(&self, i: usize) -> bool {
+        let s = &self.support;
+        (i > 0 && s[i] != s[i - 1]) || (i + 1 < s.len() && s[i] != s[i + 1])
+    }
+
     /// Restricts the objective to the frames with `lo <= t < hi` [s] and forgets the
     /// critical samples.
     pub(crate) fn set_window(&mut self, lo: f64, hi: f64) {

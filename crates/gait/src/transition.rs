@@ -65,6 +65,11 @@ const REACH_INSIDE: f64 = 0.02;
 /// The SLP works on every `STRIDE`-th sample of the window (100 Hz at the default 200 Hz):
 /// the margins, knees and accelerations change little over 10 ms, and the transition's
 /// reported margin is computed afterwards over every sample. Halves the search's cost.
+/// The samples on either side of a change of the support interval (a heel strike, a toe
+/// or heel pivot, a lift-off) are taken as well, for their margins and knees: the support
+/// jumps there, so a margin a sample off the stride can be centimetres smaller (the Fig. 9
+/// stop at H_hmax = 0.841 m: 26.6 mm on the stride, 17.7 mm on every sample). The
+/// accelerations (the smoothness term) stay on the stride.
 pub(crate) const STRIDE: usize = 2;
 
 /// Which transition, and how its parameters map to the hip.
@@ -170,7 +175,12 @@ impl Problem<'_, '_> {
         // steps ending on it stay feasible despite the curvature.
         let bend = self.min_knee_bend + REACH_INSIDE;
         let d_max = (l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * bend.cos()).sqrt();
-        for i in ev.window.clone().step_by(STRIDE) {
+        let w0 = ev.window.start;
+        for i in ev.window.clone() {
+            let on_stride = (i - w0).is_multiple_of(STRIDE);
+            if !(on_stride || ev.support_changes_at(i)) {
+                continue;
+            }
             let f = &ev.frames[i];
             let (k, x) = frame_state(b, f, &c, self.min_knee_bend).map_err(|r| (f.t, r))?;
             let (lo, hi) = ev.support[i];
@@ -182,6 +192,9 @@ impl Problem<'_, '_> {
             out.hi.push(hi - x);
             out.reach
                 .push([d_max - dist(&f.right), d_max - dist(&f.left)]);
+            if !on_stride {
+                continue;
+            }
             out.acc.push([
                 k.a[0], k.a[1], k.a[3], k.a[4], k.a[5], k.a[6], k.a[7], k.a[8],
             ]);
@@ -328,13 +341,12 @@ impl Problem<'_, '_> {
             if !linearised {
                 evaluations += NV;
                 linearised = self.linearise(&v, &w.cur, &mut w.jac);
+                if !linearised {
+                    // Linearising again at `v` would fail the same way.
+                    break;
+                }
             }
-            let step = if linearised {
-                self.step(&v, &w.cur, &w.jac, trust, &mut w.qp)
-            } else {
-                None
-            };
-            let Some(step) = step else {
+            let Some(step) = self.step(&v, &w.cur, &w.jac, trust, &mut w.qp) else {
                 trust *= 0.25;
                 continue;
             };
@@ -368,21 +380,25 @@ impl Problem<'_, '_> {
     }
 
     /// Forward-difference Jacobian columns of the ZMP margins, reach and accelerations at
-    /// `v` into `jac` (its buffers reused); `false` if a perturbed candidate is infeasible
-    /// (the trust region then shrinks).
+    /// `v` into `jac` (its buffers reused), a backward difference for a column whose forward
+    /// candidate is infeasible; `false` if both are (the search then stops at `v`).
     fn linearise(&self, v: &[f64; NV], at: &Sampled, jac: &mut [Sampled; NV]) -> bool {
         let column = |(k, s): (usize, &mut Sampled)| {
-            let mut w = *v;
-            // Step away from an upper bound.
-            let h = if w[k] + FD_STEP > self.bounds[k].1 {
+            // Step away from an upper bound; where that candidate is infeasible (a knee
+            // within the step of its bound: the SLP's point may lie between the reach
+            // constraints' conservative bound and the true one), the other way.
+            let forward = if v[k] + FD_STEP > self.bounds[k].1 {
                 -FD_STEP
             } else {
                 FD_STEP
             };
-            w[k] += h;
-            if self.sample(&w, s).is_err() {
+            let Some(h) = [forward, -forward].into_iter().find(|&h| {
+                let mut w = *v;
+                w[k] += h;
+                (self.bounds[k].0..=self.bounds[k].1).contains(&w[k]) && self.sample(&w, s).is_ok()
+            }) else {
                 return false;
-            }
+            };
             // Store the derivative in place of the values.
             for (d, a) in s.lo.iter_mut().zip(&at.lo) {
                 *d = (*d - a) / h;

@@ -418,6 +418,35 @@ fn highest_hip_keeps_the_knee_bent_and_the_margin_above_its_floor() {
     assert!(broken);
 }
 
+/// Below the highest hip every height works: the whole walk's planned margin does not dip
+/// under [`HIGHEST_HIP_MARGIN`] anywhere in the 20 mm below it (1 mm steps), on three of
+/// Fig. 9's walks (equal slopes of 0.35 rad, the default; 0.45 rad; q_f = 0.2 rad). Before the
+/// transitions' SLP survived its QP's breakdown and linearised beside a knee bound, 7, 8
+/// and 3 of these 21 heights lost their start or stop (margins of -30 to -80 mm between
+/// feasible neighbours), so the height the root search reported depended on where it
+/// happened to probe.
+#[test]
+fn every_height_below_the_highest_hip_is_feasible() {
+    let b = robot();
+    for (q_b, q_f) in [(0.35, 0.35), (0.45, 0.45), (0.35, 0.2)] {
+        let mut p = WalkParams::huang1999();
+        p.lift_off_slope = q_b;
+        p.landing_slope = q_f;
+        let top = highest_hip(&b, &p, 0.1).unwrap();
+        for mm in 0..=20 {
+            let mut q = top.clone();
+            q.hip_height_min -= 1e-3 * mm as f64;
+            q.hip_height_max -= 1e-3 * mm as f64;
+            let m = plan(&b, &q).unwrap().search().margin.overall;
+            assert!(
+                m >= HIGHEST_HIP_MARGIN,
+                "q_b {q_b}, q_f {q_f}: {mm} mm below the highest hip (H_hmax {:.4} m) the margin is {m:.5} m",
+                top.hip_height_max
+            );
+        }
+    }
+}
+
 /// `WalkParams::PARAMETERS` are exactly the numeric fields of the walk file, and `set` /
 /// `get` reach each of them (the list in `params.rs` cannot drift from the struct).
 #[test]
