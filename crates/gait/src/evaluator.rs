@@ -289,6 +289,36 @@ impl<'a> Evaluator<'a> {
         (Outcome::Margin(min), crit)
     }
 
+    /// What the transitions' SLP reads of candidate `c` at frame `i`: the ZMP x [m], the hip
+    /// motion and the joint accelerations `[hip, knee, ankle]` of the right and the left leg
+    /// [rad/s^2], or why the candidate is infeasible there (the reasons of [`frame_state`]).
+    /// Without trigonometry where it can ([`Frame::chains`], [`Frame::chain_zmp`]): the same
+    /// feasibility decisions and accelerations, bit for bit, and the ZMP to rounding (a few
+    /// ulp of |x|); the exact [`frame_state`] where the quick sums do not apply (a support
+    /// line, a vertical load below the floor).
+    pub(crate) fn slp_state(
+        &self,
+        i: usize,
+        c: &HipCoefficients,
+    ) -> Result<(f64, walkspec_model::Motion2, [[f64; 3]; 2]), String> {
+        let b = &self.plan.biped;
+        let f = &self.frames[i];
+        let (hip, legs) = f.chains(b, c).map_err(|(side, e)| leg_failure(side, &e))?;
+        self.knee.check(&legs)?;
+        let trunk = hip.acc.pitch;
+        let acc = [
+            legs[0].joint_accel(trunk, f.right.acc.pitch),
+            legs[1].joint_accel(trunk, f.left.acc.pitch),
+        ];
+        match f.chain_zmp(b, &hip, &legs) {
+            Ok((x, load)) if load >= self.load_floor && f.line.is_none() => Ok((x, hip, acc)),
+            _ => {
+                let (_, x) = frame_state(b, f, c, self.knee.min)?;
+                Ok((x, hip, acc))
+            }
+        }
+    }
+
     /// Tries the samples that limited `critical`'s candidate first from now on.
     pub(crate) fn try_first(&mut self, critical: &Critical) {
         self.first_margin = critical.indices();

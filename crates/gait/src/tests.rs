@@ -524,8 +524,8 @@ fn singular_conditions_are_an_error() {
     assert!((u[0] - 0.2).abs() < 1e-15 && (u[1] - 0.6).abs() < 1e-15);
 }
 
-/// The searches' trig-free candidate evaluation (`quick_state`: leg chains, the ZMP from them)
-/// against the exact one (`frame_state`: leg IK, `link_states`, `zmp_x_from_states`) at every
+/// The searches' trig-free candidate evaluation (`quick_state`: leg chains, the ZMP from them;
+/// `Evaluator::slp_state`, the transitions' SLP's, with its exact fallback) against the exact one (`frame_state`: leg IK, `link_states`, `zmp_x_from_states`) at every
 /// frame of the walk for a grid of `(x_sd, x_ed)` reaching well outside the feasible box:
 /// the same feasibility and the same reason when infeasible, the same joint accelerations bit
 /// for bit, and the ZMP to rounding. The link pitches' sines and cosines differ by a few ulp
@@ -534,7 +534,7 @@ fn singular_conditions_are_an_error() {
 /// relative to |ZMP| where a vanishing load (candidates far outside the box) sends it to
 /// tens of metres.
 #[test]
-fn quick_state_is_frame_state_to_rounding() {
+fn quick_state_and_slp_state_are_frame_state_to_rounding() {
     use crate::evaluator::{Evaluator, KneeBound, frame_state, quick_state};
     const TOL_ZMP: f64 = 1e-12;
     let (b, p, plan) = setup();
@@ -545,7 +545,25 @@ fn quick_state_is_frame_state_to_rounding() {
     for i in 0..=10 {
         for j in 0..=10 {
             let c = hc(-0.1 + 0.05 * i as f64, -0.1 + 0.05 * j as f64);
-            for f in &ev.frames {
+            for (n, f) in ev.frames.iter().enumerate() {
+                // The transitions' SLP reads the same quick state (with the exact fallback).
+                match (frame_state(&b, f, &c, min), ev.slp_state(n, &c)) {
+                    (Ok((k, x)), Ok((xs, hip, [r, l]))) => {
+                        let tol = TOL_ZMP * x.abs().max(1.0);
+                        assert!((x - xs).abs() <= tol, "t = {}: zmp {x} vs {xs}", f.t);
+                        assert_eq!(hip, f.hip(&c));
+                        for (got, want) in r.iter().chain(&l).zip(&k.a[3..]) {
+                            assert_eq!(got.to_bits(), want.to_bits(), "t = {}", f.t);
+                        }
+                    }
+                    (Err(a), Err(q)) => same_reason(&a, &q, f.t),
+                    (a, q) => panic!(
+                        "t = {}: frame_state {:?} but slp_state {:?}",
+                        f.t,
+                        a.map(|r| r.1),
+                        q.map(|r| r.0)
+                    ),
+                }
                 match (frame_state(&b, f, &c, min), quick_state(&b, f, &c, &knee)) {
                     (Ok((k, x)), Ok((hip, legs, xq))) => {
                         feasible += 1;

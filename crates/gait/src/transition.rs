@@ -25,7 +25,7 @@ use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
 use walkspec_zmp::signed_margin;
 
-use crate::evaluator::{Evaluator, frame_state};
+use crate::evaluator::Evaluator;
 use crate::plan::{HipCoefficients, HipParams, TRANSITION_KNOTS, Transition, ramp_knots};
 use crate::qp::{QpWork, solve_qp};
 
@@ -182,10 +182,9 @@ impl Problem<'_, '_> {
                 continue;
             }
             let f = &ev.frames[i];
-            let (k, x) = frame_state(b, f, &c, self.min_knee_bend).map_err(|r| (f.t, r))?;
+            let (x, hip, [r, l]) = ev.slp_state(i, &c).map_err(|why| (f.t, why))?;
             let (lo, hi) = ev.support[i];
             debug_assert!(signed_margin(x, (lo, hi)) == (x - lo).min(hi - x));
-            let hip = f.hip(&c);
             let dist =
                 |a: &walkspec_model::Motion2| (hip.pos.x - a.pos.x).hypot(hip.pos.z - a.pos.z);
             out.lo.push(x - lo);
@@ -195,9 +194,8 @@ impl Problem<'_, '_> {
             if !on_stride {
                 continue;
             }
-            out.acc.push([
-                k.a[0], k.a[1], k.a[3], k.a[4], k.a[5], k.a[6], k.a[7], k.a[8],
-            ]);
+            let a = &hip.acc;
+            out.acc.push([a.x, a.z, r[0], r[1], r[2], l[0], l[1], l[2]]);
         }
         Ok(())
     }
