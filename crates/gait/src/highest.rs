@@ -133,7 +133,10 @@ fn last_feasible(
 ///
 /// If `params` itself fails these conditions, the hip is first lowered in 1 cm steps until
 /// they hold (down to `H_hmin` = `l_an` + 0.1 m). Feasibility is assumed monotone in the
-/// height (a higher hip stretches the legs more). Result to within 1e-3 m.
+/// height (a higher hip stretches the legs more). Measured on Fig. 9's walks (15 slope pairs,
+/// both timings): every height from the walk's own up to the result, in 1 mm steps, is
+/// feasible, so the result is the highest height below which all are. Result to within
+/// 1e-3 m.
 ///
 /// Errors: `min_knee_bend` not finite or outside `[0, 1]` rad; no height works.
 pub fn highest_hip(
