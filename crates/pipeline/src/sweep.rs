@@ -5,9 +5,9 @@
 //! generically on the serialized form, so any numeric `WalkParams` field can be swept.
 
 use std::collections::BTreeMap;
+use std::sync::OnceLock;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use walkspec_gait::{GaitError, WalkParams};
 use walkspec_model::Biped;
@@ -337,14 +337,34 @@ fn series_points(
         .collect())
 }
 
+/// [-] The expected cost of a [`HipMode::Highest`] point against a fixed-hip point of the
+/// same walk: its search plans 13-18 walks (steady steps alone or whole) before the one it
+/// simulates, about as much again as the point's own plan, simulation and specs (measured
+/// on Fig. 9: 99 ms of search per point against 58 ms for a fixed 4-step point).
+const HIGHEST_COST: f64 = 2.0;
+
+/// [s] A point's expected cost, for the order the workers take the points in: the walking
+/// time (what the simulation and the reference's build scale with), doubled for a
+/// highest-hip point ([`HIGHEST_COST`]).
+fn expected_cost(p: &SweepPoint) -> f64 {
+    let walking = p.walk.steps as f64 * p.walk.step_period;
+    match p.hip {
+        HipMode::Fixed => walking,
+        HipMode::Highest { .. } => HIGHEST_COST * walking,
+    }
+}
+
 /// Runs sweep points in parallel on a local pool of `jobs` threads (`None`: one per core),
 /// one preallocated [`Workspace`] per worker. `base` supplies the robot, ground and
 /// simulation parameters (its `walk` is replaced by each point's).
 ///
-/// Results come back in input order and are bitwise identical for any thread count (each
-/// point is computed independently from its inputs alone). A failing point records its
-/// reason and does not stop the others. `progress` is called once per finished point with
-/// the number of points finished so far (in completion order, from worker threads).
+/// The workers take the points from one shared queue, the most expensive first
+/// ([`expected_cost`]: longest-processing-time-first), so that no worker is left with a
+/// long highest-hip point while the others idle at the end. Results come back in input order
+/// and are bitwise identical for any thread count and any order (each point is computed
+/// independently from its inputs alone). A failing point records its reason and does not
+/// stop the others. `progress` is called once per finished point with the number of points
+/// finished so far (in completion order, from worker threads).
 pub fn run_sweep(
     points: &[SweepPoint],
     base: &Inputs,
@@ -360,22 +380,37 @@ pub fn run_sweep(
             result,
         }
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.unwrap_or(0))
-        .build();
-    match pool {
-        Ok(pool) => pool.install(|| {
-            points
-                .par_iter()
-                .map_init(|| Workspace::new(base), work)
-                .collect()
-        }),
-        // No threads available: run serially (same results by construction).
-        Err(_) => {
-            let mut ws = Workspace::new(base);
-            points.iter().map(|p| work(&mut ws, p)).collect()
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|&a, &b| {
+        expected_cost(&points[b])
+            .total_cmp(&expected_cost(&points[a]))
+            .then(a.cmp(&b))
+    });
+    let slots: Vec<OnceLock<PointOutcome>> = points.iter().map(|_| OnceLock::new()).collect();
+    let next = AtomicUsize::new(0);
+    let worker = || {
+        let mut ws = Workspace::new(base);
+        loop {
+            let k = next.fetch_add(1, Ordering::Relaxed);
+            let Some(&i) = order.get(k) else { break };
+            let filled = slots[i].set(work(&mut ws, &points[i]));
+            debug_assert!(filled.is_ok(), "point {i} taken twice");
         }
+    };
+    match rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.unwrap_or(0))
+        .build()
+    {
+        Ok(pool) => {
+            pool.broadcast(|_| worker());
+        }
+        // No threads available: run serially (same results by construction).
+        Err(_) => worker(),
     }
+    slots
+        .into_iter()
+        .map(|s| s.into_inner().expect("every point is taken by a worker"))
+        .collect()
 }
 
 /// Runs one sweep point through the whole pipeline and summarizes it. A simulated robot

@@ -222,13 +222,16 @@ fn walkspec_pipeline_bits(s: &walkspec_pipeline::PointSummary) -> Vec<u64> {
     v
 }
 
+/// The workers take the points longest first (here the 6-step walk before the 4-step ones),
+/// yet the results come back in input order, each point once, with the same bits for one,
+/// two and three threads (more threads than the queue keeps busy at the end).
 #[test]
 fn run_sweep_is_bitwise_identical_for_one_and_two_threads() {
     let text = r#"(
         name: "det",
         set: {"steps": 4},
         hip: [Fixed],
-        series: [(label: "clearance", points: [{"H_ao": 0.12}, {"H_ao": 0.15}, {"H_hmax": 2.0}])],
+        series: [(label: "clearance", points: [{"H_ao": 0.12}, {"H_ao": 0.15, "steps": 6}, {"H_hmax": 2.0}])],
     )"#;
     // The third point asks for a hip above the legs' reach: it must fail alone.
     let s = spec(text);
@@ -252,6 +255,12 @@ fn run_sweep_is_bitwise_identical_for_one_and_two_threads() {
     assert!(one[1].result.is_ok(), "{:?}", one[1].result);
     assert!(one[2].result.is_err(), "unreachable hip must fail");
     assert_eq!(bits(&one), bits(&two));
+    assert_eq!(pts[1].walk.steps, 6);
+    let three = run_sweep(&pts, &base, Some(3), &|_| {});
+    for (o, p) in three.iter().zip(&pts) {
+        assert_eq!(&o.point, p, "input order");
+    }
+    assert_eq!(bits(&one), bits(&three));
 }
 
 #[test]
