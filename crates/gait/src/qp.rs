@@ -171,13 +171,17 @@ fn dot<const N: usize>(a: &[f64; N], y: &SVector<f64, N>) -> f64 {
 
 /// `n += w a a^T` on the lower triangle and the diagonal only (the Cholesky factorisation
 /// reads nothing else), each element as `(w a_j) a_k`: the same bits as the full outer
-/// product `w * a * a^T` there, at 28 instead of 49 products for N = 7.
+/// product `w * a * a^T` there, at 28 instead of 49 products for N = 7. Column by column
+/// (nalgebra's storage order), so that each column's rows `k..N` are one contiguous run
+/// the compiler vectorises.
 #[inline(always)]
 fn add_outer_lower<const N: usize>(n: &mut SMatrix<f64, N, N>, w: f64, a: &[f64; N]) {
-    for j in 0..N {
-        let wa = w * a[j];
-        for k in 0..=j {
-            n[(j, k)] += wa * a[k];
+    let wa: [f64; N] = std::array::from_fn(|j| w * a[j]);
+    let data = n.as_mut_slice();
+    for k in 0..N {
+        let col = &mut data[k * N + k..(k + 1) * N];
+        for (e, &waj) in col.iter_mut().zip(&wa[k..]) {
+            *e += waj * a[k];
         }
     }
 }
