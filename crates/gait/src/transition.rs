@@ -390,10 +390,12 @@ impl Problem<'_, '_> {
             } else {
                 FD_STEP
             };
+            // (A difference point outside the box is only a point of evaluation: with
+            // `search.crouch = 0` the rest height's box is a single value.)
             let Some(h) = [forward, -forward].into_iter().find(|&h| {
                 let mut w = *v;
                 w[k] += h;
-                (self.bounds[k].0..=self.bounds[k].1).contains(&w[k]) && self.sample(&w, s).is_ok()
+                self.sample(&w, s).is_ok()
             }) else {
                 return false;
             };

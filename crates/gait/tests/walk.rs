@@ -418,6 +418,24 @@ fn highest_hip_keeps_the_knee_bent_and_the_margin_above_its_floor() {
     assert!(broken);
 }
 
+/// With `search.crouch = 0` the rest height's box is one value, so its difference point lies
+/// outside it; the transitions' search must still linearise there and shape the start and
+/// the stop as with the default crouch (an earlier version required the point inside the box
+/// and stopped at the first guess: -354 mm).
+#[test]
+fn transitions_are_searched_without_crouch() {
+    let b = robot();
+    let mut p = WalkParams::huang1999();
+    p.search.crouch = 0.0;
+    let fixed = plan(&b, &p).unwrap();
+    let free = plan(&b, &WalkParams::huang1999()).unwrap();
+    let (m0, m1) = (fixed.search().margin.overall, free.search().margin.overall);
+    assert!(m0 > 0.025, "margin without crouch {m0} m");
+    assert!((m0 - m1).abs() < 1e-3, "{m0} vs {m1} m");
+    assert_eq!(fixed.search().hip.start.rest_z, p.hip_height_min);
+    assert_eq!(fixed.search().hip.stop.rest_z, p.hip_height_min);
+}
+
 /// Below the highest hip every height works: the whole walk's planned margin does not dip
 /// under [`HIGHEST_HIP_MARGIN`] anywhere in the 20 mm below it (1 mm steps), on three of
 /// Fig. 9's walks (equal slopes of 0.35 rad, the default; 0.45 rad; q_f = 0.2 rad). Before the
