@@ -343,7 +343,6 @@ fn search_transitions(
             cap,
             height: h,
             bounds,
-            min_knee_bend: s.min_knee_bend,
             dt,
         };
         let name = match which {

@@ -91,7 +91,6 @@ pub(crate) struct Problem<'e, 'a> {
     pub(crate) height: f64,
     /// Bounds of the parameters: `(lo, hi)` [m].
     pub(crate) bounds: [(f64, f64); NV],
-    pub(crate) min_knee_bend: f64,
     /// [s] Sample spacing (for the smoothness term).
     pub(crate) dt: f64,
 }
@@ -173,7 +172,7 @@ impl Problem<'_, '_> {
         let (l1, l2) = (b.thigh.length, b.shin.length);
         // The linearised bound is kept a little inside the true one (REACH_INSIDE), so that
         // steps ending on it stay feasible despite the curvature.
-        let bend = self.min_knee_bend + REACH_INSIDE;
+        let bend = ev.knee.min + REACH_INSIDE;
         let d_max = (l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * bend.cos()).sqrt();
         let w0 = ev.window.start;
         for i in ev.window.clone() {
