@@ -339,8 +339,9 @@ fn series_points(
 
 /// [-] The expected cost of a [`HipMode::Highest`] point against a fixed-hip point of the
 /// same walk: its search plans 13-18 walks (steady steps alone or whole) before the one it
-/// simulates, about as much again as the point's own plan, simulation and specs (measured
-/// on Fig. 9: 99 ms of search per point against 58 ms for a fixed 4-step point).
+/// simulates, about as much again as the point's own plan, simulation and specs (measured:
+/// the default walk's search 75 ms on one thread, criterion `highest_hip_default_walk_1_thread`,
+/// against about 60 ms for a fixed 4-step point's whole pipeline).
 const HIGHEST_COST: f64 = 2.0;
 
 /// [s] A point's expected cost, for the order the workers take the points in: the walking
