@@ -467,7 +467,8 @@ impl Ground {
     /// [-] Unit outward normal `(-sin slope, cos slope)` of the ground line, world frame.
     #[inline]
     pub fn normal_direction(&self) -> [f64; 2] {
-        [-self.slope.sin(), self.slope.cos()]
+        let (s, c) = sin_cos_of_slope(self.slope);
+        [-s, c]
     }
 
     /// [m] Penetration depth of the world point `pos` [m] (positive below the line).
@@ -478,8 +479,7 @@ impl Ground {
             let (sn, c) = s.sin_cos();
             return -(-sn * (pos[0] - p[0]) + c * (pos[1] - p[1]));
         }
-        let (s, c) = sin_cos_of_slope(self.slope);
-        let n = [-s, c];
+        let n = self.normal_direction();
         -(pos[0] * n[0] + (pos[1] - self.height) * n[1])
     }
 
