@@ -767,13 +767,13 @@ fn leg(biped: &Biped, hip: &Motion2, ankle: &Motion2) -> LegJoints {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use walkspec_dynamics::Hertz;
 
     /// [`depth_for`] with the law's own [`monotone_to_rounding`], as the reference's build
     /// calls it.
     fn depth_for_law(law: &NormalLawConfig, force: f64, prev: f64, h: f64) -> f64 {
         depth_for(law, monotone_to_rounding(law), force, prev, h)
     }
-    use walkspec_dynamics::Hertz;
 
     fn hertz() -> Hertz {
         Hertz {
