@@ -5,6 +5,7 @@
 use serde::{Deserialize, Serialize};
 use walkspec_model::Terrain;
 
+use crate::core_tanh;
 use crate::error::DynamicsError;
 
 /// Most pieces a simulated terrain holds ([`GroundTerrain`]).
@@ -148,7 +149,7 @@ impl Hertz {
     #[inline]
     pub fn velocity_shape(&self, v_p: f64) -> f64 {
         if v_p.abs() < self.transition_velocity {
-            (2.5 * v_p / self.transition_velocity).tanh()
+            core_tanh::tanh(2.5 * v_p / self.transition_velocity)
         } else if v_p > 0.0 {
             1.0
         } else {
@@ -231,7 +232,7 @@ impl Friction {
     /// carries no friction.
     #[inline]
     pub fn force(&self, slip: f64, normal: f64) -> f64 {
-        -self.mu * (slip / self.transition_velocity).tanh() * normal.max(0.0)
+        -self.mu * core_tanh::tanh(slip / self.transition_velocity) * normal.max(0.0)
     }
 }
 

@@ -79,6 +79,7 @@
 
 mod algorithms;
 mod contact;
+mod core_tanh;
 mod core_trig;
 mod data;
 mod error;
