@@ -136,7 +136,9 @@ fn figures_against_exact_and_tight() {
     println!(
         "| walk | reference | against | spec figure | WALKED figure | max tau [N m] | rms tau [N m] | RHS | ms |"
     );
-    for (walk, inputs) in walks() {
+    for (walk, mut inputs) in walks() {
+        // The exact reference (the default is the table).
+        inputs.reference.table_step = 0.0;
         let mut tight = inputs.clone();
         tight.sim = SimParams {
             rtol: 1e-10,

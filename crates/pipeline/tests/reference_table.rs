@@ -12,50 +12,78 @@ use walkspec_pipeline::Inputs;
 use walkspec_reaction::GroundReference;
 
 /// At every node the table is the exact reference (bit for bit); between nodes its joints are
-/// within bounds set by the grid step: the reference is C2 but its jerk jumps at the ankle
-/// corrections' B-spline knots (every 5 ms; the ankle's jerk jumps by up to ~6e4 rad/s^3
-/// around the load ramps, e.g. from -3.6e4 to +2.0e4 rad/s^3 at t = 3.4175 s) and, by less,
-/// at the pattern's spline knots; a jump `J` inside a cell leaves an acceleration error of
-/// about `J h / 20` (3 rad/s^2 at
-/// h = 1 ms, measured 2.9 over 2e5 times, 1.3 over the 2e4 here), a rate error `~J h^2 / 50`
-/// and a position error `~J h^3 / 500`: the bounds 2e-7 rad, 1e-3 rad/s and 4 rad/s^2. A
-/// step of a quarter of that shrinks the acceleration's error at least twice (first order
-/// in h: the jumps dominate; smooth stretches are `O(h^4)`).
+/// within bounds set by the grid step. The reference is C2 but its jerk jumps at the ankle
+/// corrections' B-spline knots (4.998 ms apart on this walk; the ankle's jerk jumps by up
+/// to ~6e4 rad/s^3 around the load ramps), which are nodes of the table, and, by less, at
+/// the pattern's spline knots, on multiples of 4 ms for this walk's whole-millisecond
+/// timing, so on grid nodes: every jump is on a node, where it costs the interpolation
+/// nothing, and the errors are the smooth stretches' `O(h^6)`, `O(h^5)`, `O(h^4)`
+/// (measured 1.0e-10 rad, 4.1e-7 rad/s and 4.9e-3 rad/s^2 over 2e5 times, 1.0e-10,
+/// 2.6e-7 and 4.1e-3 over the 2e4 here; on the grid alone, 6.9e-8, 2.6e-4 and 2.95): the
+/// bounds 5e-10 rad, 2e-6 rad/s and 0.02 rad/s^2. A step of a quarter of that shrinks the
+/// acceleration's error at least four times (measured ten), and the exact fallback finds no
+/// cell to take.
 #[test]
 fn the_table_is_exact_at_nodes_and_close_between() {
     let inputs = Inputs::huang1999();
     let r = reference_with(&inputs, 1e-3, f64::INFINITY);
     let table = r.table().expect("a table");
+    assert_eq!(table.step(), 1e-3);
     assert!(table.end() >= r.pattern().duration());
-    for k in (0..(r.pattern().duration() / 1e-3) as usize).step_by(7) {
-        let t = k as f64 * 1e-3;
+    // Every node but the last (the end of the last cell, at `u = 1`: to rounding).
+    let times = table.node_times();
+    for (k, &t) in times[..times.len() - 1].iter().enumerate().step_by(7) {
         assert_eq!(r.eval(t), r.eval_exact(t), "node {k}");
     }
     let e1 = table_error(&r, 20_011);
     assert!(
-        e1[0] < 2e-7 && e1[1] < 1e-3 && e1[2] < 4.0,
+        e1[0] < 5e-10 && e1[1] < 2e-6 && e1[2] < 0.02,
         "h = 1 ms: {e1:?}"
     );
     let e4 = table_error(&reference_with(&inputs, 2.5e-4, f64::INFINITY), 20_011);
-    assert!(e4[2] < 0.5 * e1[2], "h = 0.25 ms: {e4:?} vs {e1:?}");
-    // With the exact fallback (tolerance 0.05 rad/s^2, the jumps' cells left to the exact
-    // reference: 10 % of them at 1 ms) the acceleration error is within the tolerance (the
-    // detector bounds one jump's error by `h / 4` times the quintics' end-jerk mismatch;
-    // measured 0.035 over 2e5 times on this walk and on the paper-timing walk), and the
-    // smooth rest is O(h^4)-small in the position and rate.
+    assert!(e4[2] < 0.25 * e1[2], "h = 0.25 ms: {e4:?} vs {e1:?}");
+    // No jump inside a cell for the fallback to take: its exact cells are the narrow ones
+    // alone (a correction knot within 0.02 ms of a grid node, 0.7 % of the cells).
     let f = reference_with(&inputs, 1e-3, 0.05);
     let share = f.table().expect("a table").exact_share();
-    assert!(share > 0.02 && share < 0.2, "{share}");
-    let ef = table_error(&f, 20_011);
-    assert!(
-        ef[0] < 1e-8 && ef[1] < 2e-5 && ef[2] < 0.05,
-        "h = 1 ms, tol 0.05: {ef:?}"
-    );
+    assert_eq!(share, table.exact_share());
+    assert!(share < 0.01, "{share}");
     // Outside the walk the reference is the exact one (at rest).
     let d = r.pattern().duration();
     for t in [-0.01, table.end() + 1e-3] {
         assert_eq!(r.eval(t), r.eval_exact(t), "{t} of {d}");
     }
+}
+
+/// Where the pattern's knots fall between nodes (the stairs fixture: its swings' knots are
+/// not on the 1 ms grid), the jumps inside cells are found and their cells alone left to the
+/// exact reference (0.2 % of the cells besides the 0.7 % narrow ones, measured): without the
+/// fallback the worst acceleration error is 0.32 rad/s^2 (2e5 times), with it within the
+/// 0.05 rad/s^2 tolerance (0.029 measured).
+#[test]
+fn jumps_between_nodes_are_left_to_the_exact_reference() {
+    let path = format!(
+        "{}/../../fixtures/walks/stairs_up.ron",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let walk =
+        walkspec_gait::WalkParams::from_ron_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let inputs = Inputs {
+        walk,
+        ..Inputs::huang1999()
+    };
+    let plain = reference_with(&inputs, 1e-3, f64::INFINITY);
+    let through = table_error(&plain, 20_011);
+    assert!(through[2] > 0.1, "{through:?}");
+    let f = reference_with(&inputs, 1e-3, 0.05);
+    let narrow = plain.table().expect("a table").exact_share();
+    let share = f.table().expect("a table").exact_share();
+    assert!(
+        share > narrow && share < narrow + 0.005,
+        "{share} vs {narrow}"
+    );
+    let e = table_error(&f, 20_011);
+    assert!(e[2] < 0.05, "{e:?}");
 }
 
 /// Without compensation (the pattern's own joint motion), the table follows the pattern's

@@ -41,4 +41,4 @@ pub use reference::{
     GroundReference, ReferenceSettings, ReferenceState, planned_schedule, touching,
 };
 pub use schedule::{ContactSchedule, POINTS};
-pub use table::{MAX_NODES, ReferenceTable};
+pub use table::{KnotGrid, MAX_NODES, ReferenceTable};

@@ -25,7 +25,7 @@ use walkspec_spline::UniformBSpline;
 use crate::ReactionError;
 use crate::distribute::{Reaction, distribute};
 use crate::schedule::{ContactSchedule, POINTS};
-use crate::table::{ReferenceTable, check_accel_tol};
+use crate::table::{KnotGrid, ReferenceTable, check_accel_tol};
 
 /// Settings of a [`GroundReference`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -57,17 +57,15 @@ pub struct ReferenceSettings {
     /// gives the pattern's own joint motion (for comparison).
     pub compensate: bool,
     /// [s] Grid step of the tabulated reference ([`crate::ReferenceTable`]: the exact
-    /// reference at `k table_step`, quintic Hermite between), `0` or in `[1e-5, 5e-3]`;
-    /// `0` evaluates the pattern, the corrections and the legs' inverse kinematics at every
-    /// call (default 1e-3: 16 % fewer instructions in a 6-step pipeline, its figures within
-    /// 1e-6 relative of the exact reference's, a thousandth of the integrator's own error;
-    /// `docs/performance.md`).
+    /// reference at `k table_step` and at the corrections' B-spline knots, quintic Hermite
+    /// between), `0` or in `[1e-5, 5e-3]`; `0` evaluates the pattern, the corrections and
+    /// the legs' inverse kinematics at every call (default 1e-3; `docs/performance.md`).
     pub table_step: f64,
     /// [rad/s^2, m/s^2] The table's cells whose quintics could miss a jerk jump of the
-    /// reference (the corrections' B-spline knots, the pattern's spline knots) by more than
-    /// this acceleration fall back to the
-    /// exact evaluation ([`crate::ReferenceTable::build`]), positive, `inf` for none
-    /// (default 0.05).
+    /// reference inside them (a pattern's spline knot between nodes; the corrections' knots
+    /// are nodes) by more than this acceleration fall back to the exact evaluation
+    /// ([`crate::ReferenceTable::build_with_knots`]), positive, `inf` for none (default
+    /// 0.05).
     pub table_accel_tol: f64,
 }
 
@@ -356,9 +354,15 @@ impl GroundReference {
     /// Builds the table of the exact reference with grid step `step` [s] over the walk
     /// (none for `step == 0`).
     fn tabulate(&mut self, step: f64, accel_tol: f64) -> Result<(), ReactionError> {
+        // The corrections' jerk jumps at their knots: nodes of the table.
+        let knots = self.corrections.as_ref().and_then(|c| c.first()).map(|c| {
+            let (origin, spacing) = c.knot_grid();
+            KnotGrid { origin, spacing }
+        });
         self.table = if step > 0.0 {
-            Some(ReferenceTable::build(
+            Some(ReferenceTable::build_with_knots(
                 step,
+                knots,
                 self.pattern.duration(),
                 accel_tol,
                 |t| self.eval_exact(t),

@@ -1,17 +1,19 @@
-//! A reference state tabulated on a uniform time grid and interpolated by quintic Hermite
+//! A reference state tabulated on a time grid and interpolated by quintic Hermite
 //! polynomials: the cheap stand-in for [`crate::GroundReference`]'s exact evaluation (the
 //! pattern's splines, the ankle corrections and the legs' inverse kinematics) at every
 //! integrator stage.
 //!
-//! At every node `t_k = k h` the table holds the exact reference `(q, v, a)`; on a cell
-//! `[t_k, t_k + h]` each coordinate is the quintic that matches the value, the first and
-//! the second derivative at both ends (C2 across nodes, exact at them), and its rate and
-//! acceleration are that quintic's first and second derivatives (so they are consistent
-//! with the position, as the exact reference's are). Where the reference is smooth over a
-//! cell the error is `O(h^6)` in the position, `O(h^5)` in the rate and `O(h^4)` in the
-//! acceleration; a jump of the jerk `J` inside a cell (a cubic spline's knot) leaves an
-//! acceleration error up to `J h / 16` there, so such cells are found at build time and left
-//! to the exact reference ([`ReferenceTable::build`]).
+//! At every node `t_k` the table holds the exact reference `(q, v, a)`; on a cell
+//! `[t_k, t_{k+1}]` (width `h`) each coordinate is the quintic that matches the value, the
+//! first and the second derivative at both ends (C2 across nodes, exact at them), and its
+//! rate and acceleration are that quintic's first and second derivatives (so they are
+//! consistent with the position, as the exact reference's are). Where the reference is
+//! smooth over a cell the error is `O(h^6)` in the position, `O(h^5)` in the rate and
+//! `O(h^4)` in the acceleration; a jump of the jerk `J` inside a cell (a cubic spline's
+//! knot) leaves an acceleration error up to `J h / 16` there, and one on a node none. So the
+//! nodes are a uniform grid with the known knots ([`KnotGrid`], the ankle corrections'
+//! B-spline knots) added, and the cells with a jump inside are found at build time and left
+//! to the exact reference ([`ReferenceTable::build_with_knots`]).
 
 use walkspec_dynamics::JointTarget;
 use walkspec_model::{NQ, NV};
@@ -35,39 +37,87 @@ pub(crate) fn check_accel_tol(accel_tol: f64) -> Result<(), ReactionError> {
     Ok(())
 }
 
+/// A uniform knot grid `origin + j spacing` [s] (`j` any integer): times where the
+/// reference's jerk may jump by construction (the ankle corrections' B-spline knots). A
+/// table built with it ([`ReferenceTable::build_with_knots`]) has these knots as nodes, so
+/// their jumps cost the interpolation nothing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KnotGrid {
+    /// [s] One knot's time.
+    pub origin: f64,
+    /// [s] Knot spacing, finite and positive.
+    pub spacing: f64,
+}
+
 /// The tabulated reference (see the module docs). Built once per reference; evaluating it
 /// does not allocate.
 #[derive(Debug, Clone)]
 pub struct ReferenceTable {
-    /// [s] Grid step `h`.
+    /// [s] Step `h` of the uniform grid (the bins of the cell lookup).
     step: f64,
     /// [1/s] `1 / h`.
     inv_step: f64,
-    /// The exact states at `t_k = k h`, `k = 0..=n` (`n h` at or just beyond the span).
+    /// [s] The node times `t_k`, increasing from 0 to at or just beyond the span.
+    times: Vec<f64>,
+    /// Per cell `[t_k, t_{k+1}]`: its width [s] and the inverse [1/s] (`h` and `1 / h`
+    /// exactly on a cell of two grid nodes).
+    widths: Vec<(f64, f64)>,
+    /// Per bin `[b h, (b + 1) h)`: the cell containing `b h`.
+    bins: Vec<u32>,
+    /// The exact states at the nodes.
     nodes: Vec<ReferenceState>,
-    /// Per cell `[t_k, t_k + h]`: whether it is left to the exact reference (a jerk jump
-    /// inside or next to it, see [`ReferenceTable::build`]).
+    /// Per cell: whether it is left to the exact reference (a jerk jump inside it, see
+    /// [`ReferenceTable::build_with_knots`]).
     exact: Vec<bool>,
 }
 
+/// [-] The one-sided difference step at a node, as a share of the grid step (see
+/// [`ReferenceTable::build_with_knots`]).
+const ONE_SIDED_STEP: f64 = 1e-4;
+
+/// [-] A cell narrower than this share of the step (a knot next to a grid node) is left to
+/// the exact reference: the quintic's acceleration amplifies the nodes' rounding by
+/// `60 / h^2` (1.5e-5 rad/s^2 for a radian's rounding at 0.02 ms).
+const NARROW: f64 = 0.02;
+
 impl ReferenceTable {
     /// The table of `exact` on the nodes `k step` [s], `k = 0..=ceil(span / step)`, so the
-    /// nodes cover `[0, span]` [s].
+    /// nodes cover `[0, span]` [s]: [`ReferenceTable::build_with_knots`] without knots.
+    pub fn build(
+        step: f64,
+        span: f64,
+        accel_tol: f64,
+        exact: impl FnMut(f64) -> ReferenceState,
+    ) -> Result<Self, ReactionError> {
+        Self::build_with_knots(step, None, span, accel_tol, exact)
+    }
+
+    /// The table of `exact` over `[0, span]` [s] on the nodes `k step` [s], `k =
+    /// 0..=ceil(span / step)`, and the `knots` strictly between the first and the last (a
+    /// knot on a grid node to `1e-12 step` is that node). A cell narrower than `0.02 step`
+    /// (a knot next to a grid node) is left to the exact reference.
     ///
-    /// Errors (named field, value, range): `step` not finite and positive, `span` not finite
-    /// and positive, more than [`MAX_NODES`] nodes, `accel_tol` not positive.
+    /// Errors (named field, value, range): `step` not finite and positive, a knot grid
+    /// with a non-finite origin or a spacing not finite and positive, `span` not finite and
+    /// positive, more than [`MAX_NODES`] nodes, `accel_tol` not positive.
     ///
-    /// Cells where the interpolation would miss a jerk jump are left to `exact`: at every
+    /// Cells where the interpolation would miss a jerk jump are left to `exact`. At every
     /// inner node the two neighbouring quintics' jerks are compared (for a smooth reference
     /// they agree to `O(h^3)`). A jump `J` of the reference's jerk at `s h` inside a cell
     /// leaves an acceleration error of at most `J h / 16` (at `s = 1/2`; it vanishes as the
-    /// jump nears a node) and shows as mismatches `m_0`, `m_1` at the cell's two nodes with
-    /// that error at most `h max(m_0, m_1) / 4` (over every `s`). So a cell is left to the
-    /// exact reference where a coordinate's mismatch at either of its nodes exceeds
-    /// `4 accel_tol / h`: an interpolated cell's acceleration error from one jump is at most
-    /// `accel_tol` [m/s^2 or rad/s^2]. `accel_tol = inf` keeps every cell interpolated.
-    pub fn build(
+    /// jump nears a node) and distorts the cell's quintic's end jerks, against the
+    /// reference's own jerks there, by mismatches `m_0`, `m_1` with that error at most
+    /// `h max(m_0, m_1) / 4` (over every `s`). Where the neighbours' jerks differ by more
+    /// than `4 accel_tol / h` (either cell's `h`) at a node, the reference's one-sided jerks
+    /// there are taken from two more exact evaluations (differences over `1e-4 step`): each
+    /// neighbouring cell whose quintic's jerk differs from its side's by more than `4
+    /// accel_tol / h` is left to the exact reference. So an interpolated cell's acceleration
+    /// error from one jump is at most `accel_tol` [m/s^2 or rad/s^2], and a jump on a node (a
+    /// knot) leaves both its cells interpolated. `accel_tol = inf` keeps every cell
+    /// interpolated.
+    pub fn build_with_knots(
         step: f64,
+        knots: Option<KnotGrid>,
         span: f64,
         accel_tol: f64,
         mut exact: impl FnMut(f64) -> ReferenceState,
@@ -99,36 +149,141 @@ impl ReferenceTable {
             ));
         }
         let n = cells as usize;
-        let nodes: Vec<ReferenceState> = (0..=n).map(|k| exact(k as f64 * step)).collect();
-        let mut flags = vec![false; n];
-        let limit = 4.0 * accel_tol / step;
-        for m in 1..n {
-            let jump = (0..NQ).any(|i| {
-                let left = end_jerks(&nodes[m - 1], &nodes[m], i, step).1;
-                let right = end_jerks(&nodes[m], &nodes[m + 1], i, step).0;
-                (left - right).abs() > limit
-            });
-            if jump {
-                flags[m - 1] = true;
-                flags[m] = true;
+        let end = n as f64 * step;
+        // The grid, then the knots between its ends that are not grid nodes.
+        let grid: Vec<f64> = (0..=n).map(|k| k as f64 * step).collect();
+        let mut added = Vec::new();
+        if let Some(g) = knots {
+            if !g.origin.is_finite() {
+                return Err(ReactionError::invalid("knot origin", g.origin, "finite s"));
             }
+            if !(g.spacing.is_finite() && g.spacing > 0.0) {
+                return Err(ReactionError::invalid(
+                    "knot spacing",
+                    g.spacing,
+                    "finite and positive s",
+                ));
+            }
+            let (first, last) = (
+                ((0.0 - g.origin) / g.spacing).floor(),
+                ((end - g.origin) / g.spacing).ceil(),
+            );
+            if last - first >= MAX_NODES as f64 {
+                return Err(ReactionError::invalid(
+                    "knot spacing",
+                    g.spacing,
+                    format!("at least span / {MAX_NODES} s"),
+                ));
+            }
+            let mut j = first;
+            while j <= last {
+                let t = g.origin + j * g.spacing;
+                j += 1.0;
+                if !(t > 0.0 && t < end) {
+                    continue;
+                }
+                let nearest = (t / step).round();
+                if (t - nearest * step).abs() > 1e-12 * step {
+                    added.push(t);
+                }
+            }
+            if n + added.len() >= MAX_NODES {
+                return Err(ReactionError::invalid(
+                    "knot spacing",
+                    g.spacing,
+                    format!("at most {MAX_NODES} nodes with the grid"),
+                ));
+            }
+        }
+        // Merge (both increasing); a cell of two grid nodes has the width `step`.
+        let mut times = Vec::with_capacity(n + 1 + added.len());
+        let mut grid_node = Vec::with_capacity(n + 1 + added.len());
+        let (mut a, mut b) = (0, 0);
+        while a <= n || b < added.len() {
+            if b >= added.len() || (a <= n && grid[a] <= added[b]) {
+                times.push(grid[a]);
+                grid_node.push(true);
+                a += 1;
+            } else {
+                times.push(added[b]);
+                grid_node.push(false);
+                b += 1;
+            }
+        }
+        let widths: Vec<(f64, f64)> = (0..times.len() - 1)
+            .map(|k| {
+                if grid_node[k] && grid_node[k + 1] {
+                    (step, 1.0 / step)
+                } else {
+                    let w = times[k + 1] - times[k];
+                    (w, 1.0 / w)
+                }
+            })
+            .collect();
+        let mut bins = Vec::with_capacity(n);
+        let mut k = 0usize;
+        for bin in 0..n {
+            let t = bin as f64 * step;
+            while k + 1 < times.len() - 1 && times[k + 1] <= t {
+                k += 1;
+            }
+            bins.push(k as u32);
+        }
+        let nodes: Vec<ReferenceState> = times.iter().map(|&t| exact(t)).collect();
+        let cells = times.len() - 1;
+        let mut flags: Vec<bool> = widths.iter().map(|w| w.0 < NARROW * step).collect();
+        let delta = ONE_SIDED_STEP * step;
+        // Each cell's quintics' end jerks, once: `left` the previous cell's.
+        let jerks = |k: usize| -> [(f64, f64); NQ] {
+            std::array::from_fn(|i| end_jerks(&nodes[k], &nodes[k + 1], i, widths[k].1))
+        };
+        let limit = |k: usize| 4.0 * accel_tol * widths[k].1;
+        let mut left = jerks(0);
+        for m in 1..cells {
+            let right = jerks(m);
+            let (lim_l, lim_r) = (limit(m - 1), limit(m));
+            let lim = lim_l.min(lim_r);
+            if (0..NQ).any(|i| (left[i].1 - right[i].0).abs() > lim) {
+                // The reference's own jerks on either side of the node, against each
+                // quintic's.
+                let t = times[m];
+                let (before, after) = (exact(t - delta), exact(t + delta));
+                let a = &nodes[m].a;
+                for i in 0..NQ {
+                    if (left[i].1 - (a[i] - before.a[i]) / delta).abs() > lim_l {
+                        flags[m - 1] = true;
+                    }
+                    if (right[i].0 - (after.a[i] - a[i]) / delta).abs() > lim_r {
+                        flags[m] = true;
+                    }
+                }
+            }
+            left = right;
         }
         Ok(ReferenceTable {
             step,
             inv_step: 1.0 / step,
+            times,
+            widths,
+            bins,
             nodes,
             exact: flags,
         })
     }
 
-    /// [s] The grid step.
+    /// [s] The step of the uniform grid.
     pub fn step(&self) -> f64 {
         self.step
     }
 
+    /// [s] The node times, increasing from 0 to [`ReferenceTable::end`].
+    pub fn node_times(&self) -> &[f64] {
+        &self.times
+    }
+
     /// [s] The last node's time (the table covers `[0, end]`).
     pub fn end(&self) -> f64 {
-        (self.nodes.len() - 1) as f64 * self.step
+        self.times[self.times.len() - 1]
     }
 
     /// [-] The share of the cells left to the exact reference.
@@ -140,21 +295,25 @@ impl ReferenceTable {
     /// a cell left to the exact reference.
     #[inline]
     fn cell(&self, t: f64) -> Option<(usize, f64)> {
-        let cells = self.nodes.len() - 1;
-        let x = t * self.inv_step;
-        if !(x >= 0.0 && x <= cells as f64) {
+        let cells = self.times.len() - 1;
+        if !(t >= 0.0 && t <= self.end()) {
             return None;
         }
-        let mut k = (x as usize).min(cells - 1);
-        // `t / h` may round below a node's index: start the next cell exactly at its node
-        // (so a node's state is returned bit for bit).
-        if k + 1 < cells && t >= (k + 1) as f64 * self.step {
+        let b = ((t * self.inv_step) as usize).min(self.bins.len() - 1);
+        let mut k = self.bins[b] as usize;
+        // `t / h` may round across a bin's start, and a bin may hold a knot's node: the
+        // cell is the last whose start is at or before `t` (so a node's state is returned
+        // bit for bit).
+        while k > 0 && self.times[k] > t {
+            k -= 1;
+        }
+        while k + 1 < cells && self.times[k + 1] <= t {
             k += 1;
         }
         if self.exact[k] {
             return None;
         }
-        Some((k, (t - k as f64 * self.step) * self.inv_step))
+        Some((k, (t - self.times[k]) * self.widths[k].1))
     }
 
     /// The interpolated state at `t` [s], or `None` outside `[0, end]` or in a cell left to
@@ -200,10 +359,10 @@ impl ReferenceTable {
         hi: usize,
         mut out: impl FnMut(usize, f64, f64, f64),
     ) {
-        let h = self.step;
+        let (h, ih) = self.widths[k];
         let (n0, n1) = (&self.nodes[k], &self.nodes[k + 1]);
         let b = Basis::at(u);
-        let (ih, ih2) = (self.inv_step, self.inv_step * self.inv_step);
+        let ih2 = ih * ih;
         for i in lo..hi {
             let (y0, d0, c0) = (n0.q[i], n0.v[i], n0.a[i]);
             let (y1, d1, c1) = (n1.q[i], n1.v[i], n1.a[i]);
@@ -221,13 +380,16 @@ impl ReferenceTable {
 }
 
 /// The jerks [unit/s^3] at the start and the end of the quintic of coordinate `i` on the cell
-/// from `n0` to `n1` (step `h` [s]): `d3/dt3` of the basis at `u = 0` and `u = 1`.
-fn end_jerks(n0: &ReferenceState, n1: &ReferenceState, i: usize, h: f64) -> (f64, f64) {
+/// from `n0` to `n1` (`ih = 1 / h`, `h` the step [s]): `d3/dt3` of the basis at `u = 0` and
+/// `u = 1`.
+#[inline]
+fn end_jerks(n0: &ReferenceState, n1: &ReferenceState, i: usize, ih: f64) -> (f64, f64) {
     let (y0, d0, c0) = (n0.q[i], n0.v[i], n0.a[i]);
     let (y1, d1, c1) = (n1.q[i], n1.v[i], n1.a[i]);
-    let dy = 60.0 * (y1 - y0) / (h * h * h);
-    let start = dy - (36.0 * d0 + 24.0 * d1) / (h * h) + (-9.0 * c0 + 3.0 * c1) / h;
-    let end = dy - (24.0 * d0 + 36.0 * d1) / (h * h) + (-3.0 * c0 + 9.0 * c1) / h;
+    let ih2 = ih * ih;
+    let dy = 60.0 * (y1 - y0) * ih2 * ih;
+    let start = dy - (36.0 * d0 + 24.0 * d1) * ih2 + (-9.0 * c0 + 3.0 * c1) * ih;
+    let end = dy - (24.0 * d0 + 36.0 * d1) * ih2 + (-3.0 * c0 + 9.0 * c1) * ih;
     (start, end)
 }
 
@@ -411,9 +573,10 @@ mod tests {
         let left = ReferenceTable::build(h, 0.1, 0.85, f).unwrap();
         assert!(left.exact_share() > 0.0);
         let table = ReferenceTable::build(h, 0.1, 0.05, f).unwrap();
-        // The knot's cell and its neighbours (the mismatch shows at both its nodes).
+        // The knot's cell alone: the mismatch shows at both its nodes, and the function's
+        // one-sided jerks there clear the neighbours.
         assert!(
-            (table.exact_share() - 3.0 / 100.0).abs() < 1e-12,
+            (table.exact_share() - 1.0 / 100.0).abs() < 1e-12,
             "{}",
             table.exact_share()
         );
@@ -421,9 +584,71 @@ mod tests {
             let t = (j as f64 + 0.5) * 1e-5;
             match table.eval(t) {
                 Some(s) => assert!((s.a[4] - f(t).a[4]).abs() < 1e-9, "{t}"),
-                None => assert!((t - knot).abs() < 2.0 * h, "{t}"),
+                None => assert!((t - knot).abs() < h, "{t}"),
             }
         }
+    }
+
+    /// Jerk jumps on a uniform knot grid (a cubic B-spline's: `sum_j c_j max(0, t - t_j)^3`,
+    /// knots `t_j = -0.01231 + j 0.0047`, jumps of 1e4 in alternating sign): with the knots,
+    /// every knot inside the span is a node, every cell but those under 0.02 ms (a knot next
+    /// to a grid node) is interpolated (no mismatch survives the one-sided check) and the
+    /// acceleration error is that of a smooth function; the plain 1 ms grid leaves the knots' cells to the exact function, and
+    /// interpolated through it misses by `~J h / 16`.
+    #[test]
+    fn jumps_on_a_knot_grid_are_nodes() {
+        let grid = KnotGrid {
+            origin: -0.01231,
+            spacing: 0.0047,
+        };
+        let f = |t: f64| {
+            let (mut y, mut d, mut c) = (0.0, 0.0, 0.0);
+            for j in 0..40 {
+                let x = (t - (grid.origin + j as f64 * grid.spacing)).max(0.0);
+                let jump = if j % 2 == 0 { 1e4 } else { -1e4 };
+                y += jump * x * x * x / 6.0;
+                d += jump * x * x / 2.0;
+                c += jump * x;
+            }
+            ReferenceState {
+                q: [y; NQ],
+                v: [d; NV],
+                a: [c; NV],
+            }
+        };
+        let with = ReferenceTable::build_with_knots(1e-3, Some(grid), 0.1, 0.05, f).unwrap();
+        assert_eq!(with.step(), 1e-3);
+        let times = with.node_times();
+        assert_eq!((times[0], with.end()), (0.0, 0.1));
+        for j in 0..40 {
+            let knot = grid.origin + j as f64 * grid.spacing;
+            if knot > 0.0 && knot < 0.1 {
+                assert!(times.contains(&knot), "knot {j} at {knot}");
+            }
+        }
+        // 0.1 s of 1 ms cells and 21 knots, none on a grid node, two 0.01 ms from one (at
+        // 0.02999 and 0.07699 s): their narrow cells are left to the exact function.
+        assert_eq!(times.len(), 101 + 21, "{times:?}");
+        let narrow = times.windows(2).filter(|w| w[1] - w[0] < 0.02e-3).count();
+        assert_eq!(narrow, 2);
+        assert_eq!(with.exact_share(), 2.0 / 121.0);
+        let plain = ReferenceTable::build(1e-3, 0.1, 0.05, f).unwrap();
+        assert!(plain.exact_share() > 0.15, "{}", plain.exact_share());
+        let through = ReferenceTable::build(1e-3, 0.1, f64::INFINITY, f).unwrap();
+        let (mut worst_with, mut worst_through) = (0.0_f64, 0.0_f64);
+        for j in 0..10_000 {
+            let t = (j as f64 + 0.5) * 1e-5;
+            let e = f(t).a[4];
+            match with.eval(t) {
+                Some(s) => worst_with = worst_with.max((s.a[4] - e).abs()),
+                None => assert!((t - 0.02999).abs() < 2e-5 || (t - 0.07699).abs() < 2e-5),
+            }
+            worst_through = worst_through.max((through.eval(t).expect("inside").a[4] - e).abs());
+        }
+        // Rounding of the positions, amplified by `60 / h^2` in the narrowest interpolated
+        // cell (0.09 ms).
+        assert!(worst_with < 1e-6, "{worst_with}");
+        assert!(worst_through > 1e4 * 1e-3 / 40.0, "{worst_through}");
     }
 
     /// Bad input is an error naming the field, never a panic or a huge allocation.

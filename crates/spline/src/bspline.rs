@@ -299,6 +299,12 @@ impl UniformBSpline {
         }
     }
 
+    /// `(t0, h)` [t]: the knots are at `t0 + j h`, `j = 0..=n` (the curve's jerk may jump
+    /// there).
+    pub fn knot_grid(&self) -> (f64, f64) {
+        (self.t0, self.h)
+    }
+
     /// The value at `t` (see [`UniformBSpline::eval`]).
     pub fn value(&self, t: f64) -> f64 {
         self.eval(t).0
