@@ -1,6 +1,7 @@
 //! Criterion benches of the multibody core: rnea, crba, aba, nonlinear_effects,
 //! center_of_mass, rnea_with_contacts, contact_jacobian, on 1024 pre-generated random states
-//! cycled (so branch predictors and caches see varied inputs, as in a simulation).
+//! cycled (so branch predictors and caches see varied inputs, as in a simulation); and the
+//! contact laws of a right-hand side (four points' Hertz normal force and tanh friction).
 //! Pinocchio 3.x anchors on this model (same machine class): rnea 1300 ns, aba 2230 ns,
 //! crba 470 ns, nonLinearEffects 1180 ns.
 
@@ -8,8 +9,8 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use walkspec_dynamics::{
-    Data, Model, aba, center_of_mass, contact_jacobian, contact_points, crba, nonlinear_effects,
-    rnea, rnea_and_contact_points, rnea_with_contacts,
+    Data, Ground, Model, NormalLaw, aba, center_of_mass, contact_jacobian, contact_points, crba,
+    nonlinear_effects, rnea, rnea_and_contact_points, rnea_with_contacts,
 };
 use walkspec_model::Biped;
 
@@ -253,6 +254,22 @@ fn bench(c: &mut Criterion) {
             for &x in &q[2..] {
                 let (sn, cs) = x.sin_cos();
                 acc += sn + cs;
+            }
+            black_box(acc)
+        })
+    });
+    // Four contact points' laws at slips and depth rates spread over the transition band
+    // (|v| < v_t, where both laws take a tanh) and beyond it.
+    let ground = Ground::huang1999();
+    g.bench_function("contact_laws_x4", |b| {
+        b.iter(|| {
+            k = (k + 1) & (N - 1);
+            let v = black_box(&s[k].v);
+            let mut acc = 0.0;
+            for p in 0..4 {
+                let (rate, slip) = (0.01 * v[p + 3], 0.01 * v[p + 4]);
+                let fn_ = ground.normal.normal_force(1e-3, rate);
+                acc += fn_ + ground.friction.force(slip, fn_);
             }
             black_box(acc)
         })
