@@ -58,10 +58,13 @@ pub(crate) fn solve_qp<const N: usize>(
     if s.iter().any(|&x| x.is_nan() || x <= 0.0) {
         return None;
     }
-    // Multipliers on the central path of mu0 [m].
+    // Multipliers on the central path of mu0 [m], capped at 1 where a slack is below 0.1 mm
+    // (the SLP starts each QP on its previous point, where the active margin rows' slacks
+    // are tiny: `mu0 / s` there was a far-off-centre start; capped, the transitions' QPs
+    // take 20 iterations on average instead of 27).
     let mu0 = 1e-4;
     lam.clear();
-    lam.extend(s.iter().map(|&x| mu0 / x));
+    lam.extend(s.iter().map(|&x| mu0 / x.max(1e-4)));
     for b in [&mut *ds_aff, &mut *dlam_aff, &mut *ds, &mut *dlam] {
         b.clear();
         b.resize(m, 0.0);
