@@ -150,8 +150,7 @@ impl ReferenceTable {
         }
         let n = cells as usize;
         let end = n as f64 * step;
-        // The grid, then the knots between its ends that are not grid nodes.
-        let grid: Vec<f64> = (0..=n).map(|k| k as f64 * step).collect();
+        // The knots between the grid's ends that are not grid nodes.
         let mut added = Vec::new();
         if let Some(g) = knots {
             if !g.origin.is_finite() {
@@ -195,13 +194,15 @@ impl ReferenceTable {
                 ));
             }
         }
-        // Merge (both increasing); a cell of two grid nodes has the width `step`.
+        // Merge with the grid `k step` (both increasing); a cell of two grid nodes has the
+        // width `step`.
         let mut times = Vec::with_capacity(n + 1 + added.len());
         let mut grid_node = Vec::with_capacity(n + 1 + added.len());
         let (mut a, mut b) = (0, 0);
         while a <= n || b < added.len() {
-            if b >= added.len() || (a <= n && grid[a] <= added[b]) {
-                times.push(grid[a]);
+            let grid_t = a as f64 * step;
+            if b >= added.len() || (a <= n && grid_t <= added[b]) {
+                times.push(grid_t);
                 grid_node.push(true);
                 a += 1;
             } else {
