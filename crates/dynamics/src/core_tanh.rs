@@ -46,6 +46,7 @@ pub(crate) fn tanh(x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_rng::Lcg;
 
     /// The distance [ulp] of `a` from `b`, in units of `b`'s ulp.
     fn ulps(a: f64, b: f64) -> f64 {
@@ -58,13 +59,8 @@ mod tests {
     /// the branch points 0.625 and 22.
     #[test]
     fn within_two_ulp_of_libm() {
-        let mut s: u64 = 0x2545_f491_4f6c_dd1d;
-        let mut next = || {
-            s = s
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = Lcg(0x2545_f491_4f6c_dd1d);
+        let mut next = || rng.unit();
         let mut worst = 0.0_f64;
         let mut check = |x: f64| {
             let (f, l) = (tanh(x), x.tanh());

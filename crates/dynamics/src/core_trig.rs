@@ -111,6 +111,7 @@ pub(crate) fn sin_cos7(th: &[f64; 7]) -> [[f64; 2]; 7] {
 #[cfg(test)]
 mod tests {
     use super::{sin_cos, sin_cos7};
+    use crate::test_rng::Lcg;
 
     /// Both std and this are within ~1 ulp of the true value, so they differ by at most ~2 ulp
     /// of 1: 4.5e-16 absolute.
@@ -118,12 +119,9 @@ mod tests {
 
     #[test]
     fn matches_std_sin_cos() {
-        let mut s: u64 = 12345;
+        let mut rng = Lcg(12345);
         for i in 0..200_000 {
-            s = s
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            let u = (s >> 11) as f64 / (1u64 << 53) as f64;
+            let u = rng.unit();
             // Mostly joint-sized angles, some large ones up to the guard.
             let x = if i % 10 == 0 {
                 (u - 0.5) * 2.0e5
@@ -152,14 +150,9 @@ mod tests {
 
     #[test]
     fn seven_at_once_equals_one_at_a_time() {
-        let mut s: u64 = 777;
+        let mut rng = Lcg(777);
         for _ in 0..20_000 {
-            let th: [f64; 7] = std::array::from_fn(|_| {
-                s = s
-                    .wrapping_mul(6_364_136_223_846_793_005)
-                    .wrapping_add(1_442_695_040_888_963_407);
-                ((s >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 40.0
-            });
+            let th: [f64; 7] = std::array::from_fn(|_| (rng.unit() - 0.5) * 40.0);
             let all = sin_cos7(&th);
             for i in 0..7 {
                 let (a, b) = sin_cos(th[i]);

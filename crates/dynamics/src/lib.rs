@@ -86,6 +86,8 @@ mod error;
 mod integrate;
 mod model;
 mod sim;
+#[cfg(test)]
+mod test_rng;
 
 // Multibody core: model, workspace and the algorithms of eq. (9).
 pub use algorithms::{
