@@ -190,6 +190,115 @@ fn draw_frame<DB: DrawingBackend>(
     Ok(())
 }
 
+/// A rectangle of pixels: its top-left corner and size [px].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Rect {
+    left: usize,
+    top: usize,
+    width: usize,
+    height: usize,
+}
+
+/// The smallest rectangle holding every pixel where `next` differs from `prev` (two frames
+/// of palette indices, rows of `w` pixels); a single pixel at the origin when none does (a
+/// frame must still be written for its delay).
+fn changed(prev: &[u8], next: &[u8], w: usize) -> Rect {
+    let (mut top, mut bottom, mut left, mut right) = (usize::MAX, 0, usize::MAX, 0);
+    for (y, (a, b)) in prev.chunks_exact(w).zip(next.chunks_exact(w)).enumerate() {
+        let Some(first) = a.iter().zip(b).position(|(p, q)| p != q) else {
+            continue;
+        };
+        let last = w
+            - 1
+            - a.iter()
+                .rev()
+                .zip(b.iter().rev())
+                .position(|(p, q)| p != q)
+                .unwrap_or(0);
+        top = top.min(y);
+        bottom = y;
+        left = left.min(first);
+        right = right.max(last);
+    }
+    if top == usize::MAX {
+        return Rect {
+            left: 0,
+            top: 0,
+            width: 1,
+            height: 1,
+        };
+    }
+    Rect {
+        left,
+        top,
+        width: right - left + 1,
+        height: bottom - top + 1,
+    }
+}
+
+/// Writes full frames of palette indices to a GIF encoder, each after the first as the
+/// rectangle of the pixels that changed ([`changed`]), kept over the previous frame
+/// (`DisposalMethod::Keep`): the decoded frames are the full ones, and the encoder (LZW, the
+/// animation's largest cost) reads a fraction of the pixels.
+struct DeltaFrames {
+    w: usize,
+    h: usize,
+    previous: Option<Vec<u8>>,
+    part: Vec<u8>,
+}
+
+impl DeltaFrames {
+    fn new(w: usize, h: usize) -> Self {
+        DeltaFrames {
+            w,
+            h,
+            previous: None,
+            part: Vec::with_capacity(w * h),
+        }
+    }
+
+    /// Writes the frame `indices` (`w * h` palette indices, row by row) shown for `delay`
+    /// [1/100 s].
+    fn write<W: std::io::Write>(
+        &mut self,
+        enc: &mut ::gif::Encoder<W>,
+        indices: &[u8],
+        delay: u16,
+    ) -> Result<(), ::gif::EncodingError> {
+        let (w, h) = (self.w, self.h);
+        let rect = match &self.previous {
+            None => Rect {
+                left: 0,
+                top: 0,
+                width: w,
+                height: h,
+            },
+            Some(prev) => changed(prev, indices, w),
+        };
+        self.part.clear();
+        for row in indices.chunks_exact(w).skip(rect.top).take(rect.height) {
+            self.part
+                .extend_from_slice(&row[rect.left..rect.left + rect.width]);
+        }
+        let frame = ::gif::Frame {
+            left: rect.left as u16,
+            top: rect.top as u16,
+            width: rect.width as u16,
+            height: rect.height as u16,
+            delay,
+            dispose: ::gif::DisposalMethod::Keep,
+            buffer: std::borrow::Cow::Borrowed(&self.part),
+            ..Default::default()
+        };
+        enc.write_frame(&frame)?;
+        match &mut self.previous {
+            Some(prev) => prev.copy_from_slice(indices),
+            None => self.previous = Some(indices.to_vec()),
+        }
+        Ok(())
+    }
+}
+
 /// Writes the animation to `gif` (25 frames per second) and the frame nearest to `still_at`
 /// [s] to `still` (PNG); returns the frame count.
 pub(crate) fn write_gif(
@@ -244,6 +353,7 @@ pub(crate) fn write_gif(
         .map_err(|e| anyhow!("writing {} failed: {e}", gif.display()))?;
     let delay = (100.0 / FPS).round() as u16;
     let mut indices = vec![0u8; w * h];
+    let mut frames = DeltaFrames::new(w, h);
     for &time in &times {
         render(time, &mut rgb)?;
         for (out, px) in indices.iter_mut().zip(rgb.chunks_exact(3)) {
@@ -255,14 +365,8 @@ pub(crate) fn write_gif(
             }
             *out = table[key] as u8;
         }
-        let frame = ::gif::Frame {
-            width: SIZE.0 as u16,
-            height: SIZE.1 as u16,
-            delay,
-            buffer: std::borrow::Cow::Borrowed(&indices),
-            ..Default::default()
-        };
-        enc.write_frame(&frame)
+        frames
+            .write(&mut enc, &indices, delay)
             .map_err(|e| anyhow!("writing {} failed: {e}", gif.display()))?;
     }
     use std::io::Write as _;
@@ -297,6 +401,87 @@ mod tests {
         // A forward trunk pitch moves its top forward (+z turns toward +x).
         let q = [0.0, 0.9, 0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
         assert!(stick(&robot, &q).head[0] > 0.0);
+    }
+
+    #[test]
+    fn the_changed_rectangle_bounds_every_changed_pixel() {
+        let (w, h) = (7, 5);
+        let a = vec![3u8; w * h];
+        let one = Rect {
+            left: 0,
+            top: 0,
+            width: 1,
+            height: 1,
+        };
+        assert_eq!(changed(&a, &a, w), one);
+        let mut b = a.clone();
+        b[2 * w + 4] = 9;
+        let at = |left, top, width, height| Rect {
+            left,
+            top,
+            width,
+            height,
+        };
+        assert_eq!(changed(&a, &b, w), at(4, 2, 1, 1));
+        b[w + 6] = 1;
+        b[4 * w + 1] = 0;
+        assert_eq!(changed(&a, &b, w), at(1, 1, 6, 4));
+    }
+
+    /// Frames written as changed rectangles decode, composited as the GIF's `Keep` disposal
+    /// says, to the full frames, bit for bit: moving blocks and a changing caption-like strip
+    /// over a fixed background, and a frame equal to the one before.
+    #[test]
+    fn delta_frames_decode_to_the_full_frames() {
+        let (w, h) = (40usize, 30usize);
+        let frames: Vec<Vec<u8>> = (0..12)
+            .map(|k| {
+                let mut f: Vec<u8> = (0..w * h).map(|i| ((i / w) % 3) as u8).collect();
+                let k2 = if k == 6 { 5 } else { k };
+                for y in 10..18 {
+                    for x in (2 + 2 * k2)..(6 + 2 * k2) {
+                        f[y * w + x] = 7;
+                    }
+                }
+                f[15..16 + k2 % 4].fill(5);
+                f
+            })
+            .collect();
+        let palette: Vec<u8> = (0..8u8)
+            .flat_map(|i| [i * 30, 255 - i * 30, i * 10])
+            .collect();
+        let mut bytes = Vec::new();
+        {
+            let mut enc = ::gif::Encoder::new(&mut bytes, w as u16, h as u16, &palette).unwrap();
+            let mut delta = DeltaFrames::new(w, h);
+            for f in &frames {
+                delta.write(&mut enc, f, 4).unwrap();
+            }
+        }
+        let mut opts = ::gif::DecodeOptions::new();
+        opts.set_color_output(::gif::ColorOutput::Indexed);
+        let mut dec = opts.read_info(bytes.as_slice()).unwrap();
+        let mut canvas = vec![0u8; w * h];
+        let mut n = 0;
+        let mut smaller = 0;
+        while let Some(fr) = dec.read_next_frame().unwrap() {
+            assert_eq!(fr.dispose, ::gif::DisposalMethod::Keep);
+            let (l, t, fw) = (
+                usize::from(fr.left),
+                usize::from(fr.top),
+                usize::from(fr.width),
+            );
+            for (r, row) in fr.buffer.chunks_exact(fw).enumerate() {
+                canvas[(t + r) * w + l..(t + r) * w + l + fw].copy_from_slice(row);
+            }
+            assert_eq!(canvas, frames[n], "frame {n}");
+            if fr.buffer.len() < w * h {
+                smaller += 1;
+            }
+            n += 1;
+        }
+        assert_eq!(n, frames.len());
+        assert_eq!(smaller, frames.len() - 1);
     }
 
     #[test]
