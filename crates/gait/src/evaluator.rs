@@ -158,13 +158,20 @@ impl Near {
 
 impl<'a> Evaluator<'a> {
     pub(crate) fn new(plan: &'a WalkPlan, params: &WalkParams) -> Self {
+        Self::over(plan, params, f64::NEG_INFINITY, f64::INFINITY)
+    }
+
+    /// As [`Evaluator::new`] with only the frames at times `lo <= t < hi` [s]: what a search
+    /// confined to that window by [`Evaluator::set_window`] reads, the same frames in the
+    /// same order (so the same results, bit for bit), without building the rest of the walk.
+    pub(crate) fn over(plan: &'a WalkPlan, params: &WalkParams, lo: f64, hi: f64) -> Self {
         let rule = params.search.rule;
         let tl = &plan.timeline;
         // Outside [t_a, t_b] the pattern holds the end poses: one frame for each suffices.
         let mut frames: Vec<Frame> = Vec::new();
         for t in sample_times(tl, params.sample_rate) {
             let tt = t.clamp(tl.t_a, tl.t_b);
-            if frames.last().is_some_and(|f| f.t == tt) {
+            if !(lo <= tt && tt < hi) || frames.last().is_some_and(|f| f.t == tt) {
                 continue;
             }
             frames.push(plan.frame(tt));

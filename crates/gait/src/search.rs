@@ -367,7 +367,13 @@ fn search_transitions(
     Ok(hip)
 }
 
-/// Runs the search on a validated walk; returns the report of the optimum.
+/// [s] The window of the steady search: one two-step cycle from the start of the steady
+/// window, `[t_s, t_s + 2 T_c)`.
+fn steady_cycle(plan: &WalkPlan) -> (f64, f64) {
+    let (ws, _) = plan.timeline.steady_window();
+    (ws, ws + 2.0 * plan.timeline.tc)
+}
+
 /// The steady steps' search alone: the best `(x_sd, x_ed)` over one two-step cycle of the
 /// steady window and its margin [m], with the evaluator left on that window.
 fn search_steady_with(
@@ -379,8 +385,8 @@ fn search_steady_with(
     let (ds, h) = (params.step_length, params.hip_height_min);
     // The hip is exactly periodic over the steady window: one two-step cycle of it is the
     // objective whatever the number of steps.
-    let (ws, _) = plan.timeline.steady_window();
-    ev.set_window(ws, ws + 2.0 * plan.timeline.tc);
+    let (lo, hi) = steady_cycle(plan);
+    ev.set_window(lo, hi);
     let centre = |(lo, hi): (f64, f64)| 0.5 * (lo + hi);
     let space = Space {
         range: [s.x_sd, s.x_ed],
@@ -403,6 +409,19 @@ fn search_steady_with(
 /// the start and the stop): what [`crate::highest_hip`] bisects on before checking whole
 /// walks.
 pub(crate) fn best_steady_margin(plan: &WalkPlan, params: &WalkParams) -> Result<f64, GaitError> {
+    // Only the window the search reads is built (about a fifth of a 6-step walk's frames).
+    let (lo, hi) = steady_cycle(plan);
+    let mut ev = Evaluator::over(plan, params, lo, hi);
+    Ok(search_steady_with(&mut ev, plan, params)?.margin)
+}
+
+/// [m] [`best_steady_margin`] on an evaluator of the whole walk's frames (what
+/// [`search`] runs), to test that the window's frames suffice.
+#[cfg(test)]
+pub(crate) fn steady_margin_over_the_whole_walk(
+    plan: &WalkPlan,
+    params: &WalkParams,
+) -> Result<f64, GaitError> {
     let mut ev = Evaluator::new(plan, params);
     Ok(search_steady_with(&mut ev, plan, params)?.margin)
 }

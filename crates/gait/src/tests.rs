@@ -707,3 +707,32 @@ fn eval_is_exact_for(p: WalkParams) {
         "{margins} {below} {infeasible}"
     );
 }
+
+/// The highest-hip search's steady bound builds only the steady cycle's frames: the same
+/// margin, bit for bit, as the plan's steady search over the whole walk's frames (default
+/// walk, paper timing, foot slopes, more steps, the hip raised).
+#[test]
+fn best_steady_margin_over_its_window_is_the_whole_walks_bit_for_bit() {
+    use crate::search::{best_steady_margin, steady_margin_over_the_whole_walk};
+    let mut walks = vec![
+        WalkParams::huang1999(),
+        WalkParams::huang1999().paper_timing(),
+    ];
+    let mut sloped = WalkParams::huang1999();
+    sloped.lift_off_slope = 0.35;
+    sloped.landing_slope = 0.2;
+    walks.push(sloped);
+    let mut long = WalkParams::huang1999();
+    long.steps = 9;
+    walks.push(long);
+    let mut high = WalkParams::huang1999();
+    high.hip_height_min += 0.03;
+    high.hip_height_max += 0.03;
+    walks.push(high);
+    for p in walks {
+        let (_, p, plan) = setup_with(p);
+        let window = best_steady_margin(&plan, &p).unwrap();
+        let whole = steady_margin_over_the_whole_walk(&plan, &p).unwrap();
+        assert_eq!(window.to_bits(), whole.to_bits(), "{window} vs {whole}");
+    }
+}
