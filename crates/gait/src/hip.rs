@@ -40,6 +40,16 @@ pub(crate) struct HipCurve {
     join_stop: f64,
 }
 
+/// Where a time falls on a [`HipCurve`] ([`HipCurve::locate`]): the piece, its spline's
+/// interval, and the time on that spline [s] (for the periodic piece also the number of
+/// whole periods from `t0`, a float).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Located {
+    Start(usize, f64),
+    Periodic(usize, f64, f64),
+    Stop(usize, f64),
+}
+
 /// A ramp's data: knot times (in order), their values (the free ones ignored), the indices
 /// of the free knots, and the slope and curvature at its two ends.
 pub(crate) struct Ramp<'a> {
@@ -156,6 +166,50 @@ impl HipCurve {
         let k = (u / self.tc).floor();
         let (x, v, a) = self.periodic.eval(u - k * self.tc);
         (x + k * self.drift, v, a)
+    }
+
+    /// Where `t` [s] falls on this curve (which piece, which spline interval): the same for
+    /// every curve with the same clock and knots ([`HipCurve::same_grid`]), so a basis
+    /// locates `t` once and evaluates each curve with [`HipCurve::eval_located`].
+    #[inline]
+    pub(crate) fn locate(&self, t: f64) -> Located {
+        if t < self.join_start {
+            Located::Start(self.start.interval(t), t)
+        } else if t > self.join_stop {
+            Located::Stop(self.stop.interval(t), t)
+        } else {
+            let u = t - self.t0;
+            let k = (u / self.tc).floor();
+            let local = u - k * self.tc;
+            Located::Periodic(self.periodic.interval(local), local, k)
+        }
+    }
+
+    /// [`HipCurve::eval`] at a time located on a curve of the same grid: the same result,
+    /// bit for bit.
+    #[inline]
+    pub(crate) fn eval_located(&self, at: Located) -> (f64, f64, f64) {
+        match at {
+            Located::Start(j, t) => self.start.eval_in(j, t),
+            Located::Stop(j, t) => self.stop.eval_in(j, t),
+            Located::Periodic(j, local, k) => {
+                let (x, v, a) = self.periodic.eval_in(j, local);
+                (x + k * self.drift, v, a)
+            }
+        }
+    }
+
+    /// Whether `other` has this curve's clock, joins and knots (bit for bit): then
+    /// [`HipCurve::locate`] on either serves both.
+    pub(crate) fn same_grid(&self, other: &HipCurve) -> bool {
+        let same = |a: &[f64], b: &[f64]| {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+        };
+        let bits = |c: &HipCurve| [c.t0, c.tc, c.join_start, c.join_stop].map(f64::to_bits);
+        bits(self) == bits(other)
+            && same(self.start.knots(), other.start.knots())
+            && same(self.periodic.knots(), other.periodic.knots())
+            && same(self.stop.knots(), other.stop.knots())
     }
 
     /// `(value, rate, acceleration)` at `t` [s] (the ramps extrapolate beyond their ends;

@@ -30,6 +30,9 @@ pub(crate) struct WalkPlan {
     /// x_h(t) = sum_j c_j B_j(t) with `c = HipParams::coefficients()`, eq. (5) and the start
     /// and stop, at rest at both ends.
     pub(crate) hip_x: [HipCurve; HIP_BASIS],
+    /// Whether the curves of `hip_z` (`hip_x`) share one grid ([`HipCurve::same_grid`]),
+    /// so that a frame locates its time once for all of them.
+    pub(crate) shared_grid: [bool; 2],
     /// The trunk's planned pitch (`trunk_pitch`, `trunk_sway`).
     pub(crate) trunk: Trunk,
     /// The walk on terrain (`None`: level ground at z = 0, the paper's walk).
@@ -415,10 +418,12 @@ impl WalkPlan {
                 hip_ground,
             })
         };
+        let shared = |c: &[HipCurve]| c.iter().all(|x| x.same_grid(&c[0]));
         Ok(WalkPlan {
             biped: *biped,
             timeline: tl,
             swing,
+            shared_grid: [shared(&hip_z), shared(&hip_x)],
             hip_z,
             hip_x,
             trunk: Trunk::new(p, &tl),
@@ -502,6 +507,31 @@ impl WalkPlan {
         }
     }
 
+    /// [`WalkPlan::hip_curve_at`] for each curve of a basis, `t` located once when the
+    /// curves share a grid (`shared`): the same values, bit for bit.
+    #[inline]
+    pub(crate) fn hip_basis_at<const N: usize>(
+        &self,
+        curves: &[HipCurve; N],
+        shared: bool,
+        t: f64,
+    ) -> [(f64, f64, f64); N] {
+        let tl = &self.timeline;
+        let tt = t.clamp(tl.t_a, tl.t_b);
+        let mut out = if shared {
+            let at = curves[0].locate(tt);
+            curves.each_ref().map(|c| c.eval_located(at))
+        } else {
+            curves.each_ref().map(|c| c.eval(tt))
+        };
+        if t <= tl.t_a || t >= tl.t_b {
+            for o in &mut out {
+                *o = (o.0, 0.0, 0.0);
+            }
+        }
+        out
+    }
+
     /// Both ankles' motions `[right, left]` at `t` [s]: [`Frame::right`] and [`Frame::left`]
     /// of [`WalkPlan::frame`] without the hip's basis (what the walk's checks need).
     #[inline]
@@ -525,18 +555,17 @@ impl WalkPlan {
     #[inline]
     pub(crate) fn frame_without_points(&self, t: f64) -> Frame {
         let tl = &self.timeline;
-        let at = |s: &HipCurve| self.hip_curve_at(s, t);
         let right = self.ankle(Side::Right, t);
         let left = self.ankle(Side::Left, t);
         let (contacts, phase) = tl.contacts(t);
-        let mut hip_z: [(f64, f64, f64); HIP_Z_BASIS] = std::array::from_fn(|j| at(&self.hip_z[j]));
+        let mut hip_z = self.hip_basis_at(&self.hip_z, self.shared_grid[0], t);
         if let Some(g) = self.hip_ground_at(t) {
             hip_z[0] = (hip_z[0].0 + g.0, hip_z[0].1 + g.1, hip_z[0].2 + g.2);
         }
         Frame {
             t,
             hip_z,
-            hip_x: std::array::from_fn(|j| at(&self.hip_x[j])),
+            hip_x: self.hip_basis_at(&self.hip_x, self.shared_grid[1], t),
             right,
             left,
             contacts,

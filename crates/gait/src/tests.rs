@@ -736,3 +736,56 @@ fn best_steady_margin_over_its_window_is_the_whole_walks_bit_for_bit() {
         assert_eq!(window.to_bits(), whole.to_bits(), "{window} vs {whole}");
     }
 }
+
+/// A frame locates its time once for a basis of hip curves sharing a grid: the basis of every
+/// walk here shares it, and the values are those of evaluating each curve, bit for bit, at
+/// times across the walk, on its knots and joins, and beyond both ends (at rest).
+#[test]
+fn a_hip_basis_located_once_is_each_curve_evaluated_bit_for_bit() {
+    let ron = |name: &str| {
+        let path = format!(
+            "{}/../../fixtures/walks/{name}.ron",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        WalkParams::from_ron_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+    };
+    let mut long = WalkParams::huang1999();
+    long.steps = 11;
+    let walks = [
+        WalkParams::huang1999(),
+        WalkParams::huang1999().paper_timing(),
+        long,
+        ron("stairs_up"),
+        ron("ramp_10deg"),
+    ];
+    for p in walks {
+        let (_, _, plan) = setup_with(p);
+        assert_eq!(plan.shared_grid, [true, true]);
+        let tl = &plan.timeline;
+        let mut times: Vec<f64> = (0..=4000)
+            .map(|k| tl.t_a - 0.5 + (tl.t_b - tl.t_a + 1.0) * k as f64 / 4000.0)
+            .collect();
+        for c in [&plan.hip_x[0], &plan.hip_z[0]] {
+            times.extend(c.knots());
+        }
+        times.extend([tl.t_a, tl.t_b]);
+        for &t in &times {
+            let pairs = [
+                (
+                    plan.hip_basis_at(&plan.hip_x, true, t).to_vec(),
+                    plan.hip_basis_at(&plan.hip_x, false, t).to_vec(),
+                ),
+                (
+                    plan.hip_basis_at(&plan.hip_z, true, t).to_vec(),
+                    plan.hip_basis_at(&plan.hip_z, false, t).to_vec(),
+                ),
+            ];
+            for (once, each) in pairs {
+                for (a, b) in once.iter().zip(&each) {
+                    let bits = |x: &(f64, f64, f64)| [x.0, x.1, x.2].map(f64::to_bits);
+                    assert_eq!(bits(a), bits(b), "t = {t}");
+                }
+            }
+        }
+    }
+}

@@ -307,6 +307,17 @@ impl CubicSpline {
         self.eval_at(self.interval(t), t)
     }
 
+    /// [`Self::eval`] with the interval `j = self.interval(t)` already known, or known from
+    /// a spline with the same knots (its [`Self::interval`] is a function of the knots
+    /// alone): the same result, bit for bit, without the search. Curves sharing knots (a
+    /// basis) locate `t` once. `j` past the last piece is clamped; non-finite `t` gives NaNs.
+    pub fn eval_in(&self, j: usize, t: f64) -> (f64, f64, f64) {
+        if !t.is_finite() {
+            return (f64::NAN, f64::NAN, f64::NAN);
+        }
+        self.eval_at(j.min(self.knots.len() - 2), t)
+    }
+
     /// Like [`Self::eval`], with an interval hint that is read and updated: O(1) amortised
     /// for increasing times (see [`Self::interval_from`]). Start with `*hint = 0`.
     /// A non-finite `t` gives NaNs and leaves the hint unchanged.
