@@ -186,18 +186,31 @@ impl Pattern {
     /// checked; between them only for a leg within ~1e-5 rad of straight), the hip-ankle
     /// vector is shortened to just within reach for that leg.
     pub fn eval(&self, t: f64) -> PatternState {
+        self.eval_with_body(t).0
+    }
+
+    /// [`Pattern::eval`] and [`Pattern::body`] at the same `t` [s], the body evaluated once
+    /// (the same bits as the two calls).
+    pub fn eval_with_body(&self, t: f64) -> (PatternState, BodyMotion) {
         let b = self.plan.body(&self.hip, t);
         let k = match kin_of(&self.plan.biped, &b.hip, &b.right, &b.left) {
             Ok(k) => k,
             Err(_) => self.plan.kin_within_reach(&b.hip, &b.right, &b.left),
         };
-        PatternState {
+        let state = PatternState {
             q: k.q,
             v: k.v,
             a: k.a,
             phase: b.phase,
             contacts: b.contacts,
-        }
+        };
+        let body = BodyMotion {
+            hip: b.hip,
+            ankles: [b.right, b.left],
+            phase: b.phase,
+            contacts: b.contacts,
+        };
+        (state, body)
     }
 
     /// The hip and ankle motions at `t` [s] (see [`BodyMotion`]); outside `[0, duration]`

@@ -250,8 +250,8 @@ impl GroundReference {
         let mut slip: [Vec<(f64, [f64; 2])>; 2] = [Vec::new(), Vec::new()];
         for k in 0..=n {
             let t = if k == n { duration } else { k as f64 * dt };
-            let r = reference.reaction(model, data, t);
-            let body = pattern.body(t);
+            let (state, body) = pattern.eval_with_body(t);
+            let r = reference.reaction_at(model, data, t, &state);
             // The ground's normal under each foot (one line: the same for both).
             let normals = body.ankles.map(|a| ground.normal_at(a.pos.x));
             for (i, d) in depth.iter_mut().enumerate() {
@@ -552,11 +552,11 @@ pub fn planned_schedule(
     settings.validate()?;
     let exponent = ground.normal.static_exponent();
     let mut load_depth = |i: usize, t: f64| {
-        let s = pattern.eval(t);
+        let (s, body) = pattern.eval_with_body(t);
         let w = touching(s.contacts);
         let r = distribute(model, data, &s.q, &s.v, &s.a, w, exponent);
         let f = r.forces[i];
-        let normal = ground.normal_at(pattern.body(t).ankles[i / 2].pos.x);
+        let normal = ground.normal_at(body.ankles[i / 2].pos.x);
         ground
             .normal
             .static_depth(f[0] * normal[0] + f[1] * normal[1])
