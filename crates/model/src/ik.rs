@@ -182,7 +182,7 @@ impl LegChain {
     /// [rad] The knee angle in `[0, pi]` (the one `atan2` of [`leg_ik`]'s knee).
     #[inline]
     pub fn knee_angle(&self) -> f64 {
-        self.knee.0.atan2(self.knee.1)
+        crate::core_atan2::atan2(self.knee.0, self.knee.1)
     }
 
     /// [rad/s^2] Joint accelerations `[hip, knee, ankle]` for the trunk's pitch acceleration
@@ -307,7 +307,7 @@ fn solve(
     // Hip angle = th1 - phi_b, taken in (-pi, pi].
     let phi = hip.pos.pitch;
     let (s0, c0) = phi.sin_cos();
-    let hip_angle = (s1 * c0 - c1 * s0).atan2(c1 * c0 + s1 * s0);
+    let hip_angle = crate::core_atan2::atan2(s1 * c0 - c1 * s0, c1 * c0 + s1 * s0);
     let angle = [hip_angle, knee, ankle.pos.pitch - (phi + hip_angle + knee)];
     let [th1d, th2d] = ch.rate;
     Ok(LegJoints {

@@ -34,6 +34,7 @@
 //! ```
 
 mod biped;
+pub mod core_atan2;
 mod error;
 mod ik;
 mod joints;
