@@ -200,25 +200,25 @@ struct Rect {
 }
 
 /// The smallest rectangle holding every pixel where `next` differs from `prev` (two frames
-/// of palette indices, rows of `w` pixels); a single pixel at the origin when none does (a
-/// frame must still be written for its delay).
-fn changed(prev: &[u8], next: &[u8], w: usize) -> Rect {
+/// of `bpp` bytes per pixel, rows of `w` pixels); a single pixel at the origin when none
+/// does (a frame must still be written for its delay).
+fn changed(prev: &[u8], next: &[u8], w: usize, bpp: usize) -> Rect {
     let (mut top, mut bottom, mut left, mut right) = (usize::MAX, 0, usize::MAX, 0);
-    for (y, (a, b)) in prev.chunks_exact(w).zip(next.chunks_exact(w)).enumerate() {
+    let row = w * bpp;
+    for (y, (a, b)) in prev
+        .chunks_exact(row)
+        .zip(next.chunks_exact(row))
+        .enumerate()
+    {
         let Some(first) = a.iter().zip(b).position(|(p, q)| p != q) else {
             continue;
         };
-        let last = w
-            - 1
-            - a.iter()
-                .rev()
-                .zip(b.iter().rev())
-                .position(|(p, q)| p != q)
-                .unwrap_or(0);
+        let from_end = a.iter().rev().zip(b.iter().rev()).position(|(p, q)| p != q);
+        let last = row - 1 - from_end.unwrap_or(0);
         top = top.min(y);
         bottom = y;
-        left = left.min(first);
-        right = right.max(last);
+        left = left.min(first / bpp);
+        right = right.max(last / bpp);
     }
     if top == usize::MAX {
         return Rect {
@@ -236,14 +236,14 @@ fn changed(prev: &[u8], next: &[u8], w: usize) -> Rect {
     }
 }
 
-/// Writes full frames of palette indices to a GIF encoder, each after the first as the
-/// rectangle of the pixels that changed ([`changed`]), kept over the previous frame
+/// Writes frames of palette indices to a GIF encoder, the first whole and each later one as
+/// the rectangle of the pixels that changed, kept over the previous frame
 /// (`DisposalMethod::Keep`): the decoded frames are the full ones, and the encoder (LZW, the
 /// animation's largest cost) reads a fraction of the pixels.
 struct DeltaFrames {
     w: usize,
     h: usize,
-    previous: Option<Vec<u8>>,
+    first: bool,
     part: Vec<u8>,
 }
 
@@ -252,28 +252,31 @@ impl DeltaFrames {
         DeltaFrames {
             w,
             h,
-            previous: None,
+            first: true,
             part: Vec::with_capacity(w * h),
         }
     }
 
     /// Writes the frame `indices` (`w * h` palette indices, row by row) shown for `delay`
-    /// [1/100 s].
+    /// [1/100 s]: its rectangle `rect`, which must hold every pixel that differs from the
+    /// previous frame (the first frame is written whole).
     fn write<W: std::io::Write>(
         &mut self,
         enc: &mut ::gif::Encoder<W>,
         indices: &[u8],
+        rect: Rect,
         delay: u16,
     ) -> Result<(), ::gif::EncodingError> {
         let (w, h) = (self.w, self.h);
-        let rect = match &self.previous {
-            None => Rect {
+        let rect = if std::mem::take(&mut self.first) {
+            Rect {
                 left: 0,
                 top: 0,
                 width: w,
                 height: h,
-            },
-            Some(prev) => changed(prev, indices, w),
+            }
+        } else {
+            rect
         };
         self.part.clear();
         for row in indices.chunks_exact(w).skip(rect.top).take(rect.height) {
@@ -290,12 +293,7 @@ impl DeltaFrames {
             buffer: std::borrow::Cow::Borrowed(&self.part),
             ..Default::default()
         };
-        enc.write_frame(&frame)?;
-        match &mut self.previous {
-            Some(prev) => prev.copy_from_slice(indices),
-            None => self.previous = Some(indices.to_vec()),
-        }
-        Ok(())
+        enc.write_frame(&frame)
     }
 }
 
@@ -354,20 +352,42 @@ pub(crate) fn write_gif(
     let delay = (100.0 / FPS).round() as u16;
     let mut indices = vec![0u8; w * h];
     let mut frames = DeltaFrames::new(w, h);
+    // The previous frame's colours: only the rectangle where they changed is mapped to
+    // the palette again (the indices outside it are the previous frame's) and written.
+    let mut previous: Option<Vec<u8>> = None;
     for &time in &times {
         render(time, &mut rgb)?;
-        for (out, px) in indices.iter_mut().zip(rgb.chunks_exact(3)) {
-            let key = (usize::from(px[0] >> 3) << 10)
-                | (usize::from(px[1] >> 3) << 5)
-                | usize::from(px[2] >> 3);
-            if table[key] == u16::MAX {
-                table[key] = nq.index_of(&[px[0], px[1], px[2], 255]) as u16;
+        let rect = match &previous {
+            Some(prev) => changed(prev, &rgb, w, 3),
+            None => Rect {
+                left: 0,
+                top: 0,
+                width: w,
+                height: h,
+            },
+        };
+        for y in rect.top..rect.top + rect.height {
+            let (a, b) = (y * w + rect.left, y * w + rect.left + rect.width);
+            for (out, px) in indices[a..b]
+                .iter_mut()
+                .zip(rgb[3 * a..3 * b].chunks_exact(3))
+            {
+                let key = (usize::from(px[0] >> 3) << 10)
+                    | (usize::from(px[1] >> 3) << 5)
+                    | usize::from(px[2] >> 3);
+                if table[key] == u16::MAX {
+                    table[key] = nq.index_of(&[px[0], px[1], px[2], 255]) as u16;
+                }
+                *out = table[key] as u8;
             }
-            *out = table[key] as u8;
         }
         frames
-            .write(&mut enc, &indices, delay)
+            .write(&mut enc, &indices, rect, delay)
             .map_err(|e| anyhow!("writing {} failed: {e}", gif.display()))?;
+        match &mut previous {
+            Some(prev) => prev.copy_from_slice(&rgb),
+            None => previous = Some(rgb.clone()),
+        }
     }
     use std::io::Write as _;
     enc.into_inner()
@@ -413,7 +433,7 @@ mod tests {
             width: 1,
             height: 1,
         };
-        assert_eq!(changed(&a, &a, w), one);
+        assert_eq!(changed(&a, &a, w, 1), one);
         let mut b = a.clone();
         b[2 * w + 4] = 9;
         let at = |left, top, width, height| Rect {
@@ -422,10 +442,15 @@ mod tests {
             width,
             height,
         };
-        assert_eq!(changed(&a, &b, w), at(4, 2, 1, 1));
+        assert_eq!(changed(&a, &b, w, 1), at(4, 2, 1, 1));
         b[w + 6] = 1;
         b[4 * w + 1] = 0;
-        assert_eq!(changed(&a, &b, w), at(1, 1, 6, 4));
+        assert_eq!(changed(&a, &b, w, 1), at(1, 1, 6, 4));
+        // Three bytes a pixel: a change in any byte of pixel 4 of row 2.
+        let rgb = vec![7u8; 3 * w * h];
+        let mut rgb2 = rgb.clone();
+        rgb2[3 * (2 * w + 4) + 2] = 0;
+        assert_eq!(changed(&rgb, &rgb2, w, 3), at(4, 2, 1, 1));
     }
 
     /// Frames written as changed rectangles decode, composited as the GIF's `Keep` disposal
@@ -454,8 +479,18 @@ mod tests {
         {
             let mut enc = ::gif::Encoder::new(&mut bytes, w as u16, h as u16, &palette).unwrap();
             let mut delta = DeltaFrames::new(w, h);
-            for f in &frames {
-                delta.write(&mut enc, f, 4).unwrap();
+            for (k, f) in frames.iter().enumerate() {
+                let rect = if k == 0 {
+                    Rect {
+                        left: 0,
+                        top: 0,
+                        width: w,
+                        height: h,
+                    }
+                } else {
+                    changed(&frames[k - 1], f, w, 1)
+                };
+                delta.write(&mut enc, f, rect, 4).unwrap();
             }
         }
         let mut opts = ::gif::DecodeOptions::new();
