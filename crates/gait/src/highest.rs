@@ -4,9 +4,10 @@ use std::cell::RefCell;
 
 use walkspec_model::Biped;
 
+use crate::pattern::plan_reusing;
 use crate::plan::WalkPlan;
-use crate::search::best_steady_margin;
-use crate::{GaitError, Pattern, WalkParams, plan};
+use crate::search::{Found, best_steady};
+use crate::{GaitError, Pattern, WalkParams};
 
 /// [m] Bisection stops when the bracket is narrower than this: a millimetre, well below the
 /// hip-height steps of the paper's sweeps (centimetres).
@@ -24,11 +25,14 @@ fn excess(
     params: &WalkParams,
     delta: f64,
     min_knee_bend: f64,
+    steadies: &Steadies,
 ) -> Result<(f64, Pattern), String> {
     let mut p = params.clone();
     p.hip_height_min += delta;
     p.hip_height_max += delta;
-    let pattern = plan(biped, &p).map_err(|e| e.to_string())?;
+    let (pattern, steady) =
+        plan_reusing(biped, &p, steadies.get(delta)).map_err(|e| e.to_string())?;
+    steadies.put(delta, steady);
     let m = pattern.search().margin.overall;
     if m.is_nan() {
         return Err("the margin is NaN".into());
@@ -69,16 +73,54 @@ fn steady_excess(
     params: &WalkParams,
     delta: f64,
     min_knee_bend: f64,
+    steadies: &Steadies,
 ) -> Option<f64> {
+    if let Some(found) = steadies.get(delta) {
+        return Some(found.margin - HIGHEST_HIP_MARGIN);
+    }
     let mut p = params.clone();
     p.hip_height_min += delta;
     p.hip_height_max += delta;
     p.search.min_knee_bend = p.search.min_knee_bend.max(min_knee_bend);
     p.validate(biped).ok()?;
     let plan = WalkPlan::new(biped, &p).ok()?;
-    best_steady_margin(&plan, &p)
-        .ok()
-        .map(|m| m - HIGHEST_HIP_MARGIN)
+    let found = best_steady(&plan, &p).ok()?;
+    steadies.put(delta, found);
+    Some(found.margin - HIGHEST_HIP_MARGIN)
+}
+
+/// The steady searches made so far, by height offset [m] (bit for bit), for a plan at the
+/// same height to take instead of searching again: what [`steady_excess`] and [`excess`]
+/// search is the same walk under the same settings when `min_knee_bend` does not tighten the
+/// walk's own `search.min_knee_bend` (otherwise nothing is kept).
+struct Steadies {
+    shared: bool,
+    found: RefCell<Vec<(u64, Found<2>)>>,
+}
+
+impl Steadies {
+    fn new(params: &WalkParams, min_knee_bend: f64) -> Self {
+        let own = params.search.min_knee_bend;
+        Steadies {
+            shared: own.max(min_knee_bend).to_bits() == own.to_bits(),
+            found: RefCell::new(Vec::new()),
+        }
+    }
+
+    fn get(&self, delta: f64) -> Option<Found<2>> {
+        let key = delta.to_bits();
+        self.found
+            .borrow()
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, f)| *f)
+    }
+
+    fn put(&self, delta: f64, found: Found<2>) {
+        if self.shared && self.get(delta).is_none() {
+            self.found.borrow_mut().push((delta.to_bits(), found));
+        }
+    }
 }
 
 /// The largest `delta` in `[lo, hi)` passing `f` (`f(delta) >= 0`, `None` failing outright),
@@ -167,8 +209,9 @@ pub fn highest_hip_pattern(
     let floor = biped.foot.ankle_height + 0.1;
     // The highest feasible walk planned so far.
     let best: RefCell<Option<(f64, Pattern)>> = RefCell::new(None);
+    let steadies = Steadies::new(params, min_knee_bend);
     let full = |d: f64| -> Result<f64, String> {
-        let (x, pattern) = excess(biped, params, d, min_knee_bend)?;
+        let (x, pattern) = excess(biped, params, d, min_knee_bend, &steadies)?;
         if x >= 0.0 {
             let mut b = best.borrow_mut();
             if b.as_ref().is_none_or(|(bd, _)| d > *bd) {
@@ -193,7 +236,7 @@ pub fn highest_hip_pattern(
     }
     let f_lo = at_lo.unwrap_or(0.0);
     let hi = biped.standing_hip_height() - params.hip_height_max;
-    let steady = |d: f64| steady_excess(biped, params, d, min_knee_bend);
+    let steady = |d: f64| steady_excess(biped, params, d, min_knee_bend, &steadies);
     let top = match steady(hi) {
         Some(v) if v >= 0.0 => hi,
         v => last_feasible(lo, steady(lo).unwrap_or(f_lo).max(0.0), hi, v, steady),
@@ -210,7 +253,43 @@ pub fn highest_hip_pattern(
             let mut p = params.clone();
             p.hip_height_min += lo;
             p.hip_height_max += lo;
-            plan(biped, &p)
+            plan_reusing(biped, &p, steadies.get(lo)).map(|(pattern, _)| pattern)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn found(margin: f64) -> Found<2> {
+        Found {
+            best: [0.1, 0.2],
+            margin,
+            tried: 3,
+            grid: 2,
+            infeasible: 1,
+        }
+    }
+
+    /// The steady searches are kept by height, bit for bit, and only where the search's knee
+    /// bound is the walk's own (a tighter one is another search).
+    #[test]
+    fn steady_searches_are_kept_only_for_the_walks_own_knee_bound() {
+        let p = WalkParams::huang1999();
+        let own = p.search.min_knee_bend;
+        let kept = Steadies::new(&p, own);
+        kept.put(0.01, found(0.03));
+        assert_eq!(kept.get(0.01), Some(found(0.03)));
+        assert_eq!(kept.get(0.010000000000000002), None);
+        // The first search at a height stays.
+        kept.put(0.01, found(0.04));
+        assert_eq!(kept.get(0.01), Some(found(0.03)));
+        let looser = Steadies::new(&p, 0.5 * own);
+        looser.put(0.0, found(0.02));
+        assert_eq!(looser.get(0.0), Some(found(0.02)));
+        let tighter = Steadies::new(&p, own + 0.05);
+        tighter.put(0.0, found(0.02));
+        assert_eq!(tighter.get(0.0), None);
     }
 }

@@ -4,7 +4,7 @@ use walkspec_model::{Biped, Motion2, NQ};
 use walkspec_zmp::{FootContact, MarginReport, SupportRule, signed_margin};
 
 use crate::plan::{BakedHip, HipParams, WalkPlan, kin_of, sample_times, zmp_of};
-use crate::search::{SearchReport, evaluate, search, steady_report};
+use crate::search::{Found, SearchReport, evaluate, search, search_reusing, steady_report};
 use crate::timeline::ContactEvent;
 use crate::timeline::Phase;
 use crate::{GaitError, HeelToe, SwingClearance, WalkParams};
@@ -94,6 +94,21 @@ pub fn plan(biped: &Biped, params: &WalkParams) -> Result<Pattern, GaitError> {
     let plan = WalkPlan::new(biped, params)?;
     let report = search(&plan, params)?;
     Pattern::assemble(plan, params, report)
+}
+
+/// [`plan`] taking the steady search's result when the caller has it for this walk
+/// ([`crate::search::best_steady`] or an earlier call, the same bits as searching: the same
+/// pattern), and returning it with the pattern (the highest-hip search plans the heights
+/// where it bounded the steady steps). `Err` carries nothing of the steady search.
+pub(crate) fn plan_reusing(
+    biped: &Biped,
+    params: &WalkParams,
+    steady: Option<Found<2>>,
+) -> Result<(Pattern, Found<2>), GaitError> {
+    params.validate(biped)?;
+    let plan = WalkPlan::new(biped, params)?;
+    let (report, steady) = search_reusing(&plan, params, steady)?;
+    Ok((Pattern::assemble(plan, params, report)?, steady))
 }
 
 /// The screening plan: [`plan`]'s steady steps (the same `(x_sd, x_ed)` search, so the same

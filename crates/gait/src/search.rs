@@ -161,12 +161,16 @@ impl<const D: usize> Space<D> {
 }
 
 /// What one search found.
-struct Found<const D: usize> {
-    best: [f64; D],
-    margin: f64,
-    tried: usize,
-    grid: usize,
-    infeasible: usize,
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Found<const D: usize> {
+    /// The best point of the search space [m].
+    pub(crate) best: [f64; D],
+    /// [m] Its margin.
+    pub(crate) margin: f64,
+    /// Candidates evaluated, of them on the grid, and infeasible.
+    pub(crate) tried: usize,
+    pub(crate) grid: usize,
+    pub(crate) infeasible: usize,
 }
 
 /// Why one search found nothing feasible: candidates tried and the first (preferred)
@@ -405,32 +409,48 @@ fn search_steady_with(
     })
 }
 
-/// [m] The best steady-step margin under the walk's rule (the `(x_sd, x_ed)` search without
-/// the start and the stop): what [`crate::highest_hip`] bisects on before checking whole
-/// walks.
-pub(crate) fn best_steady_margin(plan: &WalkPlan, params: &WalkParams) -> Result<f64, GaitError> {
+/// The steady steps' best `(x_sd, x_ed)` and margin [m] under the walk's rule (the search
+/// without the start and the stop; [`Found::margin`] is what [`crate::highest_hip`] bisects
+/// on before checking whole walks), the same bits as [`search`]'s steady search, so that a
+/// plan of the same walk can take it ([`search_reusing`]).
+pub(crate) fn best_steady(plan: &WalkPlan, params: &WalkParams) -> Result<Found<2>, GaitError> {
     // Only the window the search reads is built (about a fifth of a 6-step walk's frames).
     let (lo, hi) = steady_cycle(plan);
     let mut ev = Evaluator::over(plan, params, lo, hi);
-    Ok(search_steady_with(&mut ev, plan, params)?.margin)
+    search_steady_with(&mut ev, plan, params)
 }
 
-/// [m] [`best_steady_margin`] on an evaluator of the whole walk's frames (what
-/// [`search`] runs), to test that the window's frames suffice.
+/// [`best_steady`] on an evaluator of the whole walk's frames (what [`search`] runs), to
+/// test that the window's frames suffice.
 #[cfg(test)]
-pub(crate) fn steady_margin_over_the_whole_walk(
+pub(crate) fn steady_over_the_whole_walk(
     plan: &WalkPlan,
     params: &WalkParams,
-) -> Result<f64, GaitError> {
+) -> Result<Found<2>, GaitError> {
     let mut ev = Evaluator::new(plan, params);
-    Ok(search_steady_with(&mut ev, plan, params)?.margin)
+    search_steady_with(&mut ev, plan, params)
 }
 
 pub(crate) fn search(plan: &WalkPlan, params: &WalkParams) -> Result<SearchReport, GaitError> {
+    search_reusing(plan, params, None).map(|(report, _)| report)
+}
+
+/// [`search`], with the steady search's result `steady` when the caller has it for this very
+/// walk and settings (from [`best_steady`] or an earlier plan: the same bits, so the same
+/// report), and that result returned with the report. The steady search leaves nothing in the
+/// evaluator the transitions read (each sets its own window).
+pub(crate) fn search_reusing(
+    plan: &WalkPlan,
+    params: &WalkParams,
+    steady: Option<Found<2>>,
+) -> Result<(SearchReport, Found<2>), GaitError> {
     let s = &params.search;
     let mut ev = Evaluator::new(plan, params);
     let mut counts = Counts::default();
-    let steady = search_steady_with(&mut ev, plan, params)?;
+    let steady = match steady {
+        Some(found) => found,
+        None => search_steady_with(&mut ev, plan, params)?,
+    };
     counts.add(&steady);
     let [x_sd, x_ed] = steady.best;
     let cap = steady.margin.min(s.transition_margin);
@@ -442,7 +462,7 @@ pub(crate) fn search(plan: &WalkPlan, params: &WalkParams) -> Result<SearchRepor
     // The transitions' basis splines are zero in the steady window up to rounding (~1e-14
     // of a metre), so the report's recomputed margin agrees with the search's to rounding.
     debug_assert!((report.steady.overall - steady.margin).abs() < 1e-9);
-    Ok(report)
+    Ok((report, steady))
 }
 
 /// The steady steps' search of [`search`] alone, the start and the stop left at their centred

@@ -709,11 +709,12 @@ fn eval_is_exact_for(p: WalkParams) {
 }
 
 /// The highest-hip search's steady bound builds only the steady cycle's frames: the same
-/// margin, bit for bit, as the plan's steady search over the whole walk's frames (default
-/// walk, paper timing, foot slopes, more steps, the hip raised).
+/// result (best `(x_sd, x_ed)`, margin, candidate counts), bit for bit, as the plan's steady
+/// search over the whole walk's frames (default walk, paper timing, foot slopes, more steps,
+/// the hip raised); and a plan given that result is the plan that searched it.
 #[test]
-fn best_steady_margin_over_its_window_is_the_whole_walks_bit_for_bit() {
-    use crate::search::{best_steady_margin, steady_margin_over_the_whole_walk};
+fn best_steady_over_its_window_is_the_whole_walks_bit_for_bit() {
+    use crate::search::{best_steady, steady_over_the_whole_walk};
     let mut walks = vec![
         WalkParams::huang1999(),
         WalkParams::huang1999().paper_timing(),
@@ -729,11 +730,29 @@ fn best_steady_margin_over_its_window_is_the_whole_walks_bit_for_bit() {
     high.hip_height_min += 0.03;
     high.hip_height_max += 0.03;
     walks.push(high);
+    let b = Biped::huang1999();
     for p in walks {
         let (_, p, plan) = setup_with(p);
-        let window = best_steady_margin(&plan, &p).unwrap();
-        let whole = steady_margin_over_the_whole_walk(&plan, &p).unwrap();
-        assert_eq!(window.to_bits(), whole.to_bits(), "{window} vs {whole}");
+        let window = best_steady(&plan, &p).unwrap();
+        let whole = steady_over_the_whole_walk(&plan, &p).unwrap();
+        let bits = |f: &crate::search::Found<2>| {
+            (
+                f.best.map(f64::to_bits),
+                f.margin.to_bits(),
+                f.tried,
+                f.grid,
+                f.infeasible,
+            )
+        };
+        assert_eq!(bits(&window), bits(&whole));
+        let (searched, found) = crate::pattern::plan_reusing(&b, &p, None).unwrap();
+        assert_eq!(bits(&found), bits(&whole));
+        let (given, _) = crate::pattern::plan_reusing(&b, &p, Some(window)).unwrap();
+        assert_eq!(format!("{given:?}"), format!("{searched:?}"));
+        assert_eq!(
+            format!("{searched:?}"),
+            format!("{:?}", crate::plan(&b, &p).unwrap())
+        );
     }
 }
 
