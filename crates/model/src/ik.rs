@@ -154,7 +154,7 @@ pub fn within_reach(biped: &Biped, hip: &Motion2, ankle: &Motion2) -> Motion2 {
 pub fn leg_ik(biped: &Biped, hip: &Motion2, ankle: &Motion2) -> Result<LegJoints, ModelError> {
     check_finite(hip, &LEG_NAMES[0])?;
     check_finite(ankle, &LEG_NAMES[1])?;
-    solve(biped, hip, ankle, "leg")
+    solve(biped, hip, ankle, "leg", hip.pos.pitch.sin_cos())
 }
 
 /// The absolute pitches of one leg's thigh and shin from its inverse kinematics, as sines
@@ -300,13 +300,14 @@ fn solve(
     hip: &Motion2,
     ankle: &Motion2,
     side: &'static str,
+    (s0, c0): (f64, f64),
 ) -> Result<LegJoints, ModelError> {
     let ch = chain(biped, hip, ankle, side)?;
     let knee = ch.knee_angle();
     let (s1, c1) = ch.thigh;
-    // Hip angle = th1 - phi_b, taken in (-pi, pi].
+    // Hip angle = th1 - phi_b, taken in (-pi, pi]; `(s0, c0)` is the sine and cosine of
+    // phi_b, the trunk's pitch (shared by both legs).
     let phi = hip.pos.pitch;
-    let (s0, c0) = phi.sin_cos();
     let hip_angle = crate::core_atan2::atan2(s1 * c0 - c1 * s0, c1 * c0 + s1 * s0);
     let angle = [hip_angle, knee, ankle.pos.pitch - (phi + hip_angle + knee)];
     let [th1d, th2d] = ch.rate;
@@ -332,8 +333,9 @@ pub fn whole_body_ik(
     check_finite(hip, &LEG_NAMES[0])?;
     check_finite(right_ankle, &WHOLE_NAMES[0])?;
     check_finite(left_ankle, &WHOLE_NAMES[1])?;
-    let r = solve(biped, hip, right_ankle, "right")?;
-    let l = solve(biped, hip, left_ankle, "left")?;
+    let trunk = hip.pos.pitch.sin_cos();
+    let r = solve(biped, hip, right_ankle, "right", trunk)?;
+    let l = solve(biped, hip, left_ankle, "left", trunk)?;
     Ok(whole_body_state(hip, &r, &l))
 }
 
