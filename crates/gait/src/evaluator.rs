@@ -168,7 +168,11 @@ impl<'a> Evaluator<'a> {
         let rule = params.search.rule;
         let tl = &plan.timeline;
         // Outside [t_a, t_b] the pattern holds the end poses: one frame for each suffices.
-        let mut frames: Vec<Frame> = Vec::new();
+        // (Sized once: a frame is about 600 bytes, and growing the vector copied them.)
+        let n = sample_times(tl, params.sample_rate)
+            .filter(|&t| lo <= t && t < hi)
+            .count();
+        let mut frames: Vec<Frame> = Vec::with_capacity(n + 2);
         for t in sample_times(tl, params.sample_rate) {
             let tt = t.clamp(tl.t_a, tl.t_b);
             if !(lo <= tt && tt < hi) || frames.last().is_some_and(|f| f.t == tt) {

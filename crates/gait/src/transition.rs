@@ -169,6 +169,12 @@ impl Problem<'_, '_> {
         out.hi.clear();
         out.reach.clear();
         out.acc.clear();
+        // At most one of each per frame of the window (kept between calls).
+        let n = self.ev.window.len();
+        out.lo.reserve(n);
+        out.hi.reserve(n);
+        out.reach.reserve(n);
+        out.acc.reserve(n);
         let (l1, l2) = (b.thigh.length, b.shin.length);
         // The linearised bound is kept a little inside the true one (REACH_INSIDE), so that
         // steps ending on it stay feasible despite the curvature.
