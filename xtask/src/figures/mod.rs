@@ -99,13 +99,19 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
     let all = all_points(&sweeps);
     let ran = run_points(&base, &all, opts, threads)?;
 
-    let mut stages = vec![
-        ("default walk", ran.default_seconds),
-        ("sweep points", ran.sweep_seconds),
-    ];
-    if threads < 2 {
-        stages.push(("animation", ran.gif_seconds));
-    }
+    // With two or more workers the default walk and the animation ran beside the sweep.
+    let mut stages = if threads < 2 {
+        vec![
+            ("default walk", ran.default_seconds),
+            ("sweep points", ran.sweep_seconds),
+            ("animation", ran.gif_seconds),
+        ]
+    } else {
+        vec![
+            ("sweep points", ran.sweep_seconds),
+            ("default walk (beside the sweep)", ran.default_seconds),
+        ]
+    };
     let mut clock = Instant::now();
     let mut lap = |name: &'static str, stages: &mut Vec<(&'static str, f64)>| {
         stages.push((name, clock.elapsed().as_secs_f64()));

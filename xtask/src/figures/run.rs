@@ -1,5 +1,5 @@
-//! Running the points: the default walk, then every sweep point of both gait sets on the
-//! worker threads with a progress bar, and the default walk's animation beside them.
+//! Running the points: every sweep point of both gait sets on the worker threads with a
+//! progress bar, and the default walk and its animation beside them.
 
 use std::time::Instant;
 
@@ -23,9 +23,10 @@ pub(super) struct Ran {
     pub(super) gif_seconds: f64,
 }
 
-/// Runs the default walk, then every sweep point on `threads` workers with a progress bar;
-/// writes the animation of the default walk (`walk.gif`, `walk_still.png`), beside the
-/// sweep on its own thread when there are two or more workers (so it costs no wall time).
+/// Runs the default walk and every sweep point on `threads` workers with a progress bar, and
+/// writes the animation of the default walk (`walk.gif`, `walk_still.png`). With two or more
+/// workers the default walk and its animation run on a thread of their own beside the sweep
+/// (so they cost no wall time); with one, the default walk first and the animation last.
 pub(super) fn run_points(
     base: &Inputs,
     all: &[SweepPoint],
@@ -43,19 +44,20 @@ pub(super) fn run_points(
             .progress_chars("=> "),
     );
     bar.set_prefix("sweeps");
-
-    // The default walk first: the animation needs it.
-    let default_start = Instant::now();
-    let default = run(base).map_err(|e| anyhow!("the default walk failed: {e}"))?;
-    let default_seconds = default_start.elapsed().as_secs_f64();
+    plots::register_font()?;
     let gif = opts.out.join("walk.gif");
     let still = opts.out.join("walk_still.png");
-    // The still: mid single support of the first steady step.
-    let still_at =
-        default.steady_window.0 + 0.5 * (base.walk.step_period + base.walk.double_support);
-    plots::register_font()?;
-    let animate = || -> anyhow::Result<f64> {
+    // The default walk, timed.
+    let default_walk = || -> anyhow::Result<(Results, f64)> {
         let t0 = Instant::now();
+        let default = run(base).map_err(|e| anyhow!("the default walk failed: {e}"))?;
+        Ok((default, t0.elapsed().as_secs_f64()))
+    };
+    // Its animation, timed; the still at mid single support of the first steady step.
+    let animate = |default: &Results| -> anyhow::Result<f64> {
+        let t0 = Instant::now();
+        let still_at =
+            default.steady_window.0 + 0.5 * (base.walk.step_period + base.walk.double_support);
         let motion = Motion {
             t: default.simulation.t.clone(),
             q: default.simulation.q.clone(),
@@ -65,26 +67,38 @@ pub(super) fn run_points(
         Ok(t0.elapsed().as_secs_f64())
     };
 
-    let sweep_start = Instant::now();
-    let (outcomes, gif_seconds) = std::thread::scope(|scope| {
-        let side = (threads >= 2).then(|| scope.spawn(animate));
+    if threads < 2 {
+        let (default, default_seconds) = default_walk()?;
+        let sweep_start = Instant::now();
         let outcomes = run_sweep(all, base, Some(threads), &|n| bar.set_position(n as u64));
-        let gif_seconds = match side {
-            Some(handle) => handle
-                .join()
-                .map_err(|_| anyhow!("the animation thread panicked"))
-                .and_then(|r| r),
-            None => Err(anyhow!("not run yet")),
-        };
-        (outcomes, gif_seconds)
+        let sweep_seconds = sweep_start.elapsed().as_secs_f64();
+        bar.finish_and_clear();
+        let gif_seconds = animate(&default)?;
+        return Ok(Ran {
+            default,
+            outcomes,
+            default_seconds,
+            sweep_seconds,
+            gif_seconds,
+        });
+    }
+    let sweep_start = Instant::now();
+    let (outcomes, side) = std::thread::scope(|scope| {
+        let side = scope.spawn(|| -> anyhow::Result<(Results, f64, f64)> {
+            let (default, default_seconds) = default_walk()?;
+            let gif_seconds = animate(&default)?;
+            Ok((default, default_seconds, gif_seconds))
+        });
+        let outcomes = run_sweep(all, base, Some(threads), &|n| bar.set_position(n as u64));
+        let side = side
+            .join()
+            .map_err(|_| anyhow!("the default walk's thread panicked"))
+            .and_then(|r| r);
+        (outcomes, side)
     });
     let sweep_seconds = sweep_start.elapsed().as_secs_f64();
     bar.finish_and_clear();
-    let gif_seconds = match gif_seconds {
-        Ok(secs) => secs,
-        Err(_) if threads < 2 => animate()?,
-        Err(e) => return Err(e),
-    };
+    let (default, default_seconds, gif_seconds) = side?;
     Ok(Ran {
         default,
         outcomes,
