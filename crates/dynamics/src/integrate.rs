@@ -103,6 +103,30 @@ const C5: f64 = 8.0 / 9.0;
 /// an integer multiple of `dt` up to rounding is not given one extra tiny step.
 const STEP_SLACK: f64 = 1e-9;
 
+/// [-] Dormand-Prince takes the whole remainder to its end time `t_end` when the proposed
+/// step falls short of it by less than this fraction (the error control still accepts or
+/// rejects the longer step), instead of the proposal and then a sliver: every 1 ms output
+/// time is an end time, and a proposal just under the interval cost two steps per interval.
+/// (MATLAB's `ode45` stretches by 10 %.) Measured on the 6-step walk: 96,540 right-hand
+/// sides without, 91,062 at 0.07, 89,448 at 0.1, then more again (0.15: 95,214, the stretched
+/// steps rejected: 2,038 rejections against 500); 0.07 leaves the figures' integration error
+/// as it was (`docs/performance.md`, sixth sitting).
+const STRETCH: f64 = 0.07;
+
+/// The Dormand-Prince step [s] from a proposal `proposed` with `remaining` [s] left to the
+/// end time: the remainder when the proposal reaches it within a hair, or within
+/// [`STRETCH`] unless this step was already rejected (a rejected remainder must shrink),
+/// the proposal otherwise.
+#[inline]
+fn adaptive_step(proposed: f64, remaining: f64, rejected: bool) -> f64 {
+    let stretch = if rejected { 0.0 } else { STRETCH };
+    if proposed * (1.0 + stretch) >= remaining * (1.0 - STEP_SLACK) {
+        remaining
+    } else {
+        proposed
+    }
+}
+
 impl<const N: usize> Integrator<N> {
     /// A new integrator. `dt` [s] is the fixed step (and the first trial step of the adaptive
     /// one); `control` is used by [`IntegratorKind::DormandPrince`] only.
@@ -254,12 +278,7 @@ impl<const N: usize> Integrator<N> {
             let mut rejected_here = false;
             loop {
                 let remaining = t_end - *t;
-                // Take the whole remainder when it is within a hair of the proposal.
-                let h = if self.h >= remaining * (1.0 - STEP_SLACK) {
-                    remaining
-                } else {
-                    self.h
-                };
+                let h = adaptive_step(self.h, remaining, rejected_here);
                 let ti = *t;
                 for i in 0..N {
                     y[i] = x[i] + h * A21 * k1[i];
@@ -523,6 +542,21 @@ mod tests {
                 "interval {interval}: {s:?}"
             );
         }
+    }
+
+    /// The remainder is taken when the proposal reaches it within `STRETCH` (not after a
+    /// rejection, which must shrink the step), and within a hair of it always.
+    #[test]
+    fn the_remainder_is_taken_within_the_stretch() {
+        let r = 1e-3;
+        assert_eq!(adaptive_step(2e-3, r, false), r);
+        assert_eq!(adaptive_step(r, r, true), r);
+        assert_eq!(adaptive_step(r * (1.0 - 1e-12), r, true), r);
+        let within = r / (1.0 + STRETCH) * (1.0 + 1e-9);
+        assert_eq!(adaptive_step(within, r, false), r);
+        assert_eq!(adaptive_step(within, r, true), within);
+        let short = r / (1.0 + STRETCH) * (1.0 - 1e-6);
+        assert_eq!(adaptive_step(short, r, false), short);
     }
 
     #[test]
