@@ -210,6 +210,10 @@ fn changed(prev: &[u8], next: &[u8], w: usize, bpp: usize) -> Rect {
         .zip(next.chunks_exact(row))
         .enumerate()
     {
+        // Most rows are unchanged: one slice comparison (memcmp) each.
+        if a == b {
+            continue;
+        }
         let Some(first) = a.iter().zip(b).position(|(p, q)| p != q) else {
             continue;
         };
