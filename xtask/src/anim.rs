@@ -199,6 +199,18 @@ struct Rect {
     height: usize,
 }
 
+impl Rect {
+    /// The whole `w` x `h` frame.
+    fn whole(w: usize, h: usize) -> Rect {
+        Rect {
+            left: 0,
+            top: 0,
+            width: w,
+            height: h,
+        }
+    }
+}
+
 /// The smallest rectangle holding every pixel where `next` differs from `prev` (two frames
 /// of `bpp` bytes per pixel, rows of `w` pixels); a single pixel at the origin when none
 /// does (a frame must still be written for its delay).
@@ -273,12 +285,7 @@ impl DeltaFrames {
     ) -> Result<(), ::gif::EncodingError> {
         let (w, h) = (self.w, self.h);
         let rect = if std::mem::take(&mut self.first) {
-            Rect {
-                left: 0,
-                top: 0,
-                width: w,
-                height: h,
-            }
+            Rect::whole(w, h)
         } else {
             rect
         };
@@ -363,12 +370,7 @@ pub(crate) fn write_gif(
         render(time, &mut rgb)?;
         let rect = match &previous {
             Some(prev) => changed(prev, &rgb, w, 3),
-            None => Rect {
-                left: 0,
-                top: 0,
-                width: w,
-                height: h,
-            },
+            None => Rect::whole(w, h),
         };
         for y in rect.top..rect.top + rect.height {
             let (a, b) = (y * w + rect.left, y * w + rect.left + rect.width);
@@ -485,12 +487,7 @@ mod tests {
             let mut delta = DeltaFrames::new(w, h);
             for (k, f) in frames.iter().enumerate() {
                 let rect = if k == 0 {
-                    Rect {
-                        left: 0,
-                        top: 0,
-                        width: w,
-                        height: h,
-                    }
+                    Rect::whole(w, h)
                 } else {
                     changed(&frames[k - 1], f, w, 1)
                 };
