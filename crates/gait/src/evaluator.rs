@@ -168,14 +168,16 @@ impl<'a> Evaluator<'a> {
         let rule = params.search.rule;
         let tl = &plan.timeline;
         // Outside [t_a, t_b] the pattern holds the end poses: one frame for each suffices.
-        // (Sized once: a frame is about 600 bytes, and growing the vector copied them.)
-        let n = sample_times(tl, params.sample_rate)
-            .filter(|&t| lo <= t && t < hi)
-            .count();
-        let mut frames: Vec<Frame> = Vec::with_capacity(n + 2);
-        for t in sample_times(tl, params.sample_rate) {
-            let tt = t.clamp(tl.t_a, tl.t_b);
-            if !(lo <= tt && tt < hi) || frames.last().is_some_and(|f| f.t == tt) {
+        let times = || {
+            sample_times(tl, params.sample_rate)
+                .map(|t| t.clamp(tl.t_a, tl.t_b))
+                .filter(|&tt| lo <= tt && tt < hi)
+        };
+        // Sized once (at most one frame per time): a frame is about 600 bytes, and growing
+        // the vector copied them.
+        let mut frames: Vec<Frame> = Vec::with_capacity(times().count());
+        for tt in times() {
+            if frames.last().is_some_and(|f| f.t == tt) {
                 continue;
             }
             frames.push(plan.frame(tt));

@@ -4,7 +4,7 @@ use walkspec_model::{Biped, Motion2, NQ};
 use walkspec_zmp::{FootContact, MarginReport, SupportRule, signed_margin};
 
 use crate::plan::{BakedHip, HipParams, WalkPlan, kin_of, sample_times, zmp_of};
-use crate::search::{Found, SearchReport, evaluate, search, search_reusing, steady_report};
+use crate::search::{Found, SearchReport, evaluate, search, steady_report};
 use crate::timeline::ContactEvent;
 use crate::timeline::Phase;
 use crate::{GaitError, HeelToe, SwingClearance, WalkParams};
@@ -90,10 +90,7 @@ pub struct Pattern {
 ///
 /// Errors: any validation failure ([`WalkParams::validate`]); no feasible candidate.
 pub fn plan(biped: &Biped, params: &WalkParams) -> Result<Pattern, GaitError> {
-    params.validate(biped)?;
-    let plan = WalkPlan::new(biped, params)?;
-    let report = search(&plan, params)?;
-    Pattern::assemble(plan, params, report)
+    plan_reusing(biped, params, None).map(|(pattern, _)| pattern)
 }
 
 /// [`plan`] taking the steady search's result when the caller has it for this walk
@@ -107,7 +104,7 @@ pub(crate) fn plan_reusing(
 ) -> Result<(Pattern, Found<2>), GaitError> {
     params.validate(biped)?;
     let plan = WalkPlan::new(biped, params)?;
-    let (report, steady) = search_reusing(&plan, params, steady)?;
+    let (report, steady) = search(&plan, params, steady)?;
     Ok((Pattern::assemble(plan, params, report)?, steady))
 }
 

@@ -499,7 +499,14 @@ impl WalkPlan {
     #[inline]
     fn hip_curve_at(&self, curve: &HipCurve, t: f64) -> (f64, f64, f64) {
         let tl = &self.timeline;
-        let (p, v, a) = curve.eval(t.clamp(tl.t_a, tl.t_b));
+        self.at_rest_outside(t, curve.eval(t.clamp(tl.t_a, tl.t_b)))
+    }
+
+    /// A hip curve's `(value, rate, acceleration)` evaluated at `t` [s] clamped to
+    /// `[t_a, t_b]`, with zero rates outside that interval (at rest).
+    #[inline]
+    fn at_rest_outside(&self, t: f64, (p, v, a): (f64, f64, f64)) -> (f64, f64, f64) {
+        let tl = &self.timeline;
         if t <= tl.t_a || t >= tl.t_b {
             (p, 0.0, 0.0)
         } else {
@@ -516,20 +523,14 @@ impl WalkPlan {
         shared: bool,
         t: f64,
     ) -> [(f64, f64, f64); N] {
-        let tl = &self.timeline;
-        let tt = t.clamp(tl.t_a, tl.t_b);
-        let mut out = if shared {
-            let at = curves[0].locate(tt);
-            curves.each_ref().map(|c| c.eval_located(at))
-        } else {
-            curves.each_ref().map(|c| c.eval(tt))
-        };
-        if t <= tl.t_a || t >= tl.t_b {
-            for o in &mut out {
-                *o = (o.0, 0.0, 0.0);
-            }
+        if !shared {
+            return curves.each_ref().map(|c| self.hip_curve_at(c, t));
         }
-        out
+        let tl = &self.timeline;
+        let at = curves[0].locate(t.clamp(tl.t_a, tl.t_b));
+        curves
+            .each_ref()
+            .map(|c| self.at_rest_outside(t, c.eval_located(at)))
     }
 
     /// Both ankles' motions `[right, left]` at `t` [s]: [`Frame::right`] and [`Frame::left`]

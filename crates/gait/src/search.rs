@@ -412,7 +412,7 @@ fn search_steady_with(
 /// The steady steps' best `(x_sd, x_ed)` and margin [m] under the walk's rule (the search
 /// without the start and the stop; [`Found::margin`] is what [`crate::highest_hip`] bisects
 /// on before checking whole walks), the same bits as [`search`]'s steady search, so that a
-/// plan of the same walk can take it ([`search_reusing`]).
+/// plan of the same walk can take it.
 pub(crate) fn best_steady(plan: &WalkPlan, params: &WalkParams) -> Result<Found<2>, GaitError> {
     // Only the window the search reads is built (about a fifth of a 6-step walk's frames).
     let (lo, hi) = steady_cycle(plan);
@@ -431,15 +431,13 @@ pub(crate) fn steady_over_the_whole_walk(
     search_steady_with(&mut ev, plan, params)
 }
 
-pub(crate) fn search(plan: &WalkPlan, params: &WalkParams) -> Result<SearchReport, GaitError> {
-    search_reusing(plan, params, None).map(|(report, _)| report)
-}
-
-/// [`search`], with the steady search's result `steady` when the caller has it for this very
-/// walk and settings (from [`best_steady`] or an earlier plan: the same bits, so the same
-/// report), and that result returned with the report. The steady search leaves nothing in the
-/// evaluator the transitions read (each sets its own window).
-pub(crate) fn search_reusing(
+/// Runs the search on a validated walk: the steady steps' `(x_sd, x_ed)`, then the start's
+/// and the stop's knots; returns the report of the optimum and the steady search's result.
+/// A caller that has that result for this very walk and settings passes it as `steady`
+/// (from [`best_steady`] or an earlier plan: the same bits, so the same report) and it is
+/// not searched again; the steady search leaves nothing in the evaluator the transitions
+/// read (each sets its own window).
+pub(crate) fn search(
     plan: &WalkPlan,
     params: &WalkParams,
     steady: Option<Found<2>>,
