@@ -226,10 +226,9 @@ fn changed(prev: &[u8], next: &[u8], w: usize, bpp: usize) -> Rect {
         if a == b {
             continue;
         }
-        let Some(first) = a.iter().zip(b).position(|(p, q)| p != q) else {
-            continue;
-        };
-        let from_end = a.iter().rev().zip(b.iter().rev()).position(|(p, q)| p != q);
+        let differs = |(p, q): (&u8, &u8)| p != q;
+        let first = a.iter().zip(b).position(differs).unwrap_or(0);
+        let from_end = a.iter().rev().zip(b.iter().rev()).position(differs);
         let last = row - 1 - from_end.unwrap_or(0);
         top = top.min(y);
         bottom = y;
@@ -252,14 +251,14 @@ fn changed(prev: &[u8], next: &[u8], w: usize, bpp: usize) -> Rect {
     }
 }
 
-/// Writes frames of palette indices to a GIF encoder, the first whole and each later one as
-/// the rectangle of the pixels that changed, kept over the previous frame
-/// (`DisposalMethod::Keep`): the decoded frames are the full ones, and the encoder (LZW, the
-/// animation's largest cost) reads a fraction of the pixels.
+/// Writes frames of palette indices to a GIF encoder, each as a rectangle kept over the
+/// previous frame (`DisposalMethod::Keep`): the first whole ([`Rect::whole`]), each later one
+/// the rectangle of the pixels that changed ([`changed`]). The decoded frames are the full
+/// ones, and the encoder (LZW, the animation's largest cost) reads a fraction of the pixels.
 struct DeltaFrames {
+    /// [px] Frame width.
     w: usize,
-    h: usize,
-    first: bool,
+    /// The rectangle's indices, row by row (reused).
     part: Vec<u8>,
 }
 
@@ -267,15 +266,13 @@ impl DeltaFrames {
     fn new(w: usize, h: usize) -> Self {
         DeltaFrames {
             w,
-            h,
-            first: true,
             part: Vec::with_capacity(w * h),
         }
     }
 
-    /// Writes the frame `indices` (`w * h` palette indices, row by row) shown for `delay`
-    /// [1/100 s]: its rectangle `rect`, which must hold every pixel that differs from the
-    /// previous frame (the first frame is written whole).
+    /// Writes the rectangle `rect` of the frame `indices` (palette indices, rows of `w`)
+    /// shown for `delay` [1/100 s]; `rect` must hold every pixel that differs from the
+    /// previous frame (the whole frame for the first).
     fn write<W: std::io::Write>(
         &mut self,
         enc: &mut ::gif::Encoder<W>,
@@ -283,12 +280,7 @@ impl DeltaFrames {
         rect: Rect,
         delay: u16,
     ) -> Result<(), ::gif::EncodingError> {
-        let (w, h) = (self.w, self.h);
-        let rect = if std::mem::take(&mut self.first) {
-            Rect::whole(w, h)
-        } else {
-            rect
-        };
+        let w = self.w;
         self.part.clear();
         for row in indices.chunks_exact(w).skip(rect.top).take(rect.height) {
             self.part

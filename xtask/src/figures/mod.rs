@@ -99,11 +99,11 @@ pub(crate) fn reproduce(root: &Path, opts: &Options) -> anyhow::Result<Summary> 
     let all = all_points(&sweeps);
     let ran = run_points(&base, &all, opts, threads)?;
 
-    // With two or more workers the default walk and the animation ran beside the sweep.
+    // The default walk and the animation ran after the sweep (one worker) or beside it.
     let mut stages = if threads < 2 {
         vec![
-            ("default walk", ran.default_seconds),
             ("sweep points", ran.sweep_seconds),
+            ("default walk", ran.default_seconds),
             ("animation", ran.gif_seconds),
         ]
     } else {

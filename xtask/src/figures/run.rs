@@ -26,7 +26,7 @@ pub(super) struct Ran {
 /// Runs the default walk and every sweep point on `threads` workers with a progress bar, and
 /// writes the animation of the default walk (`walk.gif`, `walk_still.png`). With two or more
 /// workers the default walk and its animation run on a thread of their own beside the sweep
-/// (so they cost no wall time); with one, the default walk first and the animation last.
+/// (so they cost no wall time); with one, after it.
 pub(super) fn run_points(
     base: &Inputs,
     all: &[SweepPoint],
@@ -47,15 +47,13 @@ pub(super) fn run_points(
     plots::register_font()?;
     let gif = opts.out.join("walk.gif");
     let still = opts.out.join("walk_still.png");
-    // The default walk, timed.
-    let default_walk = || -> anyhow::Result<(Results, f64)> {
+    // The default walk and then its animation, each timed; the still at mid single support
+    // of the first steady step.
+    let beside = || -> anyhow::Result<(Results, f64, f64)> {
         let t0 = Instant::now();
         let default = run(base).map_err(|e| anyhow!("the default walk failed: {e}"))?;
-        Ok((default, t0.elapsed().as_secs_f64()))
-    };
-    // Its animation, timed; the still at mid single support of the first steady step.
-    let animate = |default: &Results| -> anyhow::Result<f64> {
-        let t0 = Instant::now();
+        let default_seconds = t0.elapsed().as_secs_f64();
+        let t1 = Instant::now();
         let still_at =
             default.steady_window.0 + 0.5 * (base.walk.step_period + base.walk.double_support);
         let motion = Motion {
@@ -64,39 +62,27 @@ pub(super) fn run_points(
             force: default.simulation.contact_force.clone(),
         };
         anim::write_gif(&gif, &still, still_at, &base.robot, &motion)?;
-        Ok(t0.elapsed().as_secs_f64())
+        Ok((default, default_seconds, t1.elapsed().as_secs_f64()))
     };
-
-    if threads < 2 {
-        let (default, default_seconds) = default_walk()?;
-        let sweep_start = Instant::now();
+    let sweep = || {
+        let t0 = Instant::now();
         let outcomes = run_sweep(all, base, Some(threads), &|n| bar.set_position(n as u64));
-        let sweep_seconds = sweep_start.elapsed().as_secs_f64();
-        bar.finish_and_clear();
-        let gif_seconds = animate(&default)?;
-        return Ok(Ran {
-            default,
-            outcomes,
-            default_seconds,
-            sweep_seconds,
-            gif_seconds,
-        });
-    }
-    let sweep_start = Instant::now();
-    let (outcomes, side) = std::thread::scope(|scope| {
-        let side = scope.spawn(|| -> anyhow::Result<(Results, f64, f64)> {
-            let (default, default_seconds) = default_walk()?;
-            let gif_seconds = animate(&default)?;
-            Ok((default, default_seconds, gif_seconds))
-        });
-        let outcomes = run_sweep(all, base, Some(threads), &|n| bar.set_position(n as u64));
-        let side = side
-            .join()
-            .map_err(|_| anyhow!("the default walk's thread panicked"))
-            .and_then(|r| r);
-        (outcomes, side)
-    });
-    let sweep_seconds = sweep_start.elapsed().as_secs_f64();
+        (outcomes, t0.elapsed().as_secs_f64())
+    };
+    let ((outcomes, sweep_seconds), side) = if threads < 2 {
+        let swept = sweep();
+        (swept, beside())
+    } else {
+        std::thread::scope(|scope| {
+            let side = scope.spawn(beside);
+            let swept = sweep();
+            let side = side
+                .join()
+                .map_err(|_| anyhow!("the default walk's thread panicked"))
+                .and_then(|r| r);
+            (swept, side)
+        })
+    };
     bar.finish_and_clear();
     let (default, default_seconds, gif_seconds) = side?;
     Ok(Ran {
