@@ -592,106 +592,75 @@ const MAX_LIFT: f64 = 5e-4;
 /// below 1e-14 m.
 const DEPTH_ITERATIONS: usize = 50;
 
-/// [-] Relative force margin of [`depth_for`]'s known sides: a depth whose computed force
-/// is below `force (1 - SIDE_MARGIN)` has every shallower depth's force below `force`, one
-/// above `force (1 + SIDE_MARGIN)` every deeper depth's at or above it. The normal laws'
-/// computed forces grow with the depth up to their rounding ([`monotone_to_rounding`]), a
-/// relative 2e-14 or less, a fiftieth of this.
-const SIDE_MARGIN: f64 = 1e-12;
+/// Steps of [`secant_root`] at most; it usually needs three to six.
+const SECANT_STEPS: usize = 24;
 
-/// Secant steps of [`Sides::find`] at most; it usually needs three to five.
-const SIDE_STEPS: usize = 16;
+/// [-] [`secant_root`] stops where the computed force meets the asked one to this relative
+/// difference: about 50 ulps, a relative depth error of about 7e-15 (`n ~ d^1.5`).
+const FORCE_TOL: f64 = 1e-14;
 
-/// What [`depth_for`]'s bisection knows without evaluating the law: every depth [m] at or
-/// below `below` carries less than the force, every depth at or above `above` at least it.
-struct Sides {
-    below: f64,
-    above: f64,
+/// The root of `n(d) = force` in `(0, hi]` [m] (`f_hi = n(hi)`, at least `force`; `n(0) =
+/// 0`; `n ~ d^p` at rest) by secant steps kept inside the bracket the evaluations so far
+/// give (its middle where a step would leave it): from the static depth `stat`, a step along
+/// the law at rest (`d (force / n(d))^(1/p)`), then secants, until the force is met to
+/// [`FORCE_TOL`] or the bracket is a relative 1e-15 wide (a root on a jump of the law: its
+/// middle). `Err` with the bracket `(a, b)` if neither happens within [`SECANT_STEPS`].
+fn secant_root(
+    n: impl Fn(f64) -> f64,
+    force: f64,
+    p: f64,
+    stat: f64,
+    hi: f64,
+    f_hi: f64,
+) -> Result<f64, (f64, f64)> {
+    let (mut a, mut b) = (0.0f64, hi);
+    if (f_hi - force).abs() <= FORCE_TOL * force {
+        return Ok(hi);
+    }
+    let mut x = stat.min(hi);
+    let mut last: Option<(f64, f64)> = None;
+    for _ in 0..SECANT_STEPS {
+        let fx = n(x);
+        if fx < force {
+            a = a.max(x);
+        } else {
+            b = b.min(x);
+        }
+        if (fx - force).abs() <= FORCE_TOL * force {
+            return Ok(x);
+        }
+        if b - a <= 1e-15 * b {
+            return Ok(0.5 * (a + b));
+        }
+        let next = match last {
+            None => x * rest_ratio(force / fx, p),
+            Some((xp, fp)) => x - (fx - force) * (x - xp) / (fx - fp),
+        };
+        last = Some((x, fx));
+        x = if next > a && next < b {
+            next
+        } else {
+            0.5 * (a + b)
+        };
+    }
+    Err((a, b))
 }
 
-impl Sides {
-    /// Whether the law `n` carries less than `force` [N] at depth `d` [m] (evaluated only
-    /// between the known sides).
-    #[inline]
-    fn carries_less(&self, n: impl Fn(f64) -> f64, d: f64, force: f64) -> bool {
-        if d <= self.below {
-            true
-        } else if d >= self.above {
-            false
-        } else {
-            n(d) < force
-        }
-    }
-
-    /// Notes the force `f` [N] computed at depth `d` [m].
-    #[inline]
-    fn note(&mut self, d: f64, f: f64, force: f64) {
-        if f < force * (1.0 - SIDE_MARGIN) {
-            self.below = self.below.max(d);
-        } else if f > force * (1.0 + SIDE_MARGIN) {
-            self.above = self.above.min(d);
-        }
-    }
-
-    /// The sides close around the root of `n(d) = force` in `(0, hi]` [m] (`f_hi = n(hi)`,
-    /// at least `force`; `n ~ d^p` at rest): from the static depth `stat`, a step along the law at
-    /// rest (`d (force / n(d))^(1/p)`), then secant steps (inside the bracket the evaluations
-    /// so far give, else its middle) until the force is met to a relative 1e-14; the sides
-    /// are two depths either side of that root that the secant's slope says carry
-    /// `force (1 -/+ 2 SIDE_MARGIN)`.
-    fn find(n: impl Fn(f64) -> f64, force: f64, p: f64, stat: f64, hi: f64, f_hi: f64) -> Sides {
-        let mut sides = Sides {
-            below: f64::NEG_INFINITY,
-            above: f64::INFINITY,
-        };
-        sides.note(hi, f_hi, force);
-        // The bracket: n(a) < force <= n(b) (n(0) = 0: no depth, no force).
-        let (mut a, mut b) = (0.0f64, hi);
-        let mut x = stat.min(hi);
-        let mut last: Option<(f64, f64)> = None;
-        let mut slope = f64::NAN;
-        for _ in 0..SIDE_STEPS {
-            let fx = n(x);
-            sides.note(x, fx, force);
-            if fx < force {
-                a = a.max(x);
-            } else {
-                b = b.min(x);
-            }
-            if let Some((xp, fp)) = last {
-                slope = (fx - fp) / (x - xp);
-            }
-            if (fx - force).abs() <= 1e-14 * force || b - a <= 1e-15 * b {
-                break;
-            }
-            let next = match last {
-                None => x * (force / fx).powf(1.0 / p),
-                Some(_) => x - (fx - force) / slope,
-            };
-            last = Some((x, fx));
-            x = if next > a && next < b {
-                next
-            } else {
-                0.5 * (a + b)
-            };
-        }
-        let offset = if slope.is_finite() && slope > 0.0 {
-            (2.0 * SIDE_MARGIN * force / slope).max(1e-15 * x)
-        } else {
-            3.0 * SIDE_MARGIN * x
-        };
-        for y in [x - offset, x + offset] {
-            if y > sides.below && y < sides.above {
-                sides.note(y, n(y), force);
-            }
-        }
-        sides
+/// `r^(1/p)` [-], with `cbrt` for Hertz's `p = 1.5` (`powf` costs several times more).
+#[inline]
+fn rest_ratio(r: f64, p: f64) -> f64 {
+    if p == 1.5 {
+        (r * r).cbrt()
+    } else if p == 1.0 {
+        r
+    } else {
+        r.powf(1.0 / p)
     }
 }
 
 /// Whether the computed force of `law` at the end of a step is monotone in the depth up to
-/// a relative 2e-14, a fiftieth of [`SIDE_MARGIN`] (so [`Sides`] decide a bisection's
-/// midpoints exactly as evaluating the law there would):
+/// a relative 2e-14 (so that the root [`secant_root`] meets to [`FORCE_TOL`] is the root, to
+/// rounding, and not a wiggle of it):
 /// - the spring-damper's `K d + D (d - prev) / h` with `K, D >= 0`: every operation rounds
 ///   monotonically, so it is monotone exactly;
 /// - Hertz's `K (1 + c g(rate)) d sqrt(d)` likewise, but for the `tanh` of the damping shape
@@ -713,17 +682,14 @@ fn monotone_to_rounding(law: &NormalLawConfig) -> bool {
 /// [m] The depth at the end of a step of `h` [s] from depth `prev` [m] at which the normal
 /// law carries `force` [N] with the depth rate `(depth - prev) / h` of that step (implicit
 /// Euler): the law's force grows with the depth at the step's end (the depth and its rate
-/// both grow), so the root is unique; bisection between 0 and a depth that surely carries
-/// the force. Where the law jumps (eq. 7's damping shape at `|rate| = v_t`) the root is the
+/// both grow), so the root is unique; it lies between 0 and a depth that surely carries the
+/// force. Where the law jumps (eq. 7's damping shape at `|rate| = v_t`) the root is the
 /// jump.
 ///
-/// The bisection's result is that of evaluating the law at each of its 50 midpoints, but
-/// where [`monotone_to_rounding`] holds it evaluates only the midpoints within a relative
-/// few 1e-12 of the root (about a dozen; with the secant steps that find the root first,
-/// [`Sides`], 18 evaluations instead of 51 on average): a midpoint farther from the root is
-/// decided by the side it lies on. [`Sides`] are used only if `monotone`: the caller's word
-/// that the law's computed force is monotone to a relative 2e-14, [`monotone_to_rounding`]
-/// (a property of the law, decided once per reference, not per call).
+/// Where [`monotone_to_rounding`] holds (`monotone`, decided once per reference, not per
+/// call) the root is found by [`secant_root`] (about five evaluations of the law on the
+/// default ground), falling back to the bisection of what bracket it leaves; otherwise by a
+/// plain bisection of 50 steps (51 evaluations).
 fn depth_for(law: &impl NormalLaw, monotone: bool, force: f64, prev: f64, h: f64) -> f64 {
     if force <= 0.0 {
         return 0.0;
@@ -738,17 +704,15 @@ fn depth_for(law: &impl NormalLaw, monotone: bool, force: f64, prev: f64, h: f64
         // Only a law whose force falls with a penetrating rate could get here.
         return hi;
     }
-    let sides = if monotone {
-        Sides::find(n, force, law.static_exponent(), stat, hi, f_hi)
-    } else {
-        Sides {
-            below: f64::NEG_INFINITY,
-            above: f64::INFINITY,
+    if monotone {
+        match secant_root(n, force, law.static_exponent(), stat, hi, f_hi) {
+            Ok(d) => return d,
+            Err((a, b)) => (lo, hi) = (a, b),
         }
-    };
+    }
     for _ in 0..DEPTH_ITERATIONS {
         let mid = 0.5 * (lo + hi);
-        if sides.carries_less(n, mid, force) {
+        if n(mid) < force {
             lo = mid;
         } else {
             hi = mid;
@@ -819,7 +783,7 @@ mod tests {
         assert_eq!(depth_for_law(&law, -5.0, 1e-3, h), 0.0);
     }
 
-    /// `depth_for` as it was before [`Sides`]: the law evaluated at every midpoint.
+    /// The plain bisection of 50 steps: the law evaluated at every midpoint.
     fn plain_bisection(law: &impl NormalLaw, force: f64, prev: f64, h: f64) -> f64 {
         if force <= 0.0 {
             return 0.0;
@@ -868,15 +832,17 @@ mod tests {
         (state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
     }
 
-    /// With the known sides the bisection takes the plain one's path, bit for bit, over
-    /// 20,000 random steps per law (forces 1 mN to 2 kN, previous depths zero, static or
-    /// 0.01 to 100 times the static depth, steps of 0.1, 2 and 20 ms): the default Hertz
-    /// ground, one with a tiny transition velocity (most rates beyond it, many roots on the
-    /// shape's jump), one at the largest damping ratio the sides are used for (0.9), the
-    /// spring-damper with and without damping. For the default ground it evaluates the law
-    /// less than half as often (the plain bisection: 51 times a call).
+    /// The secant's root is the plain bisection's to a relative 1e-13 (both carry the force
+    /// to their resolution) over 20,000 random steps per law (forces 1 mN to 2 kN, previous
+    /// depths zero, static or 0.01 to 100 times the static depth, steps of 0.1, 2 and 20
+    /// ms): the default Hertz ground, one with a tiny transition velocity (most rates beyond
+    /// it, many roots on the shape's jump), one at the largest damping ratio the secant is
+    /// used for (0.9), the spring-damper with and without damping; with the tiny transition
+    /// velocity, some (25) roots are on the jump. For the default ground the secant
+    /// evaluates the law fewer than 6 times a call (4.7 on these cases; the plain
+    /// bisection: 51).
     #[test]
-    fn depth_sides_give_the_plain_bisection_bit_for_bit() {
+    fn depth_secant_agrees_with_the_plain_bisection() {
         let laws = [
             NormalLawConfig::Hertz(hertz()),
             NormalLawConfig::Hertz(Hertz {
@@ -904,6 +870,7 @@ mod tests {
                 calls: std::cell::Cell::new(0),
             };
             let cases = 20_000;
+            let mut on_jump = 0;
             for _ in 0..cases {
                 let force = 1e-3 * 10f64.powf(6.3 * uniform(&mut state));
                 let stat = law.static_depth(force);
@@ -915,23 +882,32 @@ mod tests {
                 let h = [1e-4, 2e-3, 2e-2][(3.0 * uniform(&mut state)) as usize];
                 let want = plain_bisection(law, force, prev, h);
                 let got = depth_for(&counted, true, force, prev, h);
-                assert_eq!(
-                    got.to_bits(),
-                    want.to_bits(),
+                assert!(
+                    (got - want).abs() <= 1e-13 * want,
                     "law {i}: force {force} prev {prev} h {h}: {got} vs {want}"
                 );
+                if let NormalLawConfig::Hertz(hz) = law {
+                    let rate = (got - prev) / h;
+                    if (rate.abs() - hz.transition_velocity).abs() <= 1e-9 * hz.transition_velocity
+                    {
+                        on_jump += 1;
+                    }
+                }
             }
             let per_call = counted.calls.get() as f64 / cases as f64;
             if i == 0 {
-                assert!(per_call < 20.0, "{per_call} evaluations a call");
+                assert!(per_call < 6.0, "{per_call} evaluations a call");
+            }
+            if i == 1 {
+                assert!(on_jump >= 10, "{on_jump} roots on the jump");
             }
         }
     }
 
     /// A root on the jump of Hertz's damping shape (at a depth rate of `v_t`: the force
-    /// jumps from `tanh(2.5)` to the full damping): the plain bisection's result, on the jump.
+    /// jumps from `tanh(2.5)` to the full damping): on the jump, as the plain bisection.
     #[test]
-    fn depth_sides_find_a_root_on_the_shape_jump() {
+    fn depth_secant_finds_a_root_on_the_shape_jump() {
         let law = hertz();
         let config = NormalLawConfig::Hertz(law);
         let (prev, h) = (1e-4, 2e-3);
@@ -941,15 +917,16 @@ mod tests {
         for u in [0.01, 0.5, 0.99] {
             let force = k * (1.0 + c * (2.5f64.tanh() + u * (1.0 - 2.5f64.tanh())));
             let d = depth_for_law(&config, force, prev, h);
-            assert_eq!(d.to_bits(), plain_bisection(&law, force, prev, h).to_bits());
+            let plain = plain_bisection(&law, force, prev, h);
+            assert!((d - plain).abs() < 1e-15 * jump, "{d} vs {plain}");
             assert!((d - jump).abs() < 1e-15 * jump, "{d} vs {jump}");
         }
     }
 
-    /// The sides are used only where the computed force is monotone to rounding: not for a
+    /// The secant is used only where the computed force is monotone to rounding: not for a
     /// nearly plastic Hertz ground (damping ratio above 0.9), nor a negative damping.
     #[test]
-    fn depth_sides_only_for_laws_monotone_to_rounding() {
+    fn depth_secant_only_for_laws_monotone_to_rounding() {
         assert!(monotone_to_rounding(&NormalLawConfig::Hertz(hertz())));
         for restitution in [0.0, 0.2] {
             let law = NormalLawConfig::Hertz(Hertz {
