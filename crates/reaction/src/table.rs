@@ -3,11 +3,13 @@
 //! pattern's splines, the ankle corrections and the legs' inverse kinematics) at every
 //! integrator stage.
 //!
-//! At every node `t_k` the table holds the exact reference `(q, v, a)`; on a cell
+//! The table is built from the exact reference `(q, v, a)` at every node `t_k`; on a cell
 //! `[t_k, t_{k+1}]` (width `h`) each coordinate is the quintic that matches the value, the
 //! first and the second derivative at both ends (C2 across nodes, exact at them), and its
 //! rate and acceleration are that quintic's first and second derivatives (so they are
-//! consistent with the position, as the exact reference's are). Where the reference is
+//! consistent with the position, as the exact reference's are). The table keeps each
+//! cell's three polynomials in monomial form (`CellPoly`): an evaluation is three Horner
+//! schemes per coordinate. Where the reference is
 //! smooth over a cell the error is `O(h^6)` in the position, `O(h^5)` in the rate and
 //! `O(h^4)` in the acceleration; a jump of the jerk `J` inside a cell (a cubic spline's
 //! knot) leaves an acceleration error up to `J h / 16` there, and one on a node none. So the
@@ -64,8 +66,8 @@ pub struct ReferenceTable {
     widths: Vec<(f64, f64)>,
     /// Per bin `[b h, (b + 1) h)`: the cell containing `b h`.
     bins: Vec<u32>,
-    /// The exact states at the nodes.
-    nodes: Vec<ReferenceState>,
+    /// Per cell: its quintics in the cell's position `u` (see [`CellPoly`]).
+    polys: Vec<CellPoly>,
     /// Per cell: whether it is left to the exact reference (a jerk jump inside it, see
     /// [`ReferenceTable::build_with_knots`]).
     exact: Vec<bool>,
@@ -261,13 +263,16 @@ impl ReferenceTable {
             }
             left = right;
         }
+        let polys = (0..cells)
+            .map(|k| CellPoly::new(&nodes[k], &nodes[k + 1], widths[k].0, widths[k].1))
+            .collect();
         Ok(ReferenceTable {
             step,
             inv_step: 1.0 / step,
             times,
             widths,
             bins,
-            nodes,
+            polys,
             exact: flags,
         })
     }
@@ -360,23 +365,68 @@ impl ReferenceTable {
         hi: usize,
         mut out: impl FnMut(usize, f64, f64, f64),
     ) {
-        let (h, ih) = self.widths[k];
-        let (n0, n1) = (&self.nodes[k], &self.nodes[k + 1]);
-        let b = Basis::at(u);
-        let ih2 = ih * ih;
+        let c = &self.polys[k];
         for i in lo..hi {
-            let (y0, d0, c0) = (n0.q[i], n0.v[i], n0.a[i]);
-            let (y1, d1, c1) = (n1.q[i], n1.v[i], n1.a[i]);
-            let dy = y1 - y0;
-            let q = y0
-                + dy * b.p[3]
-                + h * (d0 * b.p[1] + d1 * b.p[4])
-                + h * h * (c0 * b.p[2] + c1 * b.p[5]);
-            let v = d0 * b.d[1] + d1 * b.d[4] + dy * b.d[3] * ih + h * (c0 * b.d[2] + c1 * b.d[5]);
-            let a =
-                c0 * b.c[2] + c1 * b.c[5] + dy * b.c[3] * ih2 + (d0 * b.c[1] + d1 * b.c[4]) * ih;
+            let q = c.q[0][i]
+                + u * (c.q[1][i]
+                    + u * (c.q[2][i] + u * (c.q[3][i] + u * (c.q[4][i] + u * c.q[5][i]))));
+            let v = c.v[0][i] + u * (c.v[1][i] + u * (c.v[2][i] + u * (c.v[3][i] + u * c.v[4][i])));
+            let a = c.a[0][i] + u * (c.a[1][i] + u * (c.a[2][i] + u * c.a[3][i]));
             out(i, q, v, a);
         }
+    }
+}
+
+/// One cell's quintic Hermite interpolants (value, first and second derivative matched at
+/// both nodes), per coordinate, as polynomials in the cell's position `u = (t - t_k) / h` in
+/// `[0, 1]`, coefficient-major so that a coefficient of every coordinate is one contiguous
+/// row: `q(u) = sum q[j] u^j` [unit], its time derivative `v(u) = sum v[j] u^j` [unit/s]
+/// and second time derivative `a(u) = sum a[j] u^j` [unit/s^2]. The constant terms are the
+/// start node's state itself, so a node's state is returned bit for bit.
+#[derive(Debug, Clone)]
+struct CellPoly {
+    q: [[f64; NQ]; 6],
+    v: [[f64; NQ]; 5],
+    a: [[f64; NQ]; 4],
+}
+
+impl CellPoly {
+    /// The cell from `n0` to `n1`, width `h` [s], `ih = 1 / h` [1/s].
+    fn new(n0: &ReferenceState, n1: &ReferenceState, h: f64, ih: f64) -> CellPoly {
+        let mut c = CellPoly {
+            q: [[0.0; NQ]; 6],
+            v: [[0.0; NQ]; 5],
+            a: [[0.0; NQ]; 4],
+        };
+        for i in 0..NQ {
+            let (y0, d0, c0) = (n0.q[i], n0.v[i], n0.a[i]);
+            let (y1, d1, c1) = (n1.q[i], n1.v[i], n1.a[i]);
+            // In `u`: the difference of the values, the slopes times `h`, the curvatures
+            // times `h^2` (the monomial form of the quintic Hermite basis).
+            let y = y1 - y0;
+            let (s0, s1) = (h * d0, h * d1);
+            let (k0, k1) = (h * h * c0, h * h * c1);
+            let q3 = 10.0 * y - 6.0 * s0 - 4.0 * s1 - 1.5 * k0 + 0.5 * k1;
+            let q4 = -15.0 * y + 8.0 * s0 + 7.0 * s1 + 1.5 * k0 - k1;
+            let q5 = 6.0 * y - 3.0 * s0 - 3.0 * s1 - 0.5 * k0 + 0.5 * k1;
+            let ih2 = ih * ih;
+            c.q[0][i] = y0;
+            c.q[1][i] = s0;
+            c.q[2][i] = 0.5 * k0;
+            c.q[3][i] = q3;
+            c.q[4][i] = q4;
+            c.q[5][i] = q5;
+            c.v[0][i] = d0;
+            c.v[1][i] = h * c0;
+            c.v[2][i] = 3.0 * q3 * ih;
+            c.v[3][i] = 4.0 * q4 * ih;
+            c.v[4][i] = 5.0 * q5 * ih;
+            c.a[0][i] = c0;
+            c.a[1][i] = 6.0 * q3 * ih2;
+            c.a[2][i] = 12.0 * q4 * ih2;
+            c.a[3][i] = 20.0 * q5 * ih2;
+        }
+        c
     }
 }
 
@@ -392,54 +442,6 @@ fn end_jerks(n0: &ReferenceState, n1: &ReferenceState, i: usize, ih: f64) -> (f6
     let start = dy - (36.0 * d0 + 24.0 * d1) * ih2 + (-9.0 * c0 + 3.0 * c1) * ih;
     let end = dy - (24.0 * d0 + 36.0 * d1) * ih2 + (-3.0 * c0 + 9.0 * c1) * ih;
     (start, end)
-}
-
-/// The quintic Hermite basis on `u` in `[0, 1]` and its first and second derivatives in `u`:
-/// index 0 and 3 the values at the start and the end (`H0 = 1 - H3`, only `H3` is used with
-/// the difference of the values), 1 and 4 the slopes (times `h`), 2 and 5 the curvatures
-/// (times `h^2`).
-struct Basis {
-    p: [f64; 6],
-    d: [f64; 6],
-    c: [f64; 6],
-}
-
-impl Basis {
-    #[inline]
-    fn at(u: f64) -> Basis {
-        let u2 = u * u;
-        let u3 = u2 * u;
-        let u4 = u3 * u;
-        let u5 = u4 * u;
-        let h3 = 10.0 * u3 - 15.0 * u4 + 6.0 * u5;
-        let p = [
-            1.0 - h3,
-            u - 6.0 * u3 + 8.0 * u4 - 3.0 * u5,
-            0.5 * (u2 - 3.0 * u3 + 3.0 * u4 - u5),
-            h3,
-            -4.0 * u3 + 7.0 * u4 - 3.0 * u5,
-            0.5 * (u3 - 2.0 * u4 + u5),
-        ];
-        let dh3 = 30.0 * u2 - 60.0 * u3 + 30.0 * u4;
-        let d = [
-            -dh3,
-            1.0 - 18.0 * u2 + 32.0 * u3 - 15.0 * u4,
-            0.5 * (2.0 * u - 9.0 * u2 + 12.0 * u3 - 5.0 * u4),
-            dh3,
-            -12.0 * u2 + 28.0 * u3 - 15.0 * u4,
-            0.5 * (3.0 * u2 - 8.0 * u3 + 5.0 * u4),
-        ];
-        let ch3 = 60.0 * u - 180.0 * u2 + 120.0 * u3;
-        let c = [
-            -ch3,
-            -36.0 * u + 96.0 * u2 - 60.0 * u3,
-            0.5 * (2.0 - 18.0 * u + 36.0 * u2 - 20.0 * u3),
-            ch3,
-            -24.0 * u + 84.0 * u2 - 60.0 * u3,
-            0.5 * (6.0 * u - 24.0 * u2 + 20.0 * u3),
-        ];
-        Basis { p, d, c }
-    }
 }
 
 #[cfg(test)]
