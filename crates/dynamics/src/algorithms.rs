@@ -14,9 +14,9 @@
 
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
-use crate::core_trig::sin_cos7;
 use crate::data::{ContactPointState, Data};
 use crate::model::{Model, NB, PARENT};
+use walkspec_model::core_trig::sin_cos7;
 use walkspec_model::{NQ, NV};
 
 /// Foot body index and point of each contact, in the order `[heel_R, toe_R, heel_L, toe_L]`.

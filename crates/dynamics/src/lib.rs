@@ -80,7 +80,6 @@
 mod algorithms;
 mod contact;
 mod core_tanh;
-mod core_trig;
 mod data;
 mod error;
 mod integrate;

@@ -154,7 +154,13 @@ pub fn within_reach(biped: &Biped, hip: &Motion2, ankle: &Motion2) -> Motion2 {
 pub fn leg_ik(biped: &Biped, hip: &Motion2, ankle: &Motion2) -> Result<LegJoints, ModelError> {
     check_finite(hip, &LEG_NAMES[0])?;
     check_finite(ankle, &LEG_NAMES[1])?;
-    solve(biped, hip, ankle, "leg", hip.pos.pitch.sin_cos())
+    solve(
+        biped,
+        hip,
+        ankle,
+        "leg",
+        crate::core_trig::sin_cos(hip.pos.pitch),
+    )
 }
 
 /// The absolute pitches of one leg's thigh and shin from its inverse kinematics, as sines
@@ -333,7 +339,7 @@ pub fn whole_body_ik(
     check_finite(hip, &LEG_NAMES[0])?;
     check_finite(right_ankle, &WHOLE_NAMES[0])?;
     check_finite(left_ankle, &WHOLE_NAMES[1])?;
-    let trunk = hip.pos.pitch.sin_cos();
+    let trunk = crate::core_trig::sin_cos(hip.pos.pitch);
     let r = solve(biped, hip, right_ankle, "right", trunk)?;
     let l = solve(biped, hip, left_ankle, "left", trunk)?;
     Ok(whole_body_state(hip, &r, &l))

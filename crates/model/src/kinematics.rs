@@ -5,8 +5,10 @@
 //! `origin + R(th) p` with `R(th) = [[cos th, sin th], [-sin th, cos th]]` acting on `(x, z)`.
 //! For a world offset `r = (rx, rz)` rotating at `omega` about +y,
 //! `d/dt r = omega (rz, -rx)` and `d2/dt2 r = alpha (rz, -rx) - omega^2 (rx, rz)`.
-//! Everything is straight-line code on the stack: no allocation, one `sin_cos` per link.
+//! Everything is straight-line code on the stack: no allocation, one `sin_cos` per link
+//! ([`crate::core_trig`]: the same bits on every machine).
 
+use crate::core_trig::{sin_cos, sin_cos7};
 use crate::{Biped, Motion2, NQ, Pose2};
 
 /// Number of links, in the order `[trunk, thigh_R, shin_R, foot_R, thigh_L, shin_L, foot_L]`.
@@ -83,9 +85,11 @@ struct Frame {
 }
 
 impl Frame {
+    /// The frame at origin `o`, pitch `th` [rad] with rate `w` [rad/s] and acceleration
+    /// `al` [rad/s^2], and `(sin th, cos th)` = `sc`.
     #[inline(always)]
-    fn new(o: PointState, th: f64, w: f64, al: f64) -> Frame {
-        let (s, c) = th.sin_cos();
+    fn new(o: PointState, th: f64, w: f64, al: f64, sc: (f64, f64)) -> Frame {
+        let (s, c) = sc;
         Frame { o, th, w, al, s, c }
     }
 
@@ -120,15 +124,24 @@ impl Frame {
     }
 }
 
-/// The trunk frame: origin at the hip point, pitch `phi_b`.
+/// The trunk frame: origin at the hip point, pitch `phi_b` (its sine and cosine `sc`).
 #[inline(always)]
-fn trunk_frame(q: &[f64; NQ], v: &[f64; NQ], a: &[f64; NQ]) -> Frame {
+fn trunk_frame(q: &[f64; NQ], v: &[f64; NQ], a: &[f64; NQ], sc: (f64, f64)) -> Frame {
     let o = PointState {
         pos: [q[0], q[1]],
         vel: [v[0], v[1]],
         acc: [a[0], a[1]],
     };
-    Frame::new(o, q[2], v[2], a[2])
+    Frame::new(o, q[2], v[2], a[2], sc)
+}
+
+/// The absolute pitches [rad] of one leg's thigh, shin and foot, the trunk's being `trunk`.
+#[inline(always)]
+fn leg_pitches(trunk: f64, q: &[f64; NQ], side: Side) -> [f64; 3] {
+    let i = side.hip_index();
+    let thigh = trunk + q[i];
+    let shin = thigh + q[i + 1];
+    [thigh, shin, shin + q[i + 2]]
 }
 
 /// The thigh, shin and foot frames of one leg, given the trunk frame.
@@ -141,14 +154,36 @@ fn leg_frames(
     a: &[f64; NQ],
     side: Side,
 ) -> [Frame; 3] {
+    let sc = leg_pitches(trunk.th, q, side).map(sin_cos);
+    leg_frames_with(biped, trunk, q, v, a, side, sc)
+}
+
+/// [`leg_frames`] with the sines and cosines `sc` of [`leg_pitches`] given.
+#[inline(always)]
+fn leg_frames_with(
+    biped: &Biped,
+    trunk: &Frame,
+    q: &[f64; NQ],
+    v: &[f64; NQ],
+    a: &[f64; NQ],
+    side: Side,
+    sc: [(f64, f64); 3],
+) -> [Frame; 3] {
     let i = side.hip_index();
-    let thigh = Frame::new(trunk.o, trunk.th + q[i], trunk.w + v[i], trunk.al + a[i]);
+    let thigh = Frame::new(
+        trunk.o,
+        trunk.th + q[i],
+        trunk.w + v[i],
+        trunk.al + a[i],
+        sc[0],
+    );
     let knee = thigh.point([0.0, -biped.thigh.length]);
     let shin = Frame::new(
         knee,
         thigh.th + q[i + 1],
         thigh.w + v[i + 1],
         thigh.al + a[i + 1],
+        sc[1],
     );
     let ankle = shin.point([0.0, -biped.shin.length]);
     let foot = Frame::new(
@@ -156,6 +191,7 @@ fn leg_frames(
         shin.th + q[i + 2],
         shin.w + v[i + 2],
         shin.al + a[i + 2],
+        sc[2],
     );
     [thigh, shin, foot]
 }
@@ -164,16 +200,22 @@ fn leg_frames(
 /// `[trunk, thigh_R, shin_R, foot_R, thigh_L, shin_L, foot_L]`.
 ///
 /// `q` [m, m, rad, rad...], `v` its time derivative, `a` its second time derivative, in the
-/// order of [`NQ`]. Seven `sin_cos` calls, no allocation.
+/// order of [`NQ`]. The seven pitches' sines and cosines at once
+/// ([`crate::core_trig::sin_cos7`]), no allocation.
 pub fn link_states(
     biped: &Biped,
     q: &[f64; NQ],
     v: &[f64; NQ],
     a: &[f64; NQ],
 ) -> [LinkState; NLINKS] {
-    let trunk = trunk_frame(q, v, a);
-    let [th_r, sh_r, ft_r] = leg_frames(biped, &trunk, q, v, a, Side::Right);
-    let [th_l, sh_l, ft_l] = leg_frames(biped, &trunk, q, v, a, Side::Left);
+    let [r0, r1, r2] = leg_pitches(q[2], q, Side::Right);
+    let [l0, l1, l2] = leg_pitches(q[2], q, Side::Left);
+    let sc = sin_cos7(&[q[2], r0, r1, r2, l0, l1, l2]).map(|[s, c]| (s, c));
+    let trunk = trunk_frame(q, v, a, sc[0]);
+    let [th_r, sh_r, ft_r] =
+        leg_frames_with(biped, &trunk, q, v, a, Side::Right, [sc[1], sc[2], sc[3]]);
+    let [th_l, sh_l, ft_l] =
+        leg_frames_with(biped, &trunk, q, v, a, Side::Left, [sc[4], sc[5], sc[6]]);
     [
         trunk.link_state(biped.trunk.com),
         th_r.link_state(biped.thigh.com),
@@ -228,7 +270,7 @@ pub fn center_of_mass_state(
 
 /// Heel or toe of one foot: position [m], velocity [m/s], acceleration [m/s^2], world frame.
 ///
-/// Computes only that leg's chain (four `sin_cos`).
+/// Computes only that leg's chain (four [`crate::core_trig::sin_cos`]).
 pub fn foot_point(
     biped: &Biped,
     q: &[f64; NQ],
@@ -237,7 +279,7 @@ pub fn foot_point(
     side: Side,
     point: FootPoint,
 ) -> PointState {
-    let trunk = trunk_frame(q, v, a);
+    let trunk = trunk_frame(q, v, a, sin_cos(q[2]));
     let [_, _, foot] = leg_frames(biped, &trunk, q, v, a, side);
     let local = match point {
         FootPoint::Heel => biped.heel_point(),
@@ -255,7 +297,7 @@ pub fn ankle_motion(
     a: &[f64; NQ],
     side: Side,
 ) -> Motion2 {
-    let trunk = trunk_frame(q, v, a);
+    let trunk = trunk_frame(q, v, a, sin_cos(q[2]));
     let [_, _, foot] = leg_frames(biped, &trunk, q, v, a, side);
     Motion2 {
         pos: Pose2 {

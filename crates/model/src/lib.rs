@@ -35,6 +35,7 @@
 
 mod biped;
 pub mod core_atan2;
+pub mod core_trig;
 mod error;
 mod ik;
 mod joints;

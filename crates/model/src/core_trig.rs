@@ -1,4 +1,4 @@
-//! Fast, deterministic `sin_cos` for the multibody recursions (multibody core).
+//! Fast, deterministic `sin_cos` for the links' kinematics and the multibody recursions.
 //!
 //! Cody-Waite reduction by pi/2 (three-part constant, exact products for |n| < 2^20) and the
 //! fdlibm minimax kernels `__kernel_sin` / `__kernel_cos` on [-pi/4, pi/4]. About 1 ulp,
@@ -33,10 +33,10 @@ const C4: f64 = -2.755_731_435_139_066_330_35e-7;
 const C5: f64 = 2.087_572_321_298_174_827_90e-9;
 const C6: f64 = -1.135_964_755_778_819_482_65e-11;
 
-/// `(sin x, cos x)` [1] of an angle `x` [rad]: the scalar reference form of [`sin_cos7`]
-/// (its tests check the two agree bit for bit).
-#[cfg(test)]
-fn sin_cos(x: f64) -> (f64, f64) {
+/// `(sin x, cos x)` [1] of an angle `x` [rad]: the scalar form of [`sin_cos7`] (its tests
+/// check the two agree bit for bit).
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
     // Also true for NaN.
     if x.is_nan() || x.abs() >= 1.0e5 {
         return x.sin_cos();
@@ -67,7 +67,7 @@ fn sin_cos(x: f64) -> (f64, f64) {
 /// lane by lane over fixed arrays with integer-mask selects, so the optimiser vectorises it.
 /// If any angle is non-finite or |x| >= 1e5, all seven go through `f64::sin_cos`.
 #[inline(always)]
-pub(crate) fn sin_cos7(th: &[f64; 7]) -> [[f64; 2]; 7] {
+pub fn sin_cos7(th: &[f64; 7]) -> [[f64; 2]; 7] {
     let mut out = [[0.0; 2]; 7];
     if !th.iter().all(|x| x.abs() < 1.0e5) {
         for i in 0..7 {
@@ -111,7 +111,21 @@ pub(crate) fn sin_cos7(th: &[f64; 7]) -> [[f64; 2]; 7] {
 #[cfg(test)]
 mod tests {
     use super::{sin_cos, sin_cos7};
-    use crate::test_rng::Lcg;
+
+    /// A fixed-seed linear congruential sequence (Knuth's MMIX constants): the same numbers
+    /// on every machine.
+    struct Lcg(u64);
+
+    impl Lcg {
+        /// [-] The next number, uniform in `[0, 1)` (its top 53 bits).
+        fn unit(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
 
     /// Both std and this are within ~1 ulp of the true value, so they differ by at most ~2 ulp
     /// of 1: 4.5e-16 absolute.
