@@ -99,8 +99,10 @@ const WHOLE_NAMES: [[&str; 9]; 2] = [
     ],
 ];
 
-fn check_finite(m: &Motion2, names: &[&'static str; 9]) -> Result<(), ModelError> {
-    let vals = [
+/// The nine values of a motion: position, velocity, acceleration, each `(x, z, pitch)`.
+#[inline(always)]
+fn motion_values(m: &Motion2) -> [f64; 9] {
+    [
         m.pos.x,
         m.pos.z,
         m.pos.pitch,
@@ -110,12 +112,29 @@ fn check_finite(m: &Motion2, names: &[&'static str; 9]) -> Result<(), ModelError
         m.acc.x,
         m.acc.z,
         m.acc.pitch,
-    ];
-    // Branch-free test first (the common case); the first non-finite one is named after.
-    if vals.iter().fold(true, |ok, v| ok & v.is_finite()) {
-        return Ok(());
+    ]
+}
+
+/// `Ok` if all nine values of `m` are finite, else the error naming the first that is not
+/// (`names` in [`motion_values`]' order).
+#[inline(always)]
+fn check_finite(m: &Motion2, names: &[&'static str; 9]) -> Result<(), ModelError> {
+    // Branch-free test (the common case): `x * 0` is zero for a finite `x` and NaN for an
+    // infinite or NaN one, so one sum (pairwise: a short dependency chain) tests all nine.
+    let z = motion_values(m).map(|v| v * 0.0);
+    let sum = ((z[0] + z[1]) + (z[2] + z[3])) + ((z[4] + z[5]) + (z[6] + z[7])) + z[8];
+    if sum == 0.0 {
+        Ok(())
+    } else {
+        first_non_finite(m, names)
     }
-    for (v, name) in vals.iter().zip(names.iter()) {
+}
+
+/// The error of [`check_finite`] (a non-finite value is rare: out of line).
+#[cold]
+#[inline(never)]
+fn first_non_finite(m: &Motion2, names: &[&'static str; 9]) -> Result<(), ModelError> {
+    for (v, name) in motion_values(m).iter().zip(names.iter()) {
         if !v.is_finite() {
             return Err(ModelError::NonFinite { what: name });
         }
