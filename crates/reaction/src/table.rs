@@ -8,8 +8,9 @@
 //! first and the second derivative at both ends (C2 across nodes, exact at them), and its
 //! rate and acceleration are that quintic's first and second derivatives (so they are
 //! consistent with the position, as the exact reference's are). The table keeps each
-//! cell's three polynomials in monomial form (`CellPoly`): an evaluation is three Horner
-//! schemes per coordinate. Where the reference is
+//! cell's quintic in monomial form with the start node's rate and acceleration
+//! (`CellPoly`, eight numbers per coordinate): an evaluation is three Horner schemes per
+//! coordinate. Where the reference is
 //! smooth over a cell the error is `O(h^6)` in the position, `O(h^5)` in the rate and
 //! `O(h^4)` in the acceleration; a jump of the jerk `J` inside a cell (a cubic spline's
 //! knot) leaves an acceleration error up to `J h / 16` there, and one on a node none. So the
@@ -264,7 +265,7 @@ impl ReferenceTable {
             left = right;
         }
         let polys = (0..cells)
-            .map(|k| CellPoly::new(&nodes[k], &nodes[k + 1], widths[k].0, widths[k].1))
+            .map(|k| CellPoly::new(&nodes[k], &nodes[k + 1], widths[k].0))
             .collect();
         Ok(ReferenceTable {
             step,
@@ -366,12 +367,14 @@ impl ReferenceTable {
         mut out: impl FnMut(usize, f64, f64, f64),
     ) {
         let c = &self.polys[k];
+        let ih = self.widths[k].1;
+        let ih2 = ih * ih;
         for i in lo..hi {
-            let q = c.q[0][i]
-                + u * (c.q[1][i]
-                    + u * (c.q[2][i] + u * (c.q[3][i] + u * (c.q[4][i] + u * c.q[5][i]))));
-            let v = c.v[0][i] + u * (c.v[1][i] + u * (c.v[2][i] + u * (c.v[3][i] + u * c.v[4][i])));
-            let a = c.a[0][i] + u * (c.a[1][i] + u * (c.a[2][i] + u * c.a[3][i]));
+            let p = |j: usize| c.q[j][i];
+            let q = p(0) + u * (p(1) + u * (p(2) + u * (p(3) + u * (p(4) + u * p(5)))));
+            let v = c.v0[i]
+                + u * ih * (2.0 * p(2) + u * (3.0 * p(3) + u * (4.0 * p(4) + u * (5.0 * p(5)))));
+            let a = c.a0[i] + u * ih2 * (6.0 * p(3) + u * (12.0 * p(4) + u * (20.0 * p(5))));
             out(i, q, v, a);
         }
     }
@@ -380,23 +383,24 @@ impl ReferenceTable {
 /// One cell's quintic Hermite interpolants (value, first and second derivative matched at
 /// both nodes), per coordinate, as polynomials in the cell's position `u = (t - t_k) / h` in
 /// `[0, 1]`, coefficient-major so that a coefficient of every coordinate is one contiguous
-/// row: `q(u) = sum q[j] u^j` [unit], its time derivative `v(u) = sum v[j] u^j` [unit/s]
-/// and second time derivative `a(u) = sum a[j] u^j` [unit/s^2]. The constant terms are the
-/// start node's state itself, so a node's state is returned bit for bit.
+/// row: `q(u) = sum q[j] u^j` [unit]; the rate and the acceleration are its derivatives
+/// (`dq/du / h`, `d2q/du2 / h^2`) with the start node's own rate `v0` and acceleration `a0`
+/// as their constant terms, so a node's state is returned bit for bit. Eight numbers per
+/// coordinate (576 bytes a cell).
 #[derive(Debug, Clone)]
 struct CellPoly {
     q: [[f64; NQ]; 6],
-    v: [[f64; NQ]; 5],
-    a: [[f64; NQ]; 4],
+    v0: [f64; NQ],
+    a0: [f64; NQ],
 }
 
 impl CellPoly {
-    /// The cell from `n0` to `n1`, width `h` [s], `ih = 1 / h` [1/s].
-    fn new(n0: &ReferenceState, n1: &ReferenceState, h: f64, ih: f64) -> CellPoly {
+    /// The cell from `n0` to `n1`, width `h` [s].
+    fn new(n0: &ReferenceState, n1: &ReferenceState, h: f64) -> CellPoly {
         let mut c = CellPoly {
             q: [[0.0; NQ]; 6],
-            v: [[0.0; NQ]; 5],
-            a: [[0.0; NQ]; 4],
+            v0: n0.v,
+            a0: n0.a,
         };
         for i in 0..NQ {
             let (y0, d0, c0) = (n0.q[i], n0.v[i], n0.a[i]);
@@ -406,25 +410,12 @@ impl CellPoly {
             let y = y1 - y0;
             let (s0, s1) = (h * d0, h * d1);
             let (k0, k1) = (h * h * c0, h * h * c1);
-            let q3 = 10.0 * y - 6.0 * s0 - 4.0 * s1 - 1.5 * k0 + 0.5 * k1;
-            let q4 = -15.0 * y + 8.0 * s0 + 7.0 * s1 + 1.5 * k0 - k1;
-            let q5 = 6.0 * y - 3.0 * s0 - 3.0 * s1 - 0.5 * k0 + 0.5 * k1;
-            let ih2 = ih * ih;
             c.q[0][i] = y0;
             c.q[1][i] = s0;
             c.q[2][i] = 0.5 * k0;
-            c.q[3][i] = q3;
-            c.q[4][i] = q4;
-            c.q[5][i] = q5;
-            c.v[0][i] = d0;
-            c.v[1][i] = h * c0;
-            c.v[2][i] = 3.0 * q3 * ih;
-            c.v[3][i] = 4.0 * q4 * ih;
-            c.v[4][i] = 5.0 * q5 * ih;
-            c.a[0][i] = c0;
-            c.a[1][i] = 6.0 * q3 * ih2;
-            c.a[2][i] = 12.0 * q4 * ih2;
-            c.a[3][i] = 20.0 * q5 * ih2;
+            c.q[3][i] = 10.0 * y - 6.0 * s0 - 4.0 * s1 - 1.5 * k0 + 0.5 * k1;
+            c.q[4][i] = -15.0 * y + 8.0 * s0 + 7.0 * s1 + 1.5 * k0 - k1;
+            c.q[5][i] = 6.0 * y - 3.0 * s0 - 3.0 * s1 - 0.5 * k0 + 0.5 * k1;
         }
         c
     }
