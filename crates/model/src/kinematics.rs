@@ -144,23 +144,16 @@ fn leg_pitches(trunk: f64, q: &[f64; NQ], side: Side) -> [f64; 3] {
     [thigh, shin, shin + q[i + 2]]
 }
 
-/// The thigh, shin and foot frames of one leg, given the trunk frame.
+/// The sines and cosines of [`leg_pitches`], one at a time (a leg alone).
 #[inline(always)]
-fn leg_frames(
-    biped: &Biped,
-    trunk: &Frame,
-    q: &[f64; NQ],
-    v: &[f64; NQ],
-    a: &[f64; NQ],
-    side: Side,
-) -> [Frame; 3] {
-    let sc = leg_pitches(trunk.th, q, side).map(sin_cos);
-    leg_frames_with(biped, trunk, q, v, a, side, sc)
+fn leg_sin_cos(trunk: f64, q: &[f64; NQ], side: Side) -> [(f64, f64); 3] {
+    leg_pitches(trunk, q, side).map(sin_cos)
 }
 
-/// [`leg_frames`] with the sines and cosines `sc` of [`leg_pitches`] given.
+/// The thigh, shin and foot frames of one leg, given the trunk frame and the sines and
+/// cosines `sc` of the leg's [`leg_pitches`].
 #[inline(always)]
-fn leg_frames_with(
+fn leg_frames(
     biped: &Biped,
     trunk: &Frame,
     q: &[f64; NQ],
@@ -212,10 +205,8 @@ pub fn link_states(
     let [l0, l1, l2] = leg_pitches(q[2], q, Side::Left);
     let sc = sin_cos7(&[q[2], r0, r1, r2, l0, l1, l2]).map(|[s, c]| (s, c));
     let trunk = trunk_frame(q, v, a, sc[0]);
-    let [th_r, sh_r, ft_r] =
-        leg_frames_with(biped, &trunk, q, v, a, Side::Right, [sc[1], sc[2], sc[3]]);
-    let [th_l, sh_l, ft_l] =
-        leg_frames_with(biped, &trunk, q, v, a, Side::Left, [sc[4], sc[5], sc[6]]);
+    let [th_r, sh_r, ft_r] = leg_frames(biped, &trunk, q, v, a, Side::Right, [sc[1], sc[2], sc[3]]);
+    let [th_l, sh_l, ft_l] = leg_frames(biped, &trunk, q, v, a, Side::Left, [sc[4], sc[5], sc[6]]);
     [
         trunk.link_state(biped.trunk.com),
         th_r.link_state(biped.thigh.com),
@@ -280,7 +271,8 @@ pub fn foot_point(
     point: FootPoint,
 ) -> PointState {
     let trunk = trunk_frame(q, v, a, sin_cos(q[2]));
-    let [_, _, foot] = leg_frames(biped, &trunk, q, v, a, side);
+    let sc = leg_sin_cos(trunk.th, q, side);
+    let [_, _, foot] = leg_frames(biped, &trunk, q, v, a, side, sc);
     let local = match point {
         FootPoint::Heel => biped.heel_point(),
         FootPoint::Toe => biped.toe_point(),
@@ -298,7 +290,8 @@ pub fn ankle_motion(
     side: Side,
 ) -> Motion2 {
     let trunk = trunk_frame(q, v, a, sin_cos(q[2]));
-    let [_, _, foot] = leg_frames(biped, &trunk, q, v, a, side);
+    let sc = leg_sin_cos(trunk.th, q, side);
+    let [_, _, foot] = leg_frames(biped, &trunk, q, v, a, side, sc);
     Motion2 {
         pos: Pose2 {
             x: foot.o.pos[0],
