@@ -33,6 +33,23 @@ const C4: f64 = -2.755_731_435_139_066_330_35e-7;
 const C5: f64 = 2.087_572_321_298_174_827_90e-9;
 const C6: f64 = -1.135_964_755_778_819_482_65e-11;
 
+/// fdlibm's `__kernel_sin(y, 0, 0)` and `__kernel_cos(y, 0)` of `y = x - n pi/2` (the
+/// Cody-Waite reduction of `x` [rad] by `n` quarter turns, `n` an integer-valued float):
+/// `(sin y, cos y)`, shared by the scalar and the seven-lane forms (inlined into each, so
+/// the lanes still vectorise).
+#[inline(always)]
+fn kernels(x: f64, n: f64) -> (f64, f64) {
+    let y = ((x - n * PIO2_1) - n * PIO2_2) - n * PIO2_2T;
+    let z = y * y;
+    let r = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+    let ks = y + z * y * (S1 + z * r);
+    let rc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+    let hz = 0.5 * z;
+    let w = 1.0 - hz;
+    let kc = w + (((1.0 - w) - hz) + z * rc);
+    (ks, kc)
+}
+
 /// `(sin x, cos x)` [1] of an angle `x` [rad]: the scalar form of [`sin_cos7`] (its tests
 /// check the two agree bit for bit).
 #[inline]
@@ -42,16 +59,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
         return x.sin_cos();
     }
     let n = (x * TWO_OVER_PI + ROUNDER) - ROUNDER;
-    let y = ((x - n * PIO2_1) - n * PIO2_2) - n * PIO2_2T;
-    let z = y * y;
-    // fdlibm __kernel_sin(y, 0, 0).
-    let r = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
-    let ks = y + z * y * (S1 + z * r);
-    // fdlibm __kernel_cos(y, 0).
-    let rc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
-    let hz = 0.5 * z;
-    let w = 1.0 - hz;
-    let kc = w + (((1.0 - w) - hz) + z * rc);
+    let (ks, kc) = kernels(x, n);
     let quadrant = (n as i64) & 3;
     let (s, c) = if quadrant & 1 == 0 {
         (ks, kc)
@@ -85,14 +93,7 @@ pub fn sin_cos7(th: &[f64; 7]) -> [[f64; 2]; 7] {
         // t lies in [2^52, 2^53): its low mantissa bits are n + 2^51, so n mod 4.
         let quadrant = t.to_bits() & 3;
         let n = t - ROUNDER;
-        let y = ((x[i] - n * PIO2_1) - n * PIO2_2) - n * PIO2_2T;
-        let z = y * y;
-        let r = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
-        let ks = y + z * y * (S1 + z * r);
-        let rc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
-        let hz = 0.5 * z;
-        let w = 1.0 - hz;
-        let kc = w + (((1.0 - w) - hz) + z * rc);
+        let (ks, kc) = kernels(x[i], n);
         let swap = (quadrant & 1).wrapping_neg();
         let (ksb, kcb) = (ks.to_bits(), kc.to_bits());
         let sb = (ksb & !swap) | (kcb & swap);
