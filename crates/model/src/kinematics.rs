@@ -144,10 +144,14 @@ fn leg_pitches(trunk: f64, q: &[f64; NQ], side: Side) -> [f64; 3] {
     [thigh, shin, shin + q[i + 2]]
 }
 
-/// The sines and cosines of [`leg_pitches`], one at a time (a leg alone).
+/// The foot frame of one leg alone (the trunk's and the leg's sines and cosines one at a
+/// time).
 #[inline(always)]
-fn leg_sin_cos(trunk: f64, q: &[f64; NQ], side: Side) -> [(f64, f64); 3] {
-    leg_pitches(trunk, q, side).map(sin_cos)
+fn foot_frame(biped: &Biped, q: &[f64; NQ], v: &[f64; NQ], a: &[f64; NQ], side: Side) -> Frame {
+    let trunk = trunk_frame(q, v, a, sin_cos(q[2]));
+    let sc = leg_pitches(trunk.th, q, side).map(sin_cos);
+    let [_, _, foot] = leg_frames(biped, &trunk, q, v, a, side, sc);
+    foot
 }
 
 /// The thigh, shin and foot frames of one leg, given the trunk frame and the sines and
@@ -163,29 +167,12 @@ fn leg_frames(
     sc: [(f64, f64); 3],
 ) -> [Frame; 3] {
     let i = side.hip_index();
-    let thigh = Frame::new(
-        trunk.o,
-        trunk.th + q[i],
-        trunk.w + v[i],
-        trunk.al + a[i],
-        sc[0],
-    );
+    let th = leg_pitches(trunk.th, q, side);
+    let thigh = Frame::new(trunk.o, th[0], trunk.w + v[i], trunk.al + a[i], sc[0]);
     let knee = thigh.point([0.0, -biped.thigh.length]);
-    let shin = Frame::new(
-        knee,
-        thigh.th + q[i + 1],
-        thigh.w + v[i + 1],
-        thigh.al + a[i + 1],
-        sc[1],
-    );
+    let shin = Frame::new(knee, th[1], thigh.w + v[i + 1], thigh.al + a[i + 1], sc[1]);
     let ankle = shin.point([0.0, -biped.shin.length]);
-    let foot = Frame::new(
-        ankle,
-        shin.th + q[i + 2],
-        shin.w + v[i + 2],
-        shin.al + a[i + 2],
-        sc[2],
-    );
+    let foot = Frame::new(ankle, th[2], shin.w + v[i + 2], shin.al + a[i + 2], sc[2]);
     [thigh, shin, foot]
 }
 
@@ -270,9 +257,7 @@ pub fn foot_point(
     side: Side,
     point: FootPoint,
 ) -> PointState {
-    let trunk = trunk_frame(q, v, a, sin_cos(q[2]));
-    let sc = leg_sin_cos(trunk.th, q, side);
-    let [_, _, foot] = leg_frames(biped, &trunk, q, v, a, side, sc);
+    let foot = foot_frame(biped, q, v, a, side);
     let local = match point {
         FootPoint::Heel => biped.heel_point(),
         FootPoint::Toe => biped.toe_point(),
@@ -289,9 +274,7 @@ pub fn ankle_motion(
     a: &[f64; NQ],
     side: Side,
 ) -> Motion2 {
-    let trunk = trunk_frame(q, v, a, sin_cos(q[2]));
-    let sc = leg_sin_cos(trunk.th, q, side);
-    let [_, _, foot] = leg_frames(biped, &trunk, q, v, a, side, sc);
+    let foot = foot_frame(biped, q, v, a, side);
     Motion2 {
         pos: Pose2 {
             x: foot.o.pos[0],
