@@ -3,7 +3,7 @@
 use walkspec_model::{Biped, Motion2, NQ};
 use walkspec_zmp::{FootContact, MarginReport, SupportRule, signed_margin};
 
-use crate::plan::{BakedHip, HipParams, WalkPlan, kin_of, sample_times, zmp_of};
+use crate::plan::{BakedHip, Body, HipParams, WalkPlan, kin_of, sample_times, zmp_of};
 use crate::search::{Found, SearchReport, evaluate, search, steady_report};
 use crate::timeline::ContactEvent;
 use crate::timeline::Phase;
@@ -37,6 +37,16 @@ pub struct BodyMotion {
     pub phase: Phase,
     /// How each foot touches the ground, `[right, left]`.
     pub contacts: [FootContact; 2],
+}
+
+/// The plan's body motion as the pattern's public [`BodyMotion`].
+fn body_motion(b: &Body) -> BodyMotion {
+    BodyMotion {
+        hip: b.hip,
+        ankles: [b.right, b.left],
+        phase: b.phase,
+        contacts: b.contacts,
+    }
 }
 
 /// One sample of a [`Trajectory`].
@@ -216,25 +226,13 @@ impl Pattern {
             phase: b.phase,
             contacts: b.contacts,
         };
-        let body = BodyMotion {
-            hip: b.hip,
-            ankles: [b.right, b.left],
-            phase: b.phase,
-            contacts: b.contacts,
-        };
-        (state, body)
+        (state, body_motion(&b))
     }
 
     /// The hip and ankle motions at `t` [s] (see [`BodyMotion`]); outside `[0, duration]`
     /// the standing poses at rest.
     pub fn body(&self, t: f64) -> BodyMotion {
-        let b = self.plan.body(&self.hip, t);
-        BodyMotion {
-            hip: b.hip,
-            ankles: [b.right, b.left],
-            phase: b.phase,
-            contacts: b.contacts,
-        }
+        body_motion(&self.plan.body(&self.hip, t))
     }
 
     /// The walking phase at `t` [s]: [`Pattern::body`]'s `phase`, from the timeline alone
