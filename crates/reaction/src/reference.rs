@@ -783,26 +783,10 @@ mod tests {
         assert_eq!(depth_for_law(&law, -5.0, 1e-3, h), 0.0);
     }
 
-    /// The plain bisection of 50 steps: the law evaluated at every midpoint.
+    /// The plain bisection of 50 steps, the law evaluated at every midpoint: `depth_for`'s
+    /// own path for a law not monotone to rounding.
     fn plain_bisection(law: &impl NormalLaw, force: f64, prev: f64, h: f64) -> f64 {
-        if force <= 0.0 {
-            return 0.0;
-        }
-        let n = |d: f64| law.normal_force(d, (d - prev) / h);
-        let mut lo = 0.0;
-        let mut hi = prev.max(law.static_depth(force)) * (1.0 + 1e-12) + 1e-15;
-        if n(hi) < force {
-            return hi;
-        }
-        for _ in 0..DEPTH_ITERATIONS {
-            let mid = 0.5 * (lo + hi);
-            if n(mid) < force {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        0.5 * (lo + hi)
+        depth_for(law, false, force, prev, h)
     }
 
     /// A law that counts its evaluations.
