@@ -30,15 +30,16 @@ const FIGURES: [&str; 6] = ["T_hip", "T_knee", "T_ankle", "P_hip", "P_knee", "P_
 type Peaks = BTreeMap<(&'static str, &'static str, usize), [f64; 6]>;
 
 /// The steady peaks of every point under `base`'s settings; `label` names the run in the
-/// failures printed.
-fn peaks(base: &Inputs, label: &str) -> Peaks {
+/// failures printed. Errors: a sweep file that cannot be read or expanded.
+fn peaks(base: &Inputs, label: &str) -> Result<Peaks, String> {
     let mut ws = Workspace::new(base);
     let mut out = Peaks::new();
     for (name, every) in SWEEPS {
         let path = format!("fixtures/sweeps/{name}.ron");
-        let text = std::fs::read_to_string(&path).expect("run from the workspace root");
-        let spec = SweepSpec::from_ron_str(&text).expect("a valid sweep");
-        let points = expand(&spec, true).expect("expands");
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| format!("{path}: {e} (run from the workspace root)"))?;
+        let spec = SweepSpec::from_ron_str(&text).map_err(|e| format!("{path}: {e}"))?;
+        let points = expand(&spec, true).map_err(|e| format!("{path}: {e}"))?;
         for set in ["default", "paper"] {
             for i in (0..points.len()).step_by(every) {
                 let mut p = points[i].clone();
@@ -63,7 +64,7 @@ fn peaks(base: &Inputs, label: &str) -> Peaks {
             }
         }
     }
-    out
+    Ok(out)
 }
 
 /// Prints, per gait set, the statistics of `run`'s relative differences from `reference`.
@@ -97,20 +98,32 @@ fn compare(run: &Peaks, reference: &Peaks, what: &str) {
     }
 }
 
-fn numbers(args: &[String], what: &str) -> Vec<f64> {
+/// The numbers of `args`, or a message naming the one that is not (`what`: its meaning).
+fn numbers(args: &[String], what: &str) -> Result<Vec<f64>, String> {
     args.iter()
         .map(|a| {
-            a.parse()
-                .unwrap_or_else(|_| panic!("{what}: {a:?} is not a number"))
+            a.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite() && *v > 0.0)
+                .ok_or_else(|| format!("{what}: {a:?} is not a positive number"))
         })
         .collect()
 }
 
+const USAGE: &str = "usage: convergence rate [RATE [Hz]...] | convergence integrator [RTOL ATOL]";
+
 fn main() {
+    if let Err(e) = run() {
+        eprintln!("convergence: {e}\n{USAGE}");
+        std::process::exit(2);
+    }
+}
+
+fn run() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
         Some("rate") => {
-            let mut rates = numbers(&args[1..], "RATE [Hz]");
+            let mut rates = numbers(&args[1..], "RATE [Hz]")?;
             if rates.is_empty() {
                 rates = vec![500.0, 1000.0, 2000.0, 4000.0, 8000.0];
             }
@@ -121,7 +134,7 @@ fn main() {
                     base.reference.rate = r;
                     peaks(&base, &format!("{r} Hz"))
                 })
-                .collect();
+                .collect::<Result<_, _>>()?;
             let (last, reference) = (rates[rates.len() - 1], &runs[runs.len() - 1]);
             for (rate, run) in rates.iter().zip(&runs).take(rates.len() - 1) {
                 compare(run, reference, &format!("{rate} Hz against {last} Hz"));
@@ -129,22 +142,24 @@ fn main() {
         }
         Some("integrator") => {
             let mut base = Inputs::huang1999();
-            match numbers(&args[1..], "RTOL ATOL")[..] {
+            match numbers(&args[1..], "RTOL ATOL")?[..] {
                 [] => {}
                 [rtol, atol] => (base.sim.rtol, base.sim.atol) = (rtol, atol),
-                _ => panic!("integrator takes RTOL and ATOL, or neither"),
+                _ => return Err("integrator takes RTOL and ATOL, or neither".into()),
             }
             let mut tight = Inputs::huang1999();
             (tight.sim.rtol, tight.sim.atol, tight.reference.table_step) = (1e-10, 1e-12, 0.0);
             let (rtol, atol) = (base.sim.rtol, base.sim.atol);
-            let run = peaks(&base, &format!("rtol {rtol:e}, atol {atol:e}"));
-            let reference = peaks(&tight, "the tight exact reference");
+            let run = peaks(&base, &format!("rtol {rtol:e}, atol {atol:e}"))?;
+            let reference = peaks(&tight, "the tight exact reference")?;
             compare(
                 &run,
                 &reference,
                 &format!("rtol {rtol:e}, atol {atol:e} against the tight exact reference"),
             );
         }
-        _ => panic!("usage: convergence rate [RATE...] | convergence integrator [RTOL ATOL]"),
+        Some(other) => return Err(format!("unknown mode {other:?}")),
+        None => return Err("no mode".into()),
     }
+    Ok(())
 }
