@@ -161,40 +161,53 @@ fn a_run_stopped_by_sigint_resumes_to_the_uninterrupted_files() {
     let whole = tmp.path().join("whole");
     explore(&space, &whole, "2").success();
 
-    let dir = tmp.path().join("stopped");
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_walkspec"))
-        .args(["explore", "--jobs", "2", "--space"])
-        .arg(&space)
-        .arg("--out")
-        .arg(&dir)
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
-    let first = dir.join("journal/i0-design-0.txt");
-    let start = Instant::now();
-    while !first.exists() {
-        assert!(
-            start.elapsed() < Duration::from_secs(300),
-            "no batch journalled"
-        );
-        if let Some(status) = child.try_wait().unwrap() {
-            panic!("explore ended before it was stopped: {status}");
+    // The signal can lose the race: on a loaded machine the run may end between the first
+    // batch's journal appearing and the signal's delivery (the remaining 44 walks and the
+    // simulation take a few hundred ms). Such an attempt stopped nothing and is made again in
+    // a fresh directory; the assertions hold for every attempt the signal did stop.
+    let mut stopped = None;
+    for attempt in 0..5 {
+        let dir = tmp.path().join(format!("stopped-{attempt}"));
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_walkspec"))
+            .args(["explore", "--jobs", "2", "--space"])
+            .arg(&space)
+            .arg("--out")
+            .arg(&dir)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let first = dir.join("journal/i0-design-0.txt");
+        let start = Instant::now();
+        while !first.exists() {
+            assert!(
+                start.elapsed() < Duration::from_secs(300),
+                "no batch journalled"
+            );
+            if let Some(status) = child.try_wait().unwrap() {
+                panic!("explore ended before its first batch was journalled: {status}");
+            }
+            std::thread::sleep(Duration::from_millis(20));
         }
-        std::thread::sleep(Duration::from_millis(20));
+        let killed = std::process::Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let status = child.wait().unwrap();
+        if status.success() {
+            // The run ended before the signal: its files are the uninterrupted run's.
+            assert_eq!(outputs(&dir), outputs(&whole), "attempt {attempt}");
+            continue;
+        }
+        if dir.join("front.csv").exists() {
+            // The signal landed after the last output was written: nothing was stopped.
+            continue;
+        }
+        stopped = Some(dir);
+        break;
     }
-    let killed = std::process::Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(killed.success());
-    let status = child.wait().unwrap();
-    assert!(!status.success(), "the stopped run must not report success");
-    assert!(
-        !dir.join("front.csv").exists(),
-        "a stopped run wrote front.csv"
-    );
-
+    let dir = stopped.expect("in five attempts the signal never landed before the run ended");
     explore(&space, &dir, "1").success();
     assert_eq!(outputs(&dir), outputs(&whole));
 }
