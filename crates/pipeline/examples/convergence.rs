@@ -20,7 +20,7 @@
 
 use std::collections::BTreeMap;
 
-use walkspec_pipeline::{Inputs, SweepSpec, Workspace, expand, run_point};
+use walkspec_pipeline::{Inputs, SweepPoint, SweepSpec, Workspace, expand, run_point};
 
 /// (sweep, step between the points taken).
 const SWEEPS: [(&str, usize); 3] = [("fig7", 3), ("fig8", 3), ("fig9", 6)];
@@ -29,17 +29,31 @@ const FIGURES: [&str; 6] = ["T_hip", "T_knee", "T_ankle", "P_hip", "P_knee", "P_
 /// (sweep, gait set, point index) -> the six steady peaks [N m, W].
 type Peaks = BTreeMap<(&'static str, &'static str, usize), [f64; 6]>;
 
-/// The steady peaks of every point under `base`'s settings; `label` names the run in the
-/// failures printed. Errors: a sweep file that cannot be read or expanded.
-fn peaks(base: &Inputs, label: &str) -> Result<Peaks, String> {
+/// A sweep of [`SWEEPS`]: its name, the step between the points taken and its dense points.
+type Sweep = (&'static str, usize, Vec<SweepPoint>);
+
+/// The sweeps of [`SWEEPS`], read once for every run. Errors: a sweep file that cannot be
+/// read or expanded.
+fn sweeps() -> Result<Vec<Sweep>, String> {
+    SWEEPS
+        .iter()
+        .map(|&(name, every)| {
+            let path = format!("fixtures/sweeps/{name}.ron");
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| format!("{path}: {e} (run from the workspace root)"))?;
+            let spec = SweepSpec::from_ron_str(&text).map_err(|e| format!("{path}: {e}"))?;
+            let points = expand(&spec, true).map_err(|e| format!("{path}: {e}"))?;
+            Ok((name, every, points))
+        })
+        .collect()
+}
+
+/// The steady peaks of the points taken from `sweeps` under `base`'s settings; `label`
+/// names the run in the failures printed.
+fn peaks(sweeps: &[Sweep], base: &Inputs, label: &str) -> Peaks {
     let mut ws = Workspace::new(base);
     let mut out = Peaks::new();
-    for (name, every) in SWEEPS {
-        let path = format!("fixtures/sweeps/{name}.ron");
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| format!("{path}: {e} (run from the workspace root)"))?;
-        let spec = SweepSpec::from_ron_str(&text).map_err(|e| format!("{path}: {e}"))?;
-        let points = expand(&spec, true).map_err(|e| format!("{path}: {e}"))?;
+    for &(name, every, ref points) in sweeps {
         for set in ["default", "paper"] {
             for i in (0..points.len()).step_by(every) {
                 let mut p = points[i].clone();
@@ -64,7 +78,7 @@ fn peaks(base: &Inputs, label: &str) -> Result<Peaks, String> {
             }
         }
     }
-    Ok(out)
+    out
 }
 
 /// Prints, per gait set, the statistics of `run`'s relative differences from `reference`.
@@ -127,14 +141,15 @@ fn run() -> Result<(), String> {
             if rates.is_empty() {
                 rates = vec![500.0, 1000.0, 2000.0, 4000.0, 8000.0];
             }
+            let sweeps = sweeps()?;
             let runs: Vec<Peaks> = rates
                 .iter()
                 .map(|&r| {
                     let mut base = Inputs::huang1999();
                     base.reference.rate = r;
-                    peaks(&base, &format!("{r} Hz"))
+                    peaks(&sweeps, &base, &format!("{r} Hz"))
                 })
-                .collect::<Result<_, _>>()?;
+                .collect();
             let (last, reference) = (rates[rates.len() - 1], &runs[runs.len() - 1]);
             for (rate, run) in rates.iter().zip(&runs).take(rates.len() - 1) {
                 compare(run, reference, &format!("{rate} Hz against {last} Hz"));
@@ -150,8 +165,9 @@ fn run() -> Result<(), String> {
             let mut tight = Inputs::huang1999();
             (tight.sim.rtol, tight.sim.atol, tight.reference.table_step) = (1e-10, 1e-12, 0.0);
             let (rtol, atol) = (base.sim.rtol, base.sim.atol);
-            let run = peaks(&base, &format!("rtol {rtol:e}, atol {atol:e}"))?;
-            let reference = peaks(&tight, "the tight exact reference")?;
+            let sweeps = sweeps()?;
+            let run = peaks(&sweeps, &base, &format!("rtol {rtol:e}, atol {atol:e}"));
+            let reference = peaks(&sweeps, &tight, "the tight exact reference");
             compare(
                 &run,
                 &reference,
